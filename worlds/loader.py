@@ -1,0 +1,372 @@
+"""Load and validate TOML world files.
+
+Every error is a :class:`WorldError` whose message reads
+``<file>: <key>: <what is wrong>; expected <what>``.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import sys
+from pathlib import Path
+from typing import Any
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+from worlds.spec import (
+    Arena,
+    LidarSpec,
+    Obstacle,
+    ObstacleRandomization,
+    PoseRandomization,
+    Randomization,
+    Range,
+    RobotSpec,
+    Simulation,
+    Target,
+    World,
+    WorldError,
+)
+
+DATA_DIR = Path(__file__).parent / "data"
+MODELS = ("epuck", "cartpole")
+SHAPES = ("box", "cylinder")
+_REF = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
+_DEF = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_MISSING = object()
+
+
+class _Table:
+    """A TOML table with its dotted key path, for precise error messages."""
+
+    def __init__(self, source: str, path: str, data: Any):
+        self.source, self.path = source, path
+        if not isinstance(data, dict):
+            self.fail("", f"is a {type(data).__name__}", "a table")
+        self.data: dict[str, Any] = data
+
+    def key(self, k: str) -> str:
+        return f"{self.path}.{k}" if self.path else k
+
+    def fail(self, k: str, what: str, expected: str) -> None:
+        where = self.key(k) if k else (self.path or "<top level>")
+        raise WorldError(f"{self.source}: {where}: {what}; expected {expected}")
+
+    def check_keys(self, allowed: tuple[str, ...]) -> None:
+        for k in self.data:
+            if k not in allowed:
+                self.fail(k, "unknown key", "one of " + ", ".join(allowed))
+
+    def raw(self, k: str, default: Any = _MISSING) -> Any:
+        if k in self.data:
+            return self.data[k]
+        if default is _MISSING:
+            self.fail(k, "missing", "this key to be set")
+        return default
+
+    def number(self, k, default=_MISSING, *, lo=None, hi=None, lo_open=False) -> float:
+        v = self.raw(k, default)
+        return self._num(k, v, lo, hi, lo_open)
+
+    def _num(self, k, v, lo, hi, lo_open, label="a number") -> float:
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            self.fail(k, f"got {v!r}", label)
+        v = float(v)
+        if not math.isfinite(v):
+            self.fail(k, f"got {v!r}", "a finite number")
+        bound = f"{'>' if lo_open else '>='} {lo}" if lo is not None else ""
+        if lo is not None and (v <= lo if lo_open else v < lo):
+            self.fail(k, f"got {v:g}", f"a number {bound}")
+        if hi is not None and v > hi:
+            self.fail(k, f"got {v:g}", f"a number <= {hi}")
+        return v
+
+    def integer(self, k, default=_MISSING, *, lo=None) -> int:
+        v = self.raw(k, default)
+        if isinstance(v, bool) or not isinstance(v, int):
+            self.fail(k, f"got {v!r}", "an integer")
+        if lo is not None and v < lo:
+            self.fail(k, f"got {v}", f"an integer >= {lo}")
+        return v
+
+    def boolean(self, k, default=_MISSING) -> bool:
+        v = self.raw(k, default)
+        if not isinstance(v, bool):
+            self.fail(k, f"got {v!r}", "true or false")
+        return v
+
+    def string(self, k, default=_MISSING, *, choices=None, pattern=None, what="a string") -> str:
+        v = self.raw(k, default)
+        if v is None and default is None:
+            return None
+        if not isinstance(v, str):
+            self.fail(k, f"got {v!r}", what)
+        if choices is not None and v not in choices:
+            self.fail(k, f"got {v!r}", "one of " + ", ".join(repr(c) for c in choices))
+        if pattern is not None and not pattern.match(v):
+            self.fail(k, f"got {v!r}", what)
+        return v
+
+    def vector(self, k, n, default=_MISSING, *, lo=None, lo_open=False) -> tuple[float, ...]:
+        v = self.raw(k, default)
+        if not isinstance(v, list) or len(v) != n:
+            self.fail(k, f"got {v!r}", f"a list of {n} numbers")
+        return tuple(self._num(k, x, lo, None, lo_open, f"a list of {n} numbers") for x in v)
+
+    def range(self, k, default=_MISSING, *, scale=1.0) -> Range | None:
+        v = self.raw(k, default)
+        if v is None:
+            return None
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            x = self._num(k, v, None, None, False) * scale
+            return Range(x, x)
+        lo, hi = self.vector(k, 2, v)
+        if hi < lo:
+            self.fail(k, f"got [{lo:g}, {hi:g}]", "[low, high] with low <= high")
+        return Range(lo * scale, hi * scale)
+
+    def table(self, k, default=_MISSING) -> _Table | None:
+        v = self.raw(k, default)
+        return None if v is None else _Table(self.source, self.key(k), v)
+
+    def tables(self, k) -> list[_Table]:
+        v = self.raw(k, [])
+        if not isinstance(v, list):
+            self.fail(k, f"is a {type(v).__name__}", f"an array of tables ([[{self.key(k)}]])")
+        return [_Table(self.source, f"{self.key(k)}[{i}]", t) for i, t in enumerate(v)]
+
+
+def _simulation(t: _Table | None) -> Simulation:
+    if t is None:
+        return Simulation()
+    t.check_keys(("basic_time_step_ms", "physics_step_ms", "gravity"))
+    basic = t.integer("basic_time_step_ms", 32, lo=1)
+    phys = t.integer("physics_step_ms", 4, lo=1)
+    if basic % phys:
+        t.fail("physics_step_ms", f"{phys} does not divide basic_time_step_ms={basic}",
+               "a divisor of basic_time_step_ms (e.g. 4 for 32)")
+    return Simulation(basic, phys, t.number("gravity", -9.81))
+
+
+def _arena(t: _Table | None) -> Arena:
+    if t is None:
+        return Arena()
+    t.check_keys(("size", "walls", "wall_height", "wall_thickness"))
+    sx, sy = t.vector("size", 2, [1.0, 1.0], lo=0.0, lo_open=True)
+    return Arena(
+        (sx, sy),
+        t.boolean("walls", True),
+        t.number("wall_height", 0.1, lo=0.0, lo_open=True),
+        t.number("wall_thickness", 0.01, lo=0.0, lo_open=True),
+    )
+
+
+def _obstacle(t: _Table) -> Obstacle:
+    t.check_keys(("def", "shape", "size", "radius", "height", "position", "yaw_deg"))
+    name = t.string("def", pattern=_DEF, what="a DEF name (letters, digits, _)")
+    shape = t.string("shape", choices=SHAPES)
+    if shape == "box":
+        if "radius" in t.data:
+            t.fail("radius", "given for a box", "size = [x, y, z] for a box")
+        size = t.vector("size", 3, lo=0.0, lo_open=True)
+    else:
+        if "size" in t.data:
+            t.fail("size", "given for a cylinder", "radius and height for a cylinder")
+        r = t.number("radius", lo=0.0, lo_open=True)
+        size = (2 * r, 2 * r, t.number("height", 0.1, lo=0.0, lo_open=True))
+    if shape == "box" and "height" in t.data:
+        t.fail("height", "given for a box", "the height as the third value of size")
+    return Obstacle(name, shape, size, t.vector("position", 2),
+                    math.radians(t.number("yaw_deg", 0.0)))
+
+
+def _target(t: _Table | None) -> Target | None:
+    if t is None:
+        return None
+    t.check_keys(("def", "position", "radius"))
+    return Target(
+        t.string("def", "TARGET", pattern=_DEF, what="a DEF name (letters, digits, _)"),
+        t.vector("position", 2),
+        t.number("radius", 0.025, lo=0.0, lo_open=True),
+    )
+
+
+def _lidar(t: _Table | None) -> LidarSpec | None:
+    if t is None:
+        return None
+    t.check_keys(("name", "beams", "fov_deg", "max_range", "min_range", "height", "noise"))
+    spec = LidarSpec(
+        t.string("name", "lidar"),
+        t.integer("beams", 180, lo=1),
+        math.radians(t.number("fov_deg", 360.0, lo=0.0, lo_open=True, hi=360.0)),
+        t.number("max_range", 1.0, lo=0.0, lo_open=True),
+        t.number("min_range", 0.01, lo=0.0),
+        t.number("height", 0.05, lo=0.0),
+        t.number("noise", 0.0, lo=0.0),
+    )
+    if spec.min_range >= spec.max_range:
+        t.fail("min_range", f"{spec.min_range:g} >= max_range {spec.max_range:g}",
+               "min_range < max_range")
+    return spec
+
+
+def _robot(t: _Table) -> RobotSpec:
+    t.check_keys(("def", "model", "position", "yaw_deg", "controller", "external", "lidar"))
+    ref = "a class reference 'module:Class'"
+    return RobotSpec(
+        t.string("def", "ROBOT", pattern=_DEF, what="a DEF name (letters, digits, _)"),
+        t.string("model", choices=MODELS),
+        t.vector("position", 2),
+        math.radians(t.number("yaw_deg", 0.0)),
+        t.string("controller", None, pattern=_REF, what=ref),
+        t.boolean("external", False),
+        _lidar(t.table("lidar", None)),
+    )
+
+
+def _pose_rand(t: _Table | None, with_yaw: bool) -> PoseRandomization | None:
+    if t is None:
+        return None
+    t.check_keys(("x", "y", "yaw_deg") if with_yaw else ("x", "y"))
+    return PoseRandomization(
+        t.range("x"), t.range("y"),
+        t.range("yaw_deg", None, scale=math.pi / 180) if with_yaw else None,
+    )
+
+
+def _obstacle_rand(t: _Table | None, arena: Arena) -> ObstacleRandomization | None:
+    if t is None:
+        return None
+    t.check_keys(("region_x", "region_y", "clearance", "yaw_deg", "count", "shapes", "size",
+                  "height"))
+    hx, hy = arena.half
+    count = None
+    if "count" in t.data:
+        r = t.raw("count")
+        if (isinstance(r, int) and not isinstance(r, bool)):
+            r = [r, r]
+        if (not isinstance(r, list) or len(r) != 2
+                or not all(isinstance(x, int) and not isinstance(x, bool) for x in r)
+                or r[0] < 0 or r[1] < r[0]):
+            t.fail("count", f"got {t.raw('count')!r}",
+                   "an integer or [min, max] with 0 <= min <= max")
+        count = (r[0], r[1])
+    shapes = t.raw("shapes", list(SHAPES))
+    if not isinstance(shapes, list) or not shapes or any(s not in SHAPES for s in shapes):
+        t.fail("shapes", f"got {shapes!r}", "a non-empty list of 'box' and/or 'cylinder'")
+    size = t.range("size", [0.05, 0.15])
+    if size.lo <= 0:
+        t.fail("size", f"got [{size.lo:g}, {size.hi:g}]", "sizes > 0")
+    return ObstacleRandomization(
+        region_x=t.range("region_x", [-hx, hx]),
+        region_y=t.range("region_y", [-hy, hy]),
+        clearance=t.number("clearance", 0.05, lo=0.0),
+        yaw=t.range("yaw_deg", [-180.0, 180.0], scale=math.pi / 180),
+        count=count,
+        shapes=tuple(shapes),
+        size=size,
+        height=t.number("height", 0.1, lo=0.0, lo_open=True),
+    )
+
+
+def _randomization(t: _Table | None, arena: Arena) -> Randomization:
+    if t is None:
+        return Randomization()
+    t.check_keys(("robot", "target", "obstacles", "min_robot_target_distance", "max_tries"))
+    return Randomization(
+        _pose_rand(t.table("robot", None), True),
+        _pose_rand(t.table("target", None), False),
+        _obstacle_rand(t.table("obstacles", None), arena),
+        t.number("min_robot_target_distance", 0.2, lo=0.0),
+        t.integer("max_tries", 1000, lo=1),
+    )
+
+
+def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -> World:
+    """Validate a decoded TOML document and build a :class:`World`."""
+    top = _Table(source, "", data)
+    top.check_keys(("name", "description", "simulation", "arena", "obstacle", "target", "robot",
+                    "supervisor", "randomize"))
+    default_name = path.stem if path else "world"
+    arena = _arena(top.table("arena", None))
+    sup = top.table("supervisor", None)
+    env = None
+    if sup is not None:
+        sup.check_keys(("env",))
+        env = sup.string("env", None, pattern=_REF, what="a class reference 'module:Class'")
+    robots = tuple(_robot(r) for r in top.tables("robot"))
+    if not robots:
+        top.fail("robot", "no [[robot]] table", "at least one robot")
+    world = World(
+        name=top.string("name", default_name),
+        description=top.string("description", ""),
+        path=path,
+        simulation=_simulation(top.table("simulation", None)),
+        arena=arena,
+        obstacles=tuple(_obstacle(o) for o in top.tables("obstacle")),
+        target=_target(top.table("target", None)),
+        robots=robots,
+        supervisor=env,
+        randomization=_randomization(top.table("randomize", None), arena),
+    )
+    _check_names(top, world)
+    _check_layout(top, world)
+    return world
+
+
+def _check_names(top: _Table, world: World) -> None:
+    seen: dict[str, str] = {}
+    named = [("obstacle", o.def_name) for o in world.obstacles]
+    named += [("robot", r.def_name) for r in world.robots]
+    if world.target:
+        named.append(("target", world.target.def_name))
+    for kind, name in named:
+        if name in seen:
+            top.fail(kind, f"DEF name {name!r} is used twice", "unique DEF names")
+        seen[name] = kind
+
+
+def _check_layout(top: _Table, world: World) -> None:
+    """The declared layout must be feasible: inside the arena, nothing on the robot or target."""
+    from worlds.layout import Layout, LayoutError, check_feasible
+
+    r = world.randomization
+    if r.active and r.obstacles is not None and r.obstacles.count is None and not world.obstacles:
+        top.fail("randomize.obstacles", "repositions declared obstacles but none are declared",
+                 "[[obstacle]] tables, or randomize.obstacles.count to generate obstacles")
+    if world.robots[0].model != "epuck":
+        return
+    try:
+        check_feasible(Layout.declared(world), world)
+    except LayoutError as e:
+        top.fail(e.key, str(e), e.expected)
+
+
+def bundled_worlds() -> list[Path]:
+    """Paths of the worlds shipped with zenbots, sorted by name."""
+    return sorted(DATA_DIR.glob("*.toml"))
+
+
+def load_world(name_or_path: str | Path) -> World:
+    """Load a bundled world by name (``"nav_fixed_empty"``) or any world file by path."""
+    p = Path(name_or_path)
+    if p.suffix != ".toml" and not p.exists():
+        candidate = DATA_DIR / f"{name_or_path}.toml"
+        if not candidate.exists():
+            names = ", ".join(b.stem for b in bundled_worlds())
+            raise WorldError(f"{name_or_path}: no such world file or bundled world; "
+                             f"expected a path to a .toml file or one of: {names}")
+        p = candidate
+    if not p.is_file():
+        raise WorldError(f"{p}: file not found; expected a readable world .toml file")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as e:
+        raise WorldError(f"{p}: not valid TOML ({e}); expected a TOML world file") from None
+    except UnicodeDecodeError as e:
+        raise WorldError(f"{p}: not UTF-8 ({e}); expected a UTF-8 TOML file") from None
+    return parse_world(data, str(p), p)

@@ -1,0 +1,201 @@
+"""The PyBullet simulator: builds a world, steps it in control steps, gives privileged access.
+
+    with Simulator(load_world("nav_all_random")) as sim:
+        sim.reset(seed=3)
+        robot = sim.robots["EPUCK"]
+        robot.enabled.update({"ps0", "gps"})
+        robot.set_motor("left wheel motor", velocity=3.0)
+        sim.step()
+        print(sim.getTime(), robot.readings, sim.getFromDef("TARGET").getPosition())
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+
+import numpy as np
+import pybullet as pb
+
+from worlds.layout import Layout, sample_layout
+from worlds.node import Node
+from worlds.robots import ALL_GROUPS, MODELS, STATIC_GROUP, SimRobot
+from worlds.spec import Obstacle, World
+
+PENETRATION = 0.0  # a contact counts as a collision only below this distance (m)
+
+
+class Simulator:
+    """A world in its own PyBullet client (DIRECT unless ``gui=True``)."""
+
+    def __init__(self, world: World, *, gui: bool = False, seed: int | None = None):
+        self.world = world
+        if gui and not os.environ.get("DISPLAY"):
+            raise RuntimeError("gui=True needs a display, and DISPLAY is not set; "
+                               "run headless (the default) or set DISPLAY")
+        self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
+        self.rng = np.random.default_rng(seed)
+        self.layout_rng = np.random.default_rng(seed)
+        self.steps = 0
+        self.robots: dict[str, SimRobot] = {}
+        self.nodes: dict[str, Node] = {}
+        self.layout: Layout = Layout.declared(world)
+        self._build(self.layout)
+
+    # --- life cycle --------------------------------------------------------------
+    def close(self) -> None:
+        if self.client >= 0:
+            pb.disconnect(physicsClientId=self.client)
+            self.client = -1
+
+    def __enter__(self) -> Simulator:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self):
+        with contextlib.suppress(Exception):
+            self.close()
+
+    # --- building ----------------------------------------------------------------
+    def _build(self, layout: Layout) -> None:
+        c, w = self.client, self.world
+        pb.resetSimulation(physicsClientId=c)
+        pb.setGravity(0, 0, w.simulation.gravity, physicsClientId=c)
+        pb.setPhysicsEngineParameter(fixedTimeStep=w.simulation.dt,
+                                     numSubSteps=w.simulation.substeps,
+                                     deterministicOverlappingPairs=1, physicsClientId=c)
+        self.nodes, self.robots = {}, {}
+        hx, hy = w.arena.half
+        self.ground = self._static_box((hx + 1.0, hy + 1.0, 0.05), (0, 0, -0.05), 0.0,
+                                       (0.85, 0.85, 0.85, 1))
+        pb.changeDynamics(self.ground, -1, lateralFriction=1.0, physicsClientId=c)
+        if w.arena.walls:
+            t, h = w.arena.wall_thickness, w.arena.wall_height
+            for x, y, sx, sy in ((hx + t / 2, 0, t / 2, hy + t), (-hx - t / 2, 0, t / 2, hy + t),
+                                 (0, hy + t / 2, hx + t, t / 2), (0, -hy - t / 2, hx + t, t / 2)):
+                self._static_box((sx, sy, h / 2), (x, y, h / 2), 0.0, (0.6, 0.4, 0.3, 1))
+        self.obstacle_bodies: dict[str, int] = {}
+        for ob in layout.obstacles:
+            self._add_obstacle(ob)
+        if w.target is not None:
+            vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=w.target.radius, length=0.002,
+                                       rgbaColor=(1, 0.1, 0.1, 1), physicsClientId=c)
+            body = pb.createMultiBody(0, -1, vis, [*layout.target, 0.001], physicsClientId=c)
+            self.nodes[w.target.def_name] = Node(self, w.target.def_name, body, "Solid")
+        for i, spec in enumerate(w.robots):
+            robot = MODELS[spec.model](c, spec, i)
+            self.robots[spec.def_name] = robot
+            self.nodes[spec.def_name] = Node(self, spec.def_name, robot.body, "Robot",
+                                             robot=robot)
+        self.layout = layout
+        self._place(layout)
+
+    def _static_box(self, half, pos, yaw, rgba) -> int:
+        c = self.client
+        col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
+        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba,
+                                   physicsClientId=c)
+        body = pb.createMultiBody(0, col, vis, pos, pb.getQuaternionFromEuler([0, 0, yaw]),
+                                  physicsClientId=c)
+        pb.setCollisionFilterGroupMask(body, -1, STATIC_GROUP, ALL_GROUPS, physicsClientId=c)
+        return body
+
+    def _add_obstacle(self, ob: Obstacle) -> None:
+        c, h = self.client, ob.height
+        if ob.shape == "box":
+            body = self._static_box((ob.size[0] / 2, ob.size[1] / 2, h / 2),
+                                    (*ob.position, h / 2), ob.yaw, (0.3, 0.3, 0.8, 1))
+        else:
+            r = ob.size[0] / 2
+            col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=r, height=h,
+                                          physicsClientId=c)
+            vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=r, length=h,
+                                       rgbaColor=(0.3, 0.3, 0.8, 1), physicsClientId=c)
+            body = pb.createMultiBody(0, col, vis, (*ob.position, h / 2), physicsClientId=c)
+            pb.setCollisionFilterGroupMask(body, -1, STATIC_GROUP, ALL_GROUPS,
+                                           physicsClientId=c)
+        self.obstacle_bodies[ob.def_name] = body
+        self.nodes[ob.def_name] = Node(self, ob.def_name, body, "Solid")
+
+    def _place(self, layout: Layout) -> None:
+        c = self.client
+        for ob in layout.obstacles:
+            pb.resetBasePositionAndOrientation(
+                self.obstacle_bodies[ob.def_name], (*ob.position, ob.height / 2),
+                pb.getQuaternionFromEuler([0, 0, ob.yaw]), physicsClientId=c)
+        if layout.target is not None:
+            node = self.nodes[self.world.target.def_name]
+            pb.resetBasePositionAndOrientation(node.body, (*layout.target, 0.001),
+                                               (0, 0, 0, 1), physicsClientId=c)
+        for robot, (x, y, yaw) in zip(self.robots.values(), layout.robots, strict=True):
+            robot.reset_pose(x, y, yaw)
+            robot.readings.clear()
+            robot.apply_motors()
+        self.layout = layout
+
+    # --- stepping ----------------------------------------------------------------
+    def reset(self, seed: int | None = None) -> Layout:
+        """Reset time, bodies and motors, applying the world's randomisation.
+
+        With ``seed`` the layout and the sensor noise restart from that seed, so the
+        same seed and actions give a bit-identical run. Without it they continue
+        their streams.
+        """
+        if seed is not None:
+            self.layout_rng = np.random.default_rng(seed)
+            self.rng = np.random.default_rng([seed, 1])
+        layout = sample_layout(self.world, self.layout_rng)
+        same_geometry = [(o.def_name, o.shape, o.size) for o in layout.obstacles] == \
+                        [(o.def_name, o.shape, o.size) for o in self.layout.obstacles]
+        enabled = {name: set(r.enabled) for name, r in self.robots.items()}
+        # A fresh build makes every episode independent of the previous one, bit for bit.
+        if same_geometry and self.steps == 0:
+            self._place(layout)
+        else:
+            self._build(layout)
+        for name, en in enabled.items():
+            self.robots[name].enabled = en
+        self.steps = 0
+        self._sense()
+        return layout
+
+    def step(self) -> None:
+        """Advance one basic time step (all physics substeps) and refresh the sensor cache."""
+        for robot in self.robots.values():
+            robot.apply_motors()
+        pb.stepSimulation(physicsClientId=self.client)
+        self.steps += 1
+        self._sense()
+
+    def _sense(self) -> None:
+        for robot in self.robots.values():
+            robot.update(self.rng, self.in_collision(robot))
+
+    def in_collision(self, robot: SimRobot) -> bool:
+        """True when the robot's body or wheels penetrate anything but the ground."""
+        for pt in pb.getContactPoints(bodyA=robot.body, physicsClientId=self.client):
+            if pt[2] != self.ground and pt[8] < PENETRATION:
+                return True
+        return False
+
+    @property
+    def time(self) -> float:
+        """Simulated seconds since the last reset."""
+        return self.steps * self.world.simulation.dt
+
+    def getTime(self) -> float:
+        """Webots name for :attr:`time`."""
+        return self.time
+
+    def getBasicTimeStep(self) -> int:
+        return self.world.simulation.basic_time_step_ms
+
+    def simulationReset(self, seed: int | None = None) -> Layout:
+        """Webots name for :meth:`reset`."""
+        return self.reset(seed)
+
+    def getFromDef(self, name: str) -> Node | None:
+        """The node with this DEF name (robot, target or obstacle), or None as in Webots."""
+        return self.nodes.get(name)

@@ -1,0 +1,162 @@
+"""The world description: plain, immutable dataclasses that a world file loads into.
+
+Units are SI (metres, seconds, radians) except where a field name says otherwise
+(``*_ms``, ``*_deg``). Positions are in the world frame: x east, y north, z up, with
+the arena centred on the origin, as in Webots' ENU convention.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+
+class WorldError(ValueError):
+    """A world file is invalid. The message names the file, the key and what was expected."""
+
+
+@dataclass(frozen=True)
+class Simulation:
+    basic_time_step_ms: int = 32
+    physics_step_ms: int = 4
+    gravity: float = -9.81
+
+    @property
+    def substeps(self) -> int:
+        """Physics substeps per control step."""
+        return self.basic_time_step_ms // self.physics_step_ms
+
+    @property
+    def dt(self) -> float:
+        """Control step in seconds."""
+        return self.basic_time_step_ms / 1000.0
+
+
+@dataclass(frozen=True)
+class Arena:
+    size: tuple[float, float] = (1.0, 1.0)
+    walls: bool = True
+    wall_height: float = 0.1
+    wall_thickness: float = 0.01
+
+    @property
+    def half(self) -> tuple[float, float]:
+        return self.size[0] / 2.0, self.size[1] / 2.0
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A static box or cylinder. ``size`` is (x, y, z) for a box, (2r, 2r, h) for a cylinder."""
+
+    def_name: str
+    shape: str  # "box" | "cylinder"
+    size: tuple[float, float, float]
+    position: tuple[float, float]
+    yaw: float = 0.0
+
+    @property
+    def radius(self) -> float:
+        """Cylinder radius, or the circumscribed radius of a box footprint."""
+        if self.shape == "cylinder":
+            return self.size[0] / 2.0
+        return math.hypot(self.size[0], self.size[1]) / 2.0
+
+    @property
+    def height(self) -> float:
+        return self.size[2]
+
+
+@dataclass(frozen=True)
+class Target:
+    def_name: str = "TARGET"
+    position: tuple[float, float] = (0.0, 0.0)
+    radius: float = 0.025
+
+
+@dataclass(frozen=True)
+class LidarSpec:
+    name: str = "lidar"
+    beams: int = 180
+    fov: float = 2.0 * math.pi
+    max_range: float = 1.0
+    min_range: float = 0.01
+    height: float = 0.05
+    noise: float = 0.0  # Gaussian std in metres
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    def_name: str
+    model: str  # "epuck" | "cartpole"
+    position: tuple[float, float]
+    yaw: float = 0.0
+    controller: str | None = None  # "module:Class"
+    external: bool = False
+    lidar: LidarSpec | None = None
+
+
+@dataclass(frozen=True)
+class Range:
+    lo: float
+    hi: float
+
+    def sample(self, rng) -> float:
+        return float(rng.uniform(self.lo, self.hi)) if self.hi > self.lo else self.lo
+
+
+@dataclass(frozen=True)
+class PoseRandomization:
+    x: Range
+    y: Range
+    yaw: Range | None = None  # radians; None keeps the declared yaw
+
+
+@dataclass(frozen=True)
+class ObstacleRandomization:
+    """Either repositions the declared obstacles (``count is None``) or generates new ones."""
+
+    region_x: Range
+    region_y: Range
+    clearance: float = 0.05
+    yaw: Range = Range(-math.pi, math.pi)
+    count: tuple[int, int] | None = None
+    shapes: tuple[str, ...] = ("box", "cylinder")
+    size: Range = Range(0.05, 0.15)
+    height: float = 0.1
+
+
+@dataclass(frozen=True)
+class Randomization:
+    robot: PoseRandomization | None = None
+    target: PoseRandomization | None = None
+    obstacles: ObstacleRandomization | None = None
+    min_robot_target_distance: float = 0.2
+    max_tries: int = 1000
+
+    @property
+    def active(self) -> bool:
+        return any(p is not None for p in (self.robot, self.target, self.obstacles))
+
+
+@dataclass(frozen=True)
+class World:
+    name: str
+    description: str
+    path: Path | None
+    simulation: Simulation = field(default_factory=Simulation)
+    arena: Arena = field(default_factory=Arena)
+    obstacles: tuple[Obstacle, ...] = ()
+    target: Target | None = None
+    robots: tuple[RobotSpec, ...] = ()
+    supervisor: str | None = None  # "module:Class"
+    randomization: Randomization = field(default_factory=Randomization)
+
+    def robot(self, def_name: str | None = None) -> RobotSpec:
+        """The robot with this DEF name, or the only one."""
+        if def_name is None:
+            return self.robots[0]
+        for r in self.robots:
+            if r.def_name == def_name:
+                return r
+        raise KeyError(f"world {self.name!r} has no robot {def_name!r}")

@@ -1,0 +1,3 @@
+from zenbots.cli import main
+
+raise SystemExit(main())
