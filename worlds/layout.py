@@ -103,18 +103,18 @@ def check_feasible(layout: Layout, world: World, clearance: float = 0.0) -> None
     """Raise :class:`LayoutError` unless the layout is one a robot can start in and solve."""
     r = EPUCK.body_radius
     hx, hy = world.arena.half
-    for ob in layout.obstacles:
+    for i, ob in enumerate(layout.obstacles):
         if not _inside_arena(world, ob):
-            raise LayoutError("obstacle", f"obstacle {ob.def_name} at {ob.position} is not "
+            raise LayoutError(f"obstacle[{i}].position", f"obstacle {ob.def_name} at {ob.position} is not "
                               "inside the arena", f"its footprint within ±{hx:g} x ±{hy:g}")
     for k, (x, y, _) in enumerate(layout.robots):
         if abs(x) > hx - r or abs(y) > hy - r:
             raise LayoutError("robot.position", f"robot {k} at ({x:g}, {y:g}) overlaps the "
                               "arena walls", f"|x| <= {hx - r:g} and |y| <= {hy - r:g}")
-        for ob in layout.obstacles:
+        for i, ob in enumerate(layout.obstacles):
             d = float(footprint_distance([(x, y)], ob)[0])
             if d < r + clearance:
-                raise LayoutError("obstacle", f"obstacle {ob.def_name} is {d:.3f} m from robot "
+                raise LayoutError(f"obstacle[{i}].position", f"obstacle {ob.def_name} is {d:.3f} m from robot "
                                   f"{k} at ({x:g}, {y:g})",
                                   f"at least {r + clearance:.3f} m (robot radius + clearance)")
     if layout.target is None:
@@ -123,10 +123,10 @@ def check_feasible(layout: Layout, world: World, clearance: float = 0.0) -> None
     if abs(tx) > hx - r or abs(ty) > hy - r:
         raise LayoutError("target.position", f"target at ({tx:g}, {ty:g}) is closer to a "
                           "wall than the robot radius", f"|x| <= {hx - r:g} and |y| <= {hy - r:g}")
-    for ob in layout.obstacles:
+    for i, ob in enumerate(layout.obstacles):
         d = float(footprint_distance([(tx, ty)], ob)[0])
         if d < r + clearance:
-            raise LayoutError("obstacle", f"obstacle {ob.def_name} is {d:.3f} m from the target",
+            raise LayoutError(f"obstacle[{i}].position", f"obstacle {ob.def_name} is {d:.3f} m from the target",
                               f"at least {r + clearance:.3f} m so the robot can reach it")
     for k, (x, y, _) in enumerate(layout.robots):
         if not reachable(world, layout, (x, y), (tx, ty)):

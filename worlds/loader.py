@@ -319,15 +319,16 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
 
 
 def _check_names(top: _Table, world: World) -> None:
-    seen: dict[str, str] = {}
-    named = [("obstacle", o.def_name) for o in world.obstacles]
-    named += [("robot", r.def_name) for r in world.robots]
+    named = [(f"obstacle[{i}].def", o.def_name) for i, o in enumerate(world.obstacles)]
     if world.target:
-        named.append(("target", world.target.def_name))
-    for kind, name in named:
+        named.append(("target.def", world.target.def_name))
+    named += [(f"robot[{i}].def", r.def_name) for i, r in enumerate(world.robots)]
+    seen: dict[str, str] = {}
+    for key, name in named:
         if name in seen:
-            top.fail(kind, f"DEF name {name!r} is used twice", "unique DEF names")
-        seen[name] = kind
+            top.fail(key, f"DEF name {name!r} is already used by {seen[name]}",
+                     "unique DEF names")
+        seen[name] = key
 
 
 def _check_layout(top: _Table, world: World) -> None:

@@ -147,16 +147,15 @@ class Simulator:
             self.layout_rng = np.random.default_rng(seed)
             self.rng = np.random.default_rng([seed, 1])
         layout = sample_layout(self.world, self.layout_rng)
-        same_geometry = [(o.def_name, o.shape, o.size) for o in layout.obstacles] == \
-                        [(o.def_name, o.shape, o.size) for o in self.layout.obstacles]
-        enabled = {name: set(r.enabled) for name, r in self.robots.items()}
-        # A fresh build makes every episode independent of the previous one, bit for bit.
-        if same_geometry and self.steps == 0:
-            self._place(layout)
-        else:
-            self._build(layout)
-        for name, en in enabled.items():
-            self.robots[name].enabled = en
+        if [(o.def_name, o.shape, o.size) for o in layout.obstacles] != \
+                [(o.def_name, o.shape, o.size) for o in self.layout.obstacles]:
+            for name, body in self.obstacle_bodies.items():
+                pb.removeBody(body, physicsClientId=self.client)
+                del self.nodes[name]
+            self.obstacle_bodies = {}
+            for ob in layout.obstacles:
+                self._add_obstacle(ob)
+        self._place(layout)
         self.steps = 0
         self._sense()
         return layout

@@ -1,0 +1,35 @@
+import dataclasses
+import math
+
+import pytest
+
+from worlds import Simulator, load_world
+from worlds.epuck import IR_SENSORS
+
+IR_NAMES = [name for name, *_ in IR_SENSORS]
+
+
+def bare_world(**robot):
+    """An empty 1 m arena with one e-puck at the origin facing +x, and no target."""
+    w = load_world("nav_fixed_empty")
+    spec = dataclasses.replace(w.robots[0], position=(0.0, 0.0), yaw=0.0)
+    spec = dataclasses.replace(spec, **robot)
+    return dataclasses.replace(w, robots=(spec,), target=None)
+
+
+def drive(sim, left, right, steps=1):
+    r = next(iter(sim.robots.values()))
+    r.set_motor("left wheel motor", math.inf, left)
+    r.set_motor("right wheel motor", math.inf, right)
+    for _ in range(steps):
+        sim.step()
+
+
+@pytest.fixture
+def empty_sim():
+    with Simulator(bare_world()) as sim:
+        robot = sim.robots["EPUCK"]
+        robot.enabled.update(IR_NAMES + ["gps", "compass", "touch", "left wheel sensor",
+                                         "right wheel sensor"])
+        sim.reset(seed=0)
+        yield sim
