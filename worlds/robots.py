@@ -172,9 +172,11 @@ class EpuckRobot(SimRobot):
                                parentLinkIndex=-1, collisionFilterMask=self.ray_mask,
                                physicsClientId=self.client)
         span = ls.max_range - ls.min_range
-        r = np.array([ls.min_range + h[2] * span if h[0] >= 0 else ls.max_range for h in hits])
-        if ls.noise > 0:
-            r = np.clip(r + ls.noise * rng.standard_normal(len(r)), ls.min_range, ls.max_range)
+        hit = np.array([h[0] >= 0 for h in hits])
+        r = np.array([ls.min_range + h[2] * span for h in hits])
+        if ls.noise > 0:  # noise on hits only: a beam that hits nothing reads max_range
+            r = r + ls.noise * rng.standard_normal(len(r))
+        r = np.where(hit, np.clip(r, ls.min_range, ls.max_range), ls.max_range)
         return tuple(r.tolist())
 
     def update(self, rng: np.random.Generator, touching: bool) -> None:

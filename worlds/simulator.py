@@ -121,6 +121,12 @@ class Simulator:
 
     def _place(self, layout: Layout) -> None:
         c = self.client
+        # Park the robots far away and run collision detection once: this drops every
+        # cached contact (and its warm-start impulse), so no episode inherits the last.
+        for i, robot in enumerate(self.robots.values()):
+            pb.resetBasePositionAndOrientation(robot.body, [1e3 + 10 * i, 1e3, 1e3], [0, 0, 0, 1],
+                                               physicsClientId=c)
+        pb.performCollisionDetection(physicsClientId=c)
         for ob in layout.obstacles:
             pb.resetBasePositionAndOrientation(
                 self.obstacle_bodies[ob.def_name], (*ob.position, ob.height / 2),
