@@ -89,7 +89,8 @@ def test_unknown_world_name_lists_the_bundled_ones():
     (('position = [0.3, 0.3]', 'position = [0.3, 0.62]'), "target.position", "|y| <="),
     (('position = [0.0, 0.0]', 'position = [-0.3, -0.28]'), "obstacle[0].position", "robot radius"),
     (('position = [0.0, 0.0]', 'position = [0.3, 0.25]'), "obstacle[0].position", "reach"),
-    (('position = [0.0, 0.0]', 'position = [0.0, 0.47]'), "obstacle[0].position", "inside the arena"),
+    (('position = [0.0, 0.0]', 'position = [0.0, 0.47]'), "obstacle[0].position",
+     "inside the arena"),
     (('position = [-0.3, -0.3]', 'position = [-0.3, nan]'), "robot[0].position", "finite"),
 ])
 def test_bad_files_name_file_key_and_expectation(tmp_path, edit, key, words):

@@ -28,6 +28,7 @@ class EpuckParams:
     com_height: float = 0.015
     caster_radius: float = 0.005
     caster_offset: float = 0.025  # casters at x = ±this
+    caster_lift: float = 0.0005  # casters clear the floor, so the wheels carry the weight
     max_wheel_speed: float = 6.28  # rad/s
     max_wheel_torque: float = 0.1  # N m; traction, not torque, limits acceleration
     sensor_height: float = 0.033
@@ -80,7 +81,7 @@ def urdf_text(p: EpuckParams = EPUCK) -> str:
     wxx, _, wzz = _cylinder_inertia(p.wheel_mass, p.wheel_radius, p.wheel_width)
     casters = "".join(
         f"""
-    <collision><origin xyz="{sx * p.caster_offset} 0 {p.caster_radius}"/>
+    <collision><origin xyz="{sx * p.caster_offset} 0 {p.caster_radius + p.caster_lift}"/>
       <geometry><sphere radius="{p.caster_radius}"/></geometry></collision>"""
         for sx in (1, -1)
     )

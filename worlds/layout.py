@@ -105,7 +105,8 @@ def check_feasible(layout: Layout, world: World, clearance: float = 0.0) -> None
     hx, hy = world.arena.half
     for i, ob in enumerate(layout.obstacles):
         if not _inside_arena(world, ob):
-            raise LayoutError(f"obstacle[{i}].position", f"obstacle {ob.def_name} at {ob.position} is not "
+            raise LayoutError(f"obstacle[{i}].position",
+                              f"obstacle {ob.def_name} at {ob.position} is not "
                               "inside the arena", f"its footprint within ±{hx:g} x ±{hy:g}")
     for k, (x, y, _) in enumerate(layout.robots):
         if abs(x) > hx - r or abs(y) > hy - r:
@@ -114,7 +115,8 @@ def check_feasible(layout: Layout, world: World, clearance: float = 0.0) -> None
         for i, ob in enumerate(layout.obstacles):
             d = float(footprint_distance([(x, y)], ob)[0])
             if d < r + clearance:
-                raise LayoutError(f"obstacle[{i}].position", f"obstacle {ob.def_name} is {d:.3f} m from robot "
+                raise LayoutError(f"obstacle[{i}].position",
+                                  f"obstacle {ob.def_name} is {d:.3f} m from robot "
                                   f"{k} at ({x:g}, {y:g})",
                                   f"at least {r + clearance:.3f} m (robot radius + clearance)")
     if layout.target is None:
@@ -126,7 +128,8 @@ def check_feasible(layout: Layout, world: World, clearance: float = 0.0) -> None
     for i, ob in enumerate(layout.obstacles):
         d = float(footprint_distance([(tx, ty)], ob)[0])
         if d < r + clearance:
-            raise LayoutError(f"obstacle[{i}].position", f"obstacle {ob.def_name} is {d:.3f} m from the target",
+            raise LayoutError(f"obstacle[{i}].position",
+                              f"obstacle {ob.def_name} is {d:.3f} m from the target",
                               f"at least {r + clearance:.3f} m so the robot can reach it")
     for k, (x, y, _) in enumerate(layout.robots):
         if not reachable(world, layout, (x, y), (tx, ty)):

@@ -23,6 +23,7 @@ from worlds.robots import ALL_GROUPS, MODELS, STATIC_GROUP, SimRobot
 from worlds.spec import Obstacle, World
 
 PENETRATION = 0.0  # a contact counts as a collision only below this distance (m)
+SOLVER_ITERATIONS = 20  # pybullet's default 50 costs ~1.6x; 10 lets a pivot slip 4 mm
 
 
 class Simulator:
@@ -65,11 +66,17 @@ class Simulator:
         pb.setGravity(0, 0, w.simulation.gravity, physicsClientId=c)
         pb.setPhysicsEngineParameter(fixedTimeStep=w.simulation.dt,
                                      numSubSteps=w.simulation.substeps,
+                                     numSolverIterations=SOLVER_ITERATIONS,
                                      deterministicOverlappingPairs=1, physicsClientId=c)
         self.nodes, self.robots = {}, {}
         hx, hy = w.arena.half
-        self.ground = self._static_box((hx + 1.0, hy + 1.0, 0.05), (0, 0, -0.05), 0.0,
-                                       (0.85, 0.85, 0.85, 1))
+        # An infinite plane: wheel-plane contacts are far cheaper than wheel-box ones.
+        col = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
+        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(hx, hy, 0.0005),
+                                   rgbaColor=(0.85, 0.85, 0.85, 1), physicsClientId=c)
+        self.ground = pb.createMultiBody(0, col, vis, (0, 0, 0), physicsClientId=c)
+        pb.setCollisionFilterGroupMask(self.ground, -1, STATIC_GROUP, ALL_GROUPS,
+                                       physicsClientId=c)
         pb.changeDynamics(self.ground, -1, lateralFriction=1.0, physicsClientId=c)
         if w.arena.walls:
             t, h = w.arena.wall_thickness, w.arena.wall_height
