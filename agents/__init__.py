@@ -1,0 +1,1 @@
+"""DDPG and the training loop. Knows only gymnasium."""

@@ -1,0 +1,1 @@
+"""What runs in the robot process: the Webots-style Robot, RobotEmitterReceiver(CSV)."""

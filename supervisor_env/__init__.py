@@ -1,0 +1,1 @@
+"""What runs in the supervisor process: the gymnasium SupervisorEnv hierarchy and tasks."""
