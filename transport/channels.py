@@ -1,0 +1,164 @@
+"""Webots-style Emitter and Receiver over a bus (in-process or zenoh).
+
+Packets travel on ``<prefix>/radio`` in the frame of :mod:`transport.codec`, carrying
+the sender's channel, episode id and step number. As in Webots, channel -1 broadcasts
+and a receiver on -1 hears every channel.
+
+Receiver queue: bounded (``queue_size``, 256 by default). When it is full the *oldest*
+packet is dropped and ``dropped`` counts it. Lockstep traffic never fills it. Packets of
+an episode older than the receiver's ``episode`` are discarded on arrival and when the
+episode advances, so no packet of an old episode is ever read after a reset. Malformed
+frames are rejected on arrival: they are counted in ``rejected`` and described in
+``errors`` (key and reason), and the process goes on.
+"""
+
+from __future__ import annotations
+
+import collections
+import logging
+import threading
+import time
+
+from transport.codec import Packet, decode_packet, encode_packet
+from transport.errors import MalformedMessageError, PeerTimeoutError
+
+log = logging.getLogger("zenbots.transport")
+
+
+class Emitter:
+    def __init__(self, bus, name: str = "emitter", channel: int = 0):
+        self.bus, self.name, self.channel = bus, name, channel
+        self.key = f"{bus.prefix}/radio"
+        self.episode = 0
+        self.step = 0
+
+    def setChannel(self, channel: int) -> None:
+        self.channel = int(channel)
+
+    def getChannel(self) -> int:
+        return self.channel
+
+    def send(self, data: bytes | str) -> int:
+        """Send one packet; returns 1 as Webots does."""
+        payload = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+        self.bus.put(self.key, encode_packet(Packet(self.episode, self.step, self.channel,
+                                                    payload)))
+        return 1
+
+
+class Receiver:
+    def __init__(self, bus, name: str = "receiver", channel: int = 0, queue_size: int = 256):
+        self.bus, self.name, self.channel = bus, name, channel
+        self.key = f"{bus.prefix}/radio"
+        self.queue: collections.deque[Packet] = collections.deque()
+        self.queue_size = queue_size
+        self.dropped = self.rejected = 0
+        self.errors: collections.deque[str] = collections.deque(maxlen=16)
+        self._episode = 0
+        self._period = 0
+        self._cond = threading.Condition()
+        self._unsubscribe = None
+
+    # --- Webots API --------------------------------------------------------------
+    def enable(self, sampling_period_ms: int) -> None:
+        self._period = int(sampling_period_ms)
+        if self._unsubscribe is None:
+            self._unsubscribe = self.bus.subscribe(self.key, self._on_frame)
+
+    def disable(self) -> None:
+        self._period = 0
+        if self._unsubscribe is not None:
+            self._unsubscribe()
+            self._unsubscribe = None
+
+    def getSamplingPeriod(self) -> int:
+        return self._period
+
+    def setChannel(self, channel: int) -> None:
+        self.channel = int(channel)
+
+    def getChannel(self) -> int:
+        return self.channel
+
+    def getQueueLength(self) -> int:
+        with self._cond:
+            return len(self.queue)
+
+    def _head(self) -> Packet:
+        with self._cond:
+            if not self.queue:
+                raise IndexError(f"receiver {self.name!r}: the queue is empty")
+            return self.queue[0]
+
+    def getBytes(self) -> bytes:
+        return self._head().payload
+
+    getData = getBytes
+
+    def getString(self) -> str:
+        p = self._head()
+        try:
+            return p.payload.decode("utf-8")
+        except UnicodeDecodeError as e:
+            raise MalformedMessageError(f"receiver {self.name!r}: packet on {self.key} "
+                                   f"(episode {p.episode}, step {p.step}) is not UTF-8: {e}"
+                                   ) from None
+
+    def getPacket(self) -> Packet:
+        """The head packet with its episode, step and channel."""
+        return self._head()
+
+    def nextPacket(self) -> None:
+        with self._cond:
+            if self.queue:
+                self.queue.popleft()
+
+    # --- zenbots additions ---------------------------------------------------------
+    @property
+    def episode(self) -> int:
+        return self._episode
+
+    @episode.setter
+    def episode(self, value: int) -> None:
+        """Advance the episode: queued packets of earlier episodes are discarded."""
+        with self._cond:
+            self._episode = int(value)
+            self.queue = collections.deque(p for p in self.queue if p.episode >= value)
+
+    def wait(self, timeout: float, peer=None) -> Packet:
+        """Block until a packet is queued and return it (without popping it).
+
+        Raises :class:`PeerTimeoutError` after ``timeout`` s, and
+        :class:`PeerDiedError` as soon as ``peer`` (a :class:`transport.liveliness.Peer`)
+        is seen to die.
+        """
+        deadline = time.monotonic() + timeout
+        with self._cond:
+            while not self.queue:
+                if peer is not None:
+                    peer.check()
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise PeerTimeoutError(f"receiver {self.name!r}: no packet on {self.key} "
+                                           f"within {timeout:g} s")
+                self._cond.wait(min(left, 0.05))
+            return self.queue[0]
+
+    def _on_frame(self, data: bytes, key: str) -> None:
+        try:
+            p = decode_packet(data, where=key)
+        except MalformedMessageError as e:
+            self.rejected += 1
+            self.errors.append(str(e))
+            log.warning("receiver %r rejected a frame: %s", self.name, e)
+            return
+        if not (self.channel == -1 or p.channel == -1 or p.channel == self.channel):
+            return
+        with self._cond:
+            if p.episode < self._episode:
+                return
+            if len(self.queue) >= self.queue_size:
+                self.queue.popleft()
+                self.dropped += 1
+            self.queue.append(p)
+            self._cond.notify_all()

@@ -1,0 +1,90 @@
+"""Wire formats: the packet frame with episode id and step number, and exact CSV numbers.
+
+A frame is ``b"ZB1" | episode u32 | step u32 | channel i32 | payload`` (little endian).
+CSV numbers use ``repr``, so every float round-trips bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from transport.errors import MalformedMessageError
+
+MAGIC = b"ZB1"
+_HEADER = struct.Struct("<3sIIi")
+MAX_PAYLOAD = 1 << 20  # 1 MiB; larger payloads are rejected as malformed
+
+
+@dataclass(frozen=True)
+class Packet:
+    episode: int
+    step: int
+    channel: int
+    payload: bytes
+
+
+def encode_packet(p: Packet) -> bytes:
+    if len(p.payload) > MAX_PAYLOAD:
+        raise MalformedMessageError(f"payload of {len(p.payload)} bytes exceeds {MAX_PAYLOAD}")
+    return _HEADER.pack(MAGIC, p.episode, p.step, p.channel) + p.payload
+
+
+def decode_packet(data: bytes, where: str = "") -> Packet:
+    """Parse a frame; ``where`` (key and peer) goes into the error message."""
+    ctx = f" on {where}" if where else ""
+    if len(data) < _HEADER.size:
+        raise MalformedMessageError(f"frame of {len(data)} bytes{ctx} is shorter than the "
+                               f"{_HEADER.size}-byte header")
+    magic, episode, step, channel = _HEADER.unpack_from(data)
+    if magic != MAGIC:
+        raise MalformedMessageError(f"frame{ctx} does not start with {MAGIC!r} (got {magic!r})")
+    payload = data[_HEADER.size:]
+    if len(payload) > MAX_PAYLOAD:
+        raise MalformedMessageError(f"payload of {len(payload)} bytes{ctx} exceeds {MAX_PAYLOAD}")
+    return Packet(episode, step, channel, bytes(payload))
+
+
+def format_csv(values: Iterable | str) -> str:
+    """Numbers (list, tuple, numpy array) to CSV with exact floats; a str passes through."""
+    if isinstance(values, str):
+        return values
+    out = []
+    for v in getattr(values, "tolist", lambda: values)():
+        if isinstance(v, bool):
+            out.append("1" if v else "0")
+        elif isinstance(v, int):
+            out.append(str(v))
+        else:
+            f = float(v)
+            if not math.isfinite(f):
+                raise MalformedMessageError(f"cannot send non-finite value {f!r}")
+            out.append(repr(f))
+    return ",".join(out)
+
+
+def parse_csv(text: str | bytes, expected: int | None = None, where: str = "") -> list[float]:
+    """CSV of finite numbers to floats; raises :class:`MalformedMessageError` naming the problem."""
+    ctx = f" on {where}" if where else ""
+    if isinstance(text, bytes):
+        try:
+            text = text.decode("utf-8")
+        except UnicodeDecodeError as e:
+            raise MalformedMessageError(f"message{ctx} is not UTF-8: {e}") from None
+    fields: Sequence[str] = text.split(",") if text else []
+    if expected is not None and len(fields) != expected:
+        raise MalformedMessageError(f"message{ctx} has {len(fields)} fields, expected {expected}: "
+                               f"{text[:80]!r}")
+    out = []
+    for i, f in enumerate(fields):
+        try:
+            v = float(f)
+        except ValueError:
+            raise MalformedMessageError(f"field {i} of message{ctx} is not a number: {f[:40]!r}") \
+                from None
+        if not math.isfinite(v):
+            raise MalformedMessageError(f"field {i} of message{ctx} is not finite: {f!r}")
+        out.append(v)
+    return out
