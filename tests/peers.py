@@ -37,3 +37,21 @@ def garbage(cfg, count: int = 200) -> None:
             bus.put(key, junk[i % len(junk)])
             time.sleep(0.001)
         time.sleep(0.5)
+
+
+def stepping_robot(cfg, steps: int, name: str = "robot") -> None:
+    """A controller that steps ``steps`` times, commanding its step number, and checks
+    that every reply answers exactly its own command."""
+    from transport.steplink import ZenohStepClient
+
+    with ZenohBus(cfg) as bus:
+        client = ZenohStepClient(bus, name, timeout=10, peer=Peer(bus, "simulator"))
+        bus.token(alive_key(bus.prefix, name))
+        client.peer.wait_alive(10)
+        for k in range(1, steps + 1):
+            obs = client.step(32, {"k": k, "v": k * 0.1})
+            if obs is None:
+                return
+            if obs != {"echo": k, "v": k * 0.1}:
+                raise SystemExit(f"step {k}: got {obs}")
+        client.step(32, {"k": -1, "v": 0.0})  # last command; its reply says end
