@@ -1,3 +1,4 @@
+import contextlib
 import math
 import multiprocessing as mp
 import os
@@ -157,35 +158,40 @@ def ping_pong(bus, n, payload=lambda i: f"{i},{i * 0.1!r}".encode(), peer=None):
     return got, rx
 
 
-def test_ping_pong_between_processes():
+@contextlib.contextmanager
+def echo_peer():
+    """A listening bus in this process and an echo peer process joined to it."""
     cfg = TransportConfig.listener()
     with ZenohBus(cfg) as bus:
         proc = start(peers.echo, cfg.connector())
         bus.token(alive_key(bus.prefix, "parent"))
         echo = Peer(bus, "echo")
         echo.wait_alive(15)
+        try:
+            yield cfg, bus, proc, echo
+        finally:
+            if proc.is_alive():
+                Emitter(bus, channel=1).send(b"quit")
+    stop(proc)
+
+
+def test_ping_pong_between_processes():
+    with echo_peer() as (cfg, bus, proc, echo):
         got, rx = ping_pong(bus, 200, peer=echo)
         assert got == [(i, f"{i},{i * 0.1!r}".encode()) for i in range(200)]
         assert rx.rejected == 0 and rx.dropped == 0
         Emitter(bus, channel=1).send(b"quit")
-    stop(proc)
     assert proc.exitcode == 0
 
 
 def test_sigkill_of_the_peer_is_a_named_error_within_2_s():
-    cfg = TransportConfig.listener()
-    with ZenohBus(cfg) as bus:
-        proc = start(peers.echo, cfg.connector())
-        bus.token(alive_key(bus.prefix, "parent"))
-        echo = Peer(bus, "echo")
-        echo.wait_alive(15)
+    with echo_peer() as (cfg, bus, proc, echo):
         ping_pong(bus, 20, peer=echo)
         os.kill(proc.pid, signal.SIGKILL)
         t0 = time.monotonic()
         with pytest.raises(PeerDiedError, match="echo"):
             _wait_long(bus, echo)
         assert time.monotonic() - t0 < 2.0
-    stop(proc)
 
 
 def _wait_long(bus, peer):
@@ -195,12 +201,7 @@ def _wait_long(bus, peer):
 
 
 def test_a_hung_peer_is_a_timeout():
-    cfg = TransportConfig.listener()
-    with ZenohBus(cfg) as bus:
-        proc = start(peers.echo, cfg.connector())
-        bus.token(alive_key(bus.prefix, "parent"))
-        echo = Peer(bus, "echo")
-        echo.wait_alive(15)
+    with echo_peer() as (cfg, bus, proc, echo):
         os.kill(proc.pid, signal.SIGSTOP)
         try:
             t0 = time.monotonic()
@@ -213,7 +214,6 @@ def test_a_hung_peer_is_a_timeout():
         finally:
             os.kill(proc.pid, signal.SIGCONT)
             proc.kill()
-    stop(proc)
 
 
 def test_garbage_on_the_same_key_is_rejected_and_the_run_goes_on():
