@@ -1,4 +1,5 @@
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,7 +24,10 @@ def run(sim, seed, steps=250, policy_seed=99):
     return out
 
 
-@pytest.mark.parametrize("name", ["nav_all_random", "nav_fixed_obstacles"])
+GENERATED = str(Path(__file__).parent / "data" / "generated_obstacles.toml")
+
+
+@pytest.mark.parametrize("name", ["nav_all_random", "nav_fixed_obstacles", GENERATED])
 def test_same_seed_and_actions_give_a_bit_identical_trajectory(name):
     world = load_world(name)
     with Simulator(world) as fresh:
@@ -84,9 +88,7 @@ def test_reset_applies_the_randomisation_with_the_seed():
 
 
 def test_generated_obstacles_rebuild_on_reset():
-    from pathlib import Path
-
-    world = load_world(Path(__file__).parent / "data" / "generated_obstacles.toml")
+    world = load_world(GENERATED)
     with Simulator(world) as sim:
         counts = set()
         for seed in range(8):

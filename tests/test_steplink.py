@@ -1,3 +1,4 @@
+import contextlib
 import multiprocessing as mp
 import os
 import signal
@@ -38,7 +39,7 @@ def test_local_link_advances_in_lockstep():
     assert calls == [({"r": {"a": 1}}, 32), ({"r": {"a": 2}}, 64)]
 
 
-def run_server(bus, server, n):
+def run_server(server):
     steps_seen = []
 
     def advance(cmds, ms):
@@ -53,33 +54,36 @@ def run_server(bus, server, n):
     return steps_seen
 
 
-def test_1000_lockstep_steps_between_processes_lose_nothing():
+@contextlib.contextmanager
+def stepping_robot(steps, timeout):
+    """A step server here and a controller process that steps ``steps`` times."""
     cfg = TransportConfig.listener()
     with ZenohBus(cfg) as bus:
         robot = Peer(bus, "robot")
-        server = ZenohStepServer(bus, ["robot"], timeout=20, peers={"robot": robot})
+        server = ZenohStepServer(bus, ["robot"], timeout=timeout, peers={"robot": robot})
         bus.token(alive_key(bus.prefix, "simulator"))
-        proc = SPAWN.Process(target=peers.stepping_robot, args=(cfg.connector(), 1000),
+        proc = SPAWN.Process(target=peers.stepping_robot, args=(cfg.connector(), steps),
                              daemon=True)
         proc.start()
-        robot.wait_alive(15)
-        seen = run_server(bus, server, 1000)
+        try:
+            robot.wait_alive(15)
+            yield server, proc
+        finally:
+            proc.join(15)
+            if proc.is_alive():
+                proc.kill()
+
+
+def test_1000_lockstep_steps_between_processes_lose_nothing():
+    with stepping_robot(1000, timeout=20) as (server, proc):
+        seen = run_server(server)
         assert seen == list(range(1, 1001)) + [-1]
         assert server.inboxes["robot"].rejected == 0
-        proc.join(15)
     assert proc.exitcode == 0
 
 
 def test_killed_controller_is_a_named_error_within_2_s():
-    cfg = TransportConfig.listener()
-    with ZenohBus(cfg) as bus:
-        robot = Peer(bus, "robot")
-        server = ZenohStepServer(bus, ["robot"], timeout=30, peers={"robot": robot})
-        bus.token(alive_key(bus.prefix, "simulator"))
-        proc = SPAWN.Process(target=peers.stepping_robot, args=(cfg.connector(), 10**6),
-                             daemon=True)
-        proc.start()
-        robot.wait_alive(15)
+    with stepping_robot(10**6, timeout=30) as (server, proc):
         for _ in range(50):
             msgs = server.wait_commands()
             server.reply("robot", msgs["robot"]["s"], {"echo": msgs["robot"]["cmd"]["k"],
@@ -91,4 +95,3 @@ def test_killed_controller_is_a_named_error_within_2_s():
                 msgs = server.wait_commands()
                 server.reply("robot", msgs["robot"]["s"], {})
         assert time.monotonic() - t0 < 2.0
-        proc.join(5)

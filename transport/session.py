@@ -7,7 +7,6 @@ Both offer ``put(key, data)``, ``subscribe(key, callback)``, ``token(key)`` and
 
 from __future__ import annotations
 
-import threading
 from collections import defaultdict
 from collections.abc import Callable
 
@@ -26,7 +25,6 @@ class LocalBus:
         self._subs: dict[str, list[Callback]] = defaultdict(list)
         self._alive: set[str] = set()
         self._watchers: dict[str, list[Callable[[str, bool], None]]] = defaultdict(list)
-        self._lock = threading.Lock()
 
     def put(self, key: str, data: bytes) -> None:
         for cb in list(self._subs.get(key, ())):
@@ -75,7 +73,7 @@ class ZenohBus:
         zenoh.init_log_from_env_or("error")
         self.session = zenoh.open(config.zenoh_config())
         self._publishers: dict[str, zenoh.Publisher] = {}
-        self._handles: list = []
+        self._handles: list = []  # declared subscribers and tokens, kept alive until close
 
     def _publisher(self, key: str) -> zenoh.Publisher:
         pub = self._publishers.get(key)

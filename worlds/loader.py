@@ -17,6 +17,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
+from worlds.layout import Layout, LayoutError, check_feasible
 from worlds.spec import (
     Arena,
     LidarSpec,
@@ -333,8 +334,6 @@ def _check_names(top: _Table, world: World) -> None:
 
 def _check_layout(top: _Table, world: World) -> None:
     """The declared layout must be feasible: inside the arena, nothing on the robot or target."""
-    from worlds.layout import Layout, LayoutError, check_feasible
-
     r = world.randomization
     if r.active and r.obstacles is not None and r.obstacles.count is None and not world.obstacles:
         top.fail("randomize.obstacles", "repositions declared obstacles but none are declared",

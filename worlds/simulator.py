@@ -35,8 +35,7 @@ class Simulator:
             raise RuntimeError("gui=True needs a display, and DISPLAY is not set; "
                                "run headless (the default) or set DISPLAY")
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
-        self.rng = np.random.default_rng(seed)
-        self.layout_rng = np.random.default_rng(seed)
+        self._seed(seed)
         self.steps = 0
         self.robots: dict[str, SimRobot] = {}
         self.nodes: dict[str, Node] = {}
@@ -96,7 +95,6 @@ class Simulator:
             self.robots[spec.def_name] = robot
             self.nodes[spec.def_name] = Node(self, spec.def_name, robot.body, "Robot",
                                              robot=robot)
-        self.layout = layout
         self._place(layout)
 
     def _static_box(self, half, pos, yaw, rgba) -> int:
@@ -148,6 +146,11 @@ class Simulator:
             robot.apply_motors()
         self.layout = layout
 
+    def _seed(self, seed: int | None) -> None:
+        """Separate streams for layouts and sensor noise, both from one seed."""
+        self.layout_rng = np.random.default_rng(None if seed is None else [seed, 0])
+        self.rng = np.random.default_rng(None if seed is None else [seed, 1])
+
     # --- stepping ----------------------------------------------------------------
     def reset(self, seed: int | None = None) -> Layout:
         """Reset time, bodies and motors, applying the world's randomisation.
@@ -157,8 +160,7 @@ class Simulator:
         their streams.
         """
         if seed is not None:
-            self.layout_rng = np.random.default_rng(seed)
-            self.rng = np.random.default_rng([seed, 1])
+            self._seed(seed)
         layout = sample_layout(self.world, self.layout_rng)
         if [(o.def_name, o.shape, o.size) for o in layout.obstacles] != \
                 [(o.def_name, o.shape, o.size) for o in self.layout.obstacles]:
