@@ -1,1 +1,22 @@
 """What runs in the robot process: the Webots-style Robot, RobotEmitterReceiver(CSV)."""
+
+from robot_controller.devices import (
+    GPS,
+    Compass,
+    DistanceSensor,
+    Lidar,
+    Motor,
+    PositionSensor,
+    TouchSensor,
+)
+from robot_controller.emitter_receiver import (
+    CSVRobot,
+    EmitterReceiverRobot,
+    RobotEmitterReceiver,
+    RobotEmitterReceiverCSV,
+)
+from robot_controller.robot import Robot
+
+__all__ = ["GPS", "CSVRobot", "Compass", "DistanceSensor", "EmitterReceiverRobot", "Lidar",
+           "Motor", "PositionSensor", "Robot", "RobotEmitterReceiver", "RobotEmitterReceiverCSV",
+           "TouchSensor"]

@@ -31,7 +31,7 @@ def garbage(cfg, count: int = 200) -> None:
     with ZenohBus(cfg) as bus:
         bus.token(alive_key(bus.prefix, "garbage"))
         key = f"{bus.prefix}/radio"
-        junk = [b"", b"xy", b"NOPE" + b"\0" * 20, b"ZB1" + b"\0" * 12 + b"\xff\xfe",
+        junk = [b"", b"xy", b"NOPE" + b"\0" * 20, b"ZB2" + b"\0" * 13 + b"\xff\xfe",
                 os.urandom(64)]
         for i in range(count):
             bus.put(key, junk[i % len(junk)])

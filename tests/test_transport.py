@@ -32,12 +32,14 @@ SPAWN = mp.get_context("spawn")
 
 # --- codecs --------------------------------------------------------------------------
 def test_packet_frame_round_trip_and_rejects():
-    p = Packet(3, 41, -1, b"1.5,2")
+    p = Packet(3, 41, -1, b"1.5,2", sender="EPUCK")
     assert decode_packet(encode_packet(p)) == p
     with pytest.raises(MalformedMessageError, match="shorter than"):
-        decode_packet(b"ZB1", where="k")
-    with pytest.raises(MalformedMessageError, match="on k/x does not start with"):
-        decode_packet(b"XXX" + b"\0" * 12, where="k/x")
+        decode_packet(b"ZB2", where="k")
+    with pytest.raises(MalformedMessageError, match="on k/x from an unknown sender does not"):
+        decode_packet(b"XXX" + b"\0" * 13, where="k/x")
+    with pytest.raises(MalformedMessageError, match="shorter than its 9-byte sender"):
+        decode_packet(b"ZB2" + b"\0" * 12 + b"\x09ab")
     with pytest.raises(MalformedMessageError, match="exceeds"):
         encode_packet(Packet(0, 0, 0, b"\0" * (MAX_PAYLOAD + 1)))
 

@@ -147,3 +147,15 @@ def test_lidar_section(tmp_path):
     bad = text.replace("beams = 90", "beams = 0")
     with pytest.raises(WorldError, match="robot\\[0\\].lidar.beams"):
         load_world(write(tmp_path, bad))
+
+
+def test_bundled_worlds_name_importable_classes_of_both_schemes():
+    from robot_controller import RobotEmitterReceiver
+    from robot_controller.launch import import_ref
+    from supervisor_env import RobotSupervisor, SupervisorEmitterReceiver
+
+    for path in bundled_worlds():
+        w = load_world(path)
+        assert issubclass(import_ref(w.robots[0].controller), RobotEmitterReceiver), w.name
+        assert issubclass(import_ref(w.supervisor), SupervisorEmitterReceiver), w.name
+        assert issubclass(import_ref(w.robot_supervisor), RobotSupervisor), w.name

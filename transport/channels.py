@@ -1,8 +1,9 @@
 """Webots-style Emitter and Receiver over a bus (in-process or zenoh).
 
 Packets travel on ``<prefix>/radio`` in the frame of :mod:`transport.codec`, carrying
-the sender's channel, episode id and step number. As in Webots, channel -1 broadcasts
-and a receiver on -1 hears every channel.
+the sender's node name, channel, episode id and step number. As in Webots, channel -1
+broadcasts, a receiver on -1 hears every channel, and a node's receivers never hear its
+own emitters.
 
 Receiver queue: bounded (``queue_size``, 256 by default). When it is full the *oldest*
 packet is dropped and ``dropped`` counts it. Lockstep traffic never fills it. Packets of
@@ -26,8 +27,10 @@ log = logging.getLogger("zenbots.transport")
 
 
 class Emitter:
-    def __init__(self, bus, name: str = "emitter", channel: int = 0):
-        self.bus, self.name, self.channel = bus, name, channel
+    """Sends packets stamped with ``episode`` and ``step``, which its owner keeps current."""
+
+    def __init__(self, bus, name: str = "emitter", channel: int = 0, node: str = ""):
+        self.bus, self.name, self.channel, self.node = bus, name, channel, node
         self.key = f"{bus.prefix}/radio"
         self.episode = 0
         self.step = 0
@@ -42,13 +45,16 @@ class Emitter:
         """Send one packet; returns 1 as Webots does."""
         payload = data.encode("utf-8") if isinstance(data, str) else bytes(data)
         self.bus.put(self.key, encode_packet(Packet(self.episode, self.step, self.channel,
-                                                    payload)))
+                                                    payload, self.node)))
         return 1
 
 
 class Receiver:
-    def __init__(self, bus, name: str = "receiver", channel: int = 0, queue_size: int = 256):
-        self.bus, self.name, self.channel = bus, name, channel
+    """A bounded packet queue filled by the bus; ``cond`` may be shared with other waits."""
+
+    def __init__(self, bus, name: str = "receiver", channel: int = 0, queue_size: int = 256,
+                 node: str = "", cond: threading.Condition | None = None):
+        self.bus, self.name, self.channel, self.node = bus, name, channel, node
         self.key = f"{bus.prefix}/radio"
         self.queue: collections.deque[Packet] = collections.deque()
         self.queue_size = queue_size
@@ -56,7 +62,7 @@ class Receiver:
         self.errors: collections.deque[str] = collections.deque(maxlen=16)
         self._episode = 0
         self._period = 0
-        self._cond = threading.Condition()
+        self._cond = cond or threading.Condition()
         self._unsubscribe = None
 
     # --- Webots API --------------------------------------------------------------
@@ -100,9 +106,9 @@ class Receiver:
         try:
             return p.payload.decode("utf-8")
         except UnicodeDecodeError as e:
-            raise MalformedMessageError(f"receiver {self.name!r}: packet on {self.key} "
-                                   f"(episode {p.episode}, step {p.step}) is not UTF-8: {e}"
-                                   ) from None
+            raise MalformedMessageError(f"receiver {self.name!r}: packet on {self.key} from "
+                                        f"{p.sender or 'an unnamed sender'!r} (episode "
+                                        f"{p.episode}, step {p.step}) is not UTF-8: {e}") from None
 
     def getPacket(self) -> Packet:
         """The head packet with its episode, step and channel."""
@@ -153,6 +159,8 @@ class Receiver:
             log.warning("receiver %r rejected a frame: %s", self.name, e)
             return
         if not (self.channel == -1 or p.channel == -1 or p.channel == self.channel):
+            return
+        if self.node and p.sender == self.node:
             return
         with self._cond:
             if p.episode < self._episode:

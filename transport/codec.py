@@ -1,6 +1,8 @@
 """Wire formats: the packet frame with episode id and step number, and exact CSV numbers.
 
-A frame is ``b"ZB1" | episode u32 | step u32 | channel i32 | payload`` (little endian).
+A frame is ``b"ZB2" | episode u32 | step u32 | channel i32 | sender length u8 | sender
+(UTF-8) | payload`` (little endian). The sender names the emitting node ("supervisor", a
+robot's DEF name), so a receiver skips its own node's packets and an error names the peer.
 CSV numbers use ``repr``, so every float round-trips bit for bit.
 """
 
@@ -13,8 +15,8 @@ from dataclasses import dataclass
 
 from transport.errors import MalformedMessageError
 
-MAGIC = b"ZB1"
-_HEADER = struct.Struct("<3sIIi")
+MAGIC = b"ZB2"
+_HEADER = struct.Struct("<3sIIiB")
 MAX_PAYLOAD = 1 << 20  # 1 MiB; larger payloads are rejected as malformed
 
 
@@ -24,12 +26,16 @@ class Packet:
     step: int
     channel: int
     payload: bytes
+    sender: str = ""
 
 
 def encode_packet(p: Packet) -> bytes:
     if len(p.payload) > MAX_PAYLOAD:
         raise MalformedMessageError(f"payload of {len(p.payload)} bytes exceeds {MAX_PAYLOAD}")
-    return _HEADER.pack(MAGIC, p.episode, p.step, p.channel) + p.payload
+    sender = p.sender.encode("utf-8")
+    if len(sender) > 255:
+        raise MalformedMessageError(f"sender name {p.sender[:40]!r}... exceeds 255 bytes")
+    return _HEADER.pack(MAGIC, p.episode, p.step, p.channel, len(sender)) + sender + p.payload
 
 
 def decode_packet(data: bytes, where: str = "") -> Packet:
@@ -38,13 +44,22 @@ def decode_packet(data: bytes, where: str = "") -> Packet:
     if len(data) < _HEADER.size:
         raise MalformedMessageError(f"frame of {len(data)} bytes{ctx} is shorter than the "
                                f"{_HEADER.size}-byte header")
-    magic, episode, step, channel = _HEADER.unpack_from(data)
+    magic, episode, step, channel, n = _HEADER.unpack_from(data)
     if magic != MAGIC:
-        raise MalformedMessageError(f"frame{ctx} does not start with {MAGIC!r} (got {magic!r})")
-    payload = data[_HEADER.size:]
+        raise MalformedMessageError(f"frame{ctx} from an unknown sender does not start with "
+                                    f"{MAGIC!r} (got {magic!r})")
+    start = _HEADER.size + n
+    if len(data) < start:
+        raise MalformedMessageError(f"frame{ctx} is shorter than its {n}-byte sender name")
+    try:
+        sender = bytes(data[_HEADER.size:start]).decode("utf-8")
+    except UnicodeDecodeError:
+        raise MalformedMessageError(f"frame{ctx}: the sender name is not UTF-8") from None
+    payload = data[start:]
     if len(payload) > MAX_PAYLOAD:
-        raise MalformedMessageError(f"payload of {len(payload)} bytes{ctx} exceeds {MAX_PAYLOAD}")
-    return Packet(episode, step, channel, bytes(payload))
+        raise MalformedMessageError(f"payload of {len(payload)} bytes{ctx} from {sender!r} "
+                                    f"exceeds {MAX_PAYLOAD}")
+    return Packet(episode, step, channel, bytes(payload), sender)
 
 
 def format_csv(values: Iterable | str) -> str:

@@ -15,6 +15,10 @@ from dataclasses import dataclass, field
 
 import zenoh
 
+# Where a supervisor waiting for an external controller listens, unless configured.
+EXTERNAL_RUN_ID = "default"
+EXTERNAL_ENDPOINT = "tcp/127.0.0.1:7447"
+
 
 def new_run_id() -> str:
     """A fresh run id: two runs never share a key."""

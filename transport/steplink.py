@@ -8,12 +8,19 @@ The simulator advances only when every controller has sent its commands.
 Messages are JSON objects with exact floats (``repr``) and no NaN or inf:
 
 - controller -> simulator on ``<prefix>/step/<robot>/cmd``:
-  ``{"e": episode, "s": step, "ms": ms, "cmd": {...}}``
-- simulator -> controller on ``<prefix>/step/<robot>/obs``:
-  ``{"e": episode, "s": step, "t": time_s, "obs": {...}, "end": false}``
+  ``{"e": episode, "s": seq, "ms": ms, "cmd": {...}}``
+- simulator -> controller on ``<prefix>/step/<robot>/obs``, by ``kind``:
 
-Each reply echoes the step number of the command it answers, so a stale or duplicated
-message is recognised and dropped; a message of an earlier episode is never delivered.
+  - ``hello``: ``{"info": {...}}`` once the controller is seen (its devices, time step);
+  - ``step`` / ``reset``: ``{"s": seq, "k": sim step, "t": time_s, "obs": {...}}``, the
+    answer to command ``seq`` after advancing (``step``) or after a world reset (``reset``);
+  - ``episode``: episode ``e`` has begun; the controller's next command joins it;
+  - ``end``: the simulation is over; ``step`` returns ``None`` (``Robot.step`` -1).
+
+Each answer echoes the number of the command it answers, so a stale or duplicated
+message is recognised and dropped, and a command of an earlier episode is never
+executed after a reset. A command dropped that way is sent again under the new episode,
+so no command is lost.
 Two implementations share the interface: :class:`LocalStepLink` (one process, no
 zenoh) and :class:`ZenohStepClient` / :class:`ZenohStepServer`.
 """
@@ -62,25 +69,35 @@ def _reject_constant(name: str):
 class LocalStepLink:
     """Controller side in the simulator's own process: ``step`` advances directly."""
 
-    def __init__(self, advance: Advance, robot: str):
-        self.advance, self.robot = advance, robot
+    def __init__(self, advance: Advance, robot: str,
+                 clock: Callable[[], tuple[int, float]] | None = None):
+        self.advance, self.robot, self.clock = advance, robot, clock
         self.ended = False
+        self.episode = self.k = 0
+        self.time = 0.0
 
     def step(self, ms: int, commands: dict) -> dict | None:
         if self.ended:
             return None
-        return self.advance({self.robot: commands}, ms).get(self.robot)
+        obs = self.advance({self.robot: commands}, ms).get(self.robot)
+        if self.clock is not None:
+            self.k, self.time = self.clock()
+        return obs
+
+    def has_notice(self) -> bool:
+        return self.ended
 
 
 class _Inbox:
     """Messages from one key, decoded and validated in the zenoh callback."""
 
-    def __init__(self, bus, key: str, required: tuple[str, ...]):
+    def __init__(self, bus, key: str, required: tuple[str, ...],
+                 cond: threading.Condition | None = None):
         self.key, self.required = key, required
         self.items: collections.deque[dict] = collections.deque()
         self.rejected = 0
         self.errors: collections.deque[str] = collections.deque(maxlen=16)
-        self.cond = threading.Condition()
+        self.cond = cond or threading.Condition()
         self.unsubscribe = bus.subscribe(key, self._on)
 
     def _on(self, data: bytes, key: str) -> None:
@@ -109,37 +126,76 @@ class _Inbox:
                 left = deadline - time.monotonic()
                 if left <= 0:
                     raise PeerTimeoutError(f"no {what} on {self.key} within {timeout:g} s "
-                                           "(peer hung or stopped?)")
+                                           f"(peer {getattr(peer, 'name', '?')!r} hung or "
+                                           "stopped?)")
                 self.cond.wait(min(left, 0.05))
 
 
 class ZenohStepClient:
-    """Controller side over zenoh."""
+    """Controller side over zenoh. ``cond`` may be shared with the robot's receivers, so
+    one wait wakes on a packet or on a notice (new episode, end)."""
 
-    def __init__(self, bus, robot: str, timeout: float = 10.0, peer=None):
+    def __init__(self, bus, robot: str, timeout: float = 10.0, peer=None,
+                 cond: threading.Condition | None = None):
         self.bus, self.robot, self.timeout, self.peer = bus, robot, timeout, peer
         base = f"{bus.prefix}/step/{robot}"
         self.cmd_key, self.obs_key = f"{base}/cmd", f"{base}/obs"
-        self.inbox = _Inbox(bus, self.obs_key, ("e", "s", "obs"))
-        self.episode = 0
-        self.seq = 0
-        self.stale = 0
+        self.inbox = _Inbox(bus, self.obs_key, ("e", "s"), cond)
+        self.episode = self.seq = self.k = self.stale = 0
         self.time = 0.0
+        self.ended = False
+
+    def hello(self, timeout: float | None = None) -> dict:
+        """Wait for the simulator's hello and return its ``info``."""
+        msg = self.inbox.take(lambda m: m.get("kind") == "hello", timeout or self.timeout,
+                              self.peer, "hello from the simulator")
+        return msg.get("info", {})
+
+    def _notice(self, msg: dict) -> bool:
+        kind = msg.get("kind")
+        return kind == "end" or (kind == "episode" and msg["e"] > self.episode)
+
+    def has_notice(self) -> bool:
+        """Whether a new-episode or end notice is waiting (call with ``cond`` held)."""
+        return self.ended or any(self._notice(m) for m in self.inbox.items)
+
+    def _absorb(self, msg: dict) -> None:
+        if msg.get("kind") == "end":
+            self.ended = True
+        else:
+            self.episode = msg["e"]
 
     def step(self, ms: int, commands: dict) -> dict | None:
-        self.seq += 1
-        self.bus.put(self.cmd_key, encode_message(
-            {"e": self.episode, "s": self.seq, "ms": ms, "cmd": commands}))
+        with self.inbox.cond:  # notices that came while the controller was elsewhere
+            while self.inbox.items:
+                msg = self.inbox.items.popleft()
+                if self._notice(msg):
+                    self._absorb(msg)
+                else:
+                    self.stale += 1
 
         def accept(msg: dict) -> bool:
-            if msg["s"] != self.seq or msg["e"] < self.episode:
-                self.stale += 1
-                return False
-            return True
+            if self._notice(msg):
+                return True
+            if msg.get("kind") in ("step", "reset") and msg["s"] == self.seq \
+                    and msg["e"] >= self.episode:
+                return True
+            self.stale += 1
+            return False
 
-        msg = self.inbox.take(accept, self.timeout, self.peer, "sensor readings")
-        self.episode, self.time = msg["e"], msg.get("t", 0.0)
-        return None if msg.get("end") else msg["obs"]
+        while not self.ended:
+            self.seq += 1
+            self.bus.put(self.cmd_key, encode_message(
+                {"e": self.episode, "s": self.seq, "ms": ms, "cmd": commands}))
+            msg = self.inbox.take(accept, self.timeout, self.peer, "sensor readings")
+            if self._notice(msg):
+                self._absorb(msg)  # a new episode: send the same commands in it
+                continue
+            if not isinstance(msg.get("obs"), dict):
+                raise MalformedMessageError(f"reply on {self.obs_key} has no 'obs' object")
+            self.episode, self.k, self.time = msg["e"], msg.get("k", 0), msg.get("t", 0.0)
+            return msg["obs"]
+        return None
 
 
 class ZenohStepServer:
@@ -153,20 +209,40 @@ class ZenohStepServer:
         self.episode = 0
         self.last: dict[str, int] = {}
 
+    def _send(self, robot: str, msg: dict) -> None:
+        self.bus.put(f"{self.bus.prefix}/step/{robot}/obs", encode_message(msg))
+
+    def hello(self, robot: str, info: dict) -> None:
+        self._send(robot, {"kind": "hello", "e": self.episode, "s": 0, "info": info})
+
+    def begin_episode(self, episode: int) -> None:
+        """Tell every controller that ``episode`` has begun; older commands are dropped."""
+        self.episode = int(episode)
+        for r in self.robots:
+            self._send(r, {"kind": "episode", "e": self.episode, "s": self.last.get(r, 0)})
+
+    def end(self) -> None:
+        for r in self.robots:
+            self._send(r, {"kind": "end", "e": self.episode, "s": self.last.get(r, 0)})
+
     def wait_commands(self) -> dict[str, dict]:
-        """The next command message of each robot (stale or repeated ones are dropped)."""
+        """The next command of each robot in this episode (stale ones are dropped)."""
         out = {}
         for r in self.robots:
             last = self.last.get(r, 0)
-            out[r] = self.inboxes[r].take(lambda m, last=last: m["s"] > last, self.timeout,
-                                          self.peers.get(r), f"commands from {r!r}")
+            out[r] = self.inboxes[r].take(
+                lambda m, last=last: m["s"] > last and m["e"] >= self.episode, self.timeout,
+                self.peers.get(r), f"commands from {r!r}")
             self.last[r] = out[r]["s"]
         return out
 
     def reply(self, robot: str, step: int, obs: dict, time_s: float = 0.0,
-              end: bool = False) -> None:
-        self.bus.put(f"{self.bus.prefix}/step/{robot}/obs", encode_message(
-            {"e": self.episode, "s": step, "t": time_s, "obs": obs, "end": end}))
+              end: bool = False, kind: str = "step", k: int = 0) -> None:
+        if end:
+            self._send(robot, {"kind": "end", "e": self.episode, "s": step})
+        else:
+            self._send(robot, {"kind": kind, "e": self.episode, "s": step, "k": k,
+                               "t": time_s, "obs": obs})
 
     def serve(self, advance: Advance) -> bool:
         """One lockstep round; returns False once a controller has been told the end."""

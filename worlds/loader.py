@@ -295,10 +295,12 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
     default_name = path.stem if path else "world"
     arena = _arena(top.table("arena", None))
     sup = top.table("supervisor", None)
-    env = None
+    env = robot_sup = None
     if sup is not None:
-        sup.check_keys(("env",))
+        sup.check_keys(("env", "robot_supervisor"))
         env = sup.string("env", None, pattern=_REF, what="a class reference 'module:Class'")
+        robot_sup = sup.string("robot_supervisor", None, pattern=_REF,
+                               what="a class reference 'module:Class'")
     robots = tuple(_robot(r) for r in top.tables("robot"))
     if not robots:
         top.fail("robot", "no [[robot]] table", "at least one robot")
@@ -312,6 +314,7 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
         target=_target(top.table("target", None)),
         robots=robots,
         supervisor=env,
+        robot_supervisor=robot_sup,
         randomization=_randomization(top.table("randomize", None), arena),
     )
     _check_names(top, world)

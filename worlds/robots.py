@@ -230,6 +230,11 @@ class CartPoleRobot(SimRobot):
             pb.resetJointState(self.body, j, 0.0, 0.0, physicsClientId=self.client)
         self.stop_motors()
 
+    def set_state(self, cart: float = 0.0, pole: float = 0.0) -> None:
+        """Place the cart (m along the rail) and the pole (rad from upright), at rest."""
+        pb.resetJointState(self.body, self.slider, cart, 0.0, physicsClientId=self.client)
+        pb.resetJointState(self.body, self.hinge, pole, 0.0, physicsClientId=self.client)
+
     def joint(self, j: int) -> tuple[float, float]:
         """(position, velocity) of the slider (0) or the hinge (1)."""
         s = pb.getJointState(self.body, j, physicsClientId=self.client)

@@ -183,6 +183,10 @@ class Simulator:
         self.steps += 1
         self._sense()
 
+    def sense(self) -> None:
+        """Refresh the sensor cache without advancing (after enabling devices)."""
+        self._sense()
+
     def _sense(self) -> None:
         for robot in self.robots.values():
             robot.update(self.rng, self.in_collision(robot))
@@ -209,6 +213,12 @@ class Simulator:
     def simulationReset(self, seed: int | None = None) -> Layout:
         """Webots name for :meth:`reset`."""
         return self.reset(seed)
+
+    def render(self, width: int = 320, height: int = 320) -> np.ndarray:
+        """A top-view RGB frame of the arena (uint8, height x width x 3)."""
+        from worlds.render import top_view
+
+        return top_view(self.client, self.world.arena.size, width, height)
 
     def getFromDef(self, name: str) -> Node | None:
         """The node with this DEF name (robot, target or obstacle), or None as in Webots."""

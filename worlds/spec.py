@@ -149,7 +149,8 @@ class World:
     obstacles: tuple[Obstacle, ...] = ()
     target: Target | None = None
     robots: tuple[RobotSpec, ...] = ()
-    supervisor: str | None = None  # "module:Class"
+    supervisor: str | None = None  # "module:Class" of the two-process env
+    robot_supervisor: str | None = None  # "module:Class" of the single-process env
     randomization: Randomization = field(default_factory=Randomization)
 
     def robot(self, def_name: str | None = None) -> RobotSpec:

@@ -6,6 +6,8 @@ import argparse
 import json
 import sys
 
+from transport.config import EXTERNAL_ENDPOINT, EXTERNAL_RUN_ID
+from transport.errors import TransportError
 from worlds import WorldError, bundled_worlds, load_world
 
 
@@ -42,6 +44,38 @@ def _cmd_sim(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_robot(args: argparse.Namespace) -> int:
+    from robot_controller.launch import run_controller
+    from transport import TransportConfig
+
+    world = load_world(args.world)
+    spec = world.robot(args.robot) if args.robot else world.robots[0]
+    ref = args.controller or spec.controller
+    if ref is None:
+        raise ValueError(f"world {world.name!r}: robot {spec.def_name!r} names no controller; "
+                         "pass --controller module:Class")
+    connect = tuple(e for e in (args.connect or "").split(",") if e)
+    if not connect and not args.config:
+        connect = (EXTERNAL_ENDPOINT,)
+    cfg = TransportConfig(args.run_id, connect=connect, config_file=args.config,
+                          timeout_s=args.timeout)
+    print(f"zenbots robot: {spec.def_name} ({ref}) joining run {args.run_id!r} at "
+          f"{', '.join(connect) or args.config}", file=sys.stderr, flush=True)
+    run_controller(ref, spec.def_name, cfg)
+    print(f"zenbots robot: {spec.def_name}: the simulation ended", file=sys.stderr)
+    return 0
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {v}")
+    return v
+
+
 def _positive_int(text: str) -> int:
     try:
         v = int(text)
@@ -65,6 +99,18 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--gui", action="store_true", help="open the PyBullet GUI (needs DISPLAY)")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_sim)
+    r = sub.add_parser("robot", help="start a robot controller that joins a waiting supervisor")
+    r.add_argument("--world", required=True, help="bundled world name or path")
+    r.add_argument("--robot", help="the robot's DEF name (default: the world's first robot)")
+    r.add_argument("--controller", help="controller class 'module:Class' (default: the world's)")
+    r.add_argument("--run-id", default=EXTERNAL_RUN_ID,
+                   help=f"the supervisor's run id (default {EXTERNAL_RUN_ID!r})")
+    r.add_argument("--connect", help=f"zenoh endpoints, comma-separated "
+                   f"(default {EXTERNAL_ENDPOINT} unless --config)")
+    r.add_argument("--config", help="a zenoh json5 config file (routers, TLS, user/password)")
+    r.add_argument("--timeout", type=_positive_float, default=10.0,
+                   help="seconds a wait may last before the supervisor counts as hung")
+    r.set_defaults(func=_cmd_robot)
     return p
 
 
@@ -72,6 +118,9 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (WorldError, ValueError, RuntimeError) as e:
+    except KeyboardInterrupt:
+        print(f"zenbots {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except (WorldError, ValueError, KeyError, RuntimeError, TransportError) as e:
         print(f"zenbots {args.command}: error: {e}", file=sys.stderr)
         return 2

@@ -1,0 +1,1 @@
+"""Worked examples: each robot is one controller class, one supervisor class, one world."""

@@ -1,0 +1,1 @@
+"""The deepbots CartPole tutorial in both schemes, continuous action."""

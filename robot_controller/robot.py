@@ -1,0 +1,175 @@
+"""The Webots-style ``Robot`` of a controller, over the lockstep step link.
+
+``step(ms)`` sends the actuator commands set since the last step, blocks until the
+simulator has advanced ``ms`` and returns with the new sensor values cached for the
+device reads. It returns -1 when the simulation ends; it never calls ``exit()``.
+
+A controller started by a supervisor (or by ``zenbots robot``) finds its connection in
+the environment: ``ZENBOTS_ROBOT`` (its DEF name), ``ZENBOTS_RUN_ID``,
+``ZENBOTS_CONNECT`` (comma-separated zenoh endpoints), ``ZENBOTS_ZENOH_CONFIG`` (a json5
+file, optional) and ``ZENBOTS_TIMEOUT`` (seconds). The single-process
+:class:`~supervisor_env.RobotSupervisor` builds its ``Robot`` on the local link instead.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+
+from robot_controller.devices import KINDS, Device
+from transport import Emitter, PeerTimeoutError, Receiver, TransportConfig, ZenohBus
+from transport.liveliness import Peer, alive_key
+from transport.steplink import ZenohStepClient
+
+SUPERVISOR = "supervisor"  # the node name of the supervisor process
+
+
+class DeviceNotFoundError(KeyError):
+    """``getDevice`` was given a name the robot does not have."""
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
+
+def config_from_environment() -> tuple[str, TransportConfig]:
+    """The robot name and transport config a launched controller was given."""
+    missing = [v for v in ("ZENBOTS_ROBOT", "ZENBOTS_RUN_ID") if not os.environ.get(v)]
+    if missing:
+        raise RuntimeError(f"Robot(): {', '.join(missing)} not set. A controller is started "
+                           "by its supervisor or by 'zenbots robot --world W', which set them")
+    connect = tuple(e for e in os.environ.get("ZENBOTS_CONNECT", "").split(",") if e)
+    timeout = float(os.environ.get("ZENBOTS_TIMEOUT", "10"))
+    cfg = TransportConfig(run_id=os.environ["ZENBOTS_RUN_ID"], connect=connect,
+                          config_file=os.environ.get("ZENBOTS_ZENOH_CONFIG") or None,
+                          timeout_s=timeout)
+    return os.environ["ZENBOTS_ROBOT"], cfg
+
+
+class Robot:
+    """A robot controller's view of its robot: devices, time step and ``step``."""
+
+    def __init__(self, name: str | None = None, config: TransportConfig | None = None, *,
+                 link=None, bus=None, info: dict | None = None):
+        self._cond = threading.Condition()
+        self._bus, self._owns_bus, self._peer = bus, False, None
+        if link is None:  # a controller process: join the supervisor over zenoh
+            env_name, env_cfg = config_from_environment() if config is None or name is None \
+                else (name, config)
+            name, config = name or env_name, config or env_cfg
+            self._bus, self._owns_bus = ZenohBus(config), True
+            try:
+                self._peer = Peer(self._bus, SUPERVISOR)
+                link = ZenohStepClient(self._bus, name, config.timeout_s, self._peer, self._cond)
+                self._bus.token(alive_key(self._bus.prefix, name))
+                info = link.hello(config.timeout_s)
+            except BaseException:
+                self._bus.close()
+                raise
+        self._link, self._name = link, name or (info or {}).get("robot", "robot")
+        self._info = info or {}
+        self._timeout = getattr(config, "timeout_s", 10.0)
+        self._pending: dict[str, dict] = {"motors": {}, "enable": {}}
+        self._readings: dict = {}
+        self._devices: dict[str, object] = {}
+        self._emitters: list[Emitter] = []
+        self._receivers: list[Receiver] = []
+
+    # --- Webots API ----------------------------------------------------------------
+    def getName(self) -> str:
+        return self._name
+
+    def getBasicTimeStep(self) -> float:
+        return float(self._info.get("basic_time_step", 32))
+
+    def getTime(self) -> float:
+        return self._link.time
+
+    def getDeviceNames(self) -> list[str]:
+        return sorted([*self._info.get("devices", {}), "emitter", "receiver"])
+
+    def getDevice(self, name: str):
+        """The device called ``name``; an unknown name lists the available ones."""
+        dev = self._devices.get(name)
+        if dev is not None:
+            return dev
+        if name.startswith("emitter") or name.startswith("receiver"):
+            if self._bus is None:
+                raise RuntimeError(f"{self._name}: no bus for the {name!r} device")
+            if name.startswith("emitter"):
+                dev = Emitter(self._bus, name, node=self._name)
+                self._emitters.append(dev)
+            else:
+                dev = Receiver(self._bus, name, node=self._name, cond=self._cond)
+                self._receivers.append(dev)
+        else:
+            spec = self._info.get("devices", {}).get(name)
+            if spec is None:
+                names = ", ".join(repr(n) for n in self.getDeviceNames())
+                raise DeviceNotFoundError(f"robot {self._name!r} has no device {name!r}; "
+                                          f"its devices: {names}")
+            dev = KINDS.get(spec["kind"], Device)(self, name, spec)
+        self._devices[name] = dev
+        return dev
+
+    def step(self, duration: int | None = None) -> int:
+        """Send the pending commands, advance ``duration`` ms; -1 when the simulation ends."""
+        ms = int(self.getBasicTimeStep()) if duration is None else int(duration)
+        cmd = {k: v for k, v in self._pending.items() if v}
+        self._pending = {"motors": {}, "enable": {}}
+        obs = self._link.step(ms, cmd)
+        if obs is None:
+            return -1
+        self._readings = obs
+        episode, k = self._link.episode, self._link.k
+        for e in self._emitters:
+            e.episode, e.step = episode, k
+        for r in self._receivers:
+            r.episode = episode
+        return 0
+
+    # --- zenbots additions ---------------------------------------------------------------
+    @property
+    def episode(self) -> int:
+        return self._link.episode
+
+    def wait_for_packet(self, receiver: Receiver, timeout: float | None = None) -> bool:
+        """Block until ``receiver`` holds a packet (True), or until the supervisor starts a
+        new episode or ends the simulation (False). Raises
+        :class:`~transport.PeerDiedError` or :class:`~transport.PeerTimeoutError`."""
+        timeout = self._timeout if timeout is None else timeout
+        deadline = time.monotonic() + timeout
+        with self._cond:
+            while True:
+                if self._link.has_notice():
+                    return False
+                if receiver.getQueueLength():
+                    return True
+                if self._peer is None:  # local link: nothing can arrive while we wait
+                    return False
+                self._peer.check()
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise PeerTimeoutError(f"robot {self._name!r}: no packet on "
+                                           f"{receiver.key} and no notice from the supervisor "
+                                           f"within {timeout:g} s")
+                self._cond.wait(min(left, 0.05))
+
+    def close(self) -> None:
+        for r in self._receivers:
+            r.disable()
+        if self._owns_bus and self._bus is not None:
+            self._bus.close()
+            self._owns_bus = False
+
+    def __enter__(self) -> Robot:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"Robot({self._name!r}, t={self.getTime():.3f} s)"
+
+
+__all__ = ["SUPERVISOR", "DeviceNotFoundError", "Robot", "config_from_environment"]

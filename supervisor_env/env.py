@@ -1,0 +1,165 @@
+"""``SupervisorEnv``: a gymnasium environment with a supervisor's privileged world access.
+
+The supervisor process owns the PyBullet :class:`~worlds.Simulator`. Subclasses define
+the spaces and write ``get_observations``, ``get_reward(action)`` and ``get_info``;
+termination comes from ``is_terminated`` (or deepbots' ``is_done``) and truncation from
+``is_truncated`` (by default ``max_episode_steps``).
+
+``step(action)`` is a template: ``_act(action)`` delivers the action (by radio in
+:class:`SupervisorEmitterReceiver`, by ``apply_action`` in :class:`RobotSupervisor`),
+``_advance()`` moves the world one control step in lockstep with its controllers, then
+the observation, reward, flags and info of the new state are returned.
+"""
+
+from __future__ import annotations
+
+import abc
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+from worlds import Simulator, World, load_world
+from worlds.node import Node
+
+
+class SupervisorEnv(gym.Env, abc.ABC):
+    """deepbots' ``SupervisorEnv`` as a real ``gymnasium.Env``."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
+
+    def __init__(self, world: str | Path | World, *, timestep: int | None = None,
+                 seed: int | None = None, render_mode: str | None = None, gui: bool = False,
+                 max_episode_steps: int | None = None):
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode={render_mode!r}: expected None or 'rgb_array'")
+        self.world = world if isinstance(world, World) else load_world(world)
+        self.render_mode = render_mode
+        self.simulator = Simulator(self.world, gui=gui, seed=seed)
+        self.supervisor = self.simulator  # deepbots 0.1 code reads self.supervisor
+        basic = self.simulator.getBasicTimeStep()
+        self.timestep = int(timestep or basic)
+        if self.timestep <= 0 or self.timestep % basic:
+            raise ValueError(f"timestep={self.timestep}: expected a positive multiple of the "
+                             f"world's basic time step {basic} ms")
+        if max_episode_steps is not None and max_episode_steps <= 0:
+            raise ValueError(f"max_episode_steps={max_episode_steps}: expected a positive int")
+        self.max_episode_steps = max_episode_steps
+        self.episode = 0  # 0 until the first reset; every reset starts a new episode id
+        self.episode_steps = 0
+
+    # --- what a task writes ----------------------------------------------------------
+    @abc.abstractmethod
+    def get_observations(self):
+        """The observation of the current state (an element of ``observation_space``)."""
+
+    @abc.abstractmethod
+    def get_reward(self, action) -> float:
+        """The reward for the step that ``action`` just made."""
+
+    @abc.abstractmethod
+    def get_info(self) -> dict:
+        """Diagnostics of the current state."""
+
+    def is_done(self) -> bool:
+        """deepbots' termination test; override ``is_terminated`` in new code."""
+        return False
+
+    def is_terminated(self) -> bool:
+        """True when the episode has reached a terminal state (goal, crash)."""
+        return bool(self.is_done())
+
+    def is_truncated(self) -> bool:
+        """True when the episode is cut short, by default at ``max_episode_steps``."""
+        return self.max_episode_steps is not None and \
+            self.episode_steps >= self.max_episode_steps
+
+    def randomize_episode(self) -> None:
+        """Hook after the world reset and before the first observation: perturb the
+        initial state here with ``self.np_random`` and privileged access."""
+
+    # --- gymnasium API ---------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Reset the world (its randomisation seeded by ``seed``) and return the real
+        first observation and an info dict."""
+        for attr in ("observation_space", "action_space"):
+            if not isinstance(getattr(self, attr, None), gym.Space):
+                raise TypeError(f"{type(self).__name__}.{attr} is not set: assign a "
+                                f"gymnasium.spaces object in __init__")
+        super().reset(seed=seed)
+        self.simulator.reset(seed)
+        self.randomize_episode()
+        self.simulator.sense()
+        self.episode += 1
+        self.episode_steps = 0
+        self._begin_episode()
+        return self.get_observations(), self._info()
+
+    def step(self, action):
+        if self.episode == 0:
+            raise RuntimeError(f"{type(self).__name__}.step() before reset()")
+        self._act(self._check_action(action))
+        self._advance()
+        self.episode_steps += 1
+        obs = self.get_observations()
+        reward = float(self.get_reward(action))
+        terminated = bool(self.is_terminated())
+        truncated = not terminated and bool(self.is_truncated())
+        return obs, reward, terminated, truncated, self._info()
+
+    def render(self):
+        """A top-view RGB frame when ``render_mode="rgb_array"``, else None."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self.simulator.render()
+
+    def close(self) -> None:
+        sim = getattr(self, "simulator", None)
+        if sim is not None:
+            sim.close()
+
+    # --- Webots supervisor calls --------------------------------------------------------
+    def getFromDef(self, name: str) -> Node | None:
+        return self.simulator.getFromDef(name)
+
+    def getTime(self) -> float:
+        return self.simulator.getTime()
+
+    def getBasicTimeStep(self) -> int:
+        return self.simulator.getBasicTimeStep()
+
+    # --- the step template ----------------------------------------------------------------
+    def _begin_episode(self) -> None:
+        """Bring the controllers into the new episode (sensors read the reset state)."""
+
+    def _act(self, action) -> None:
+        raise NotImplementedError(f"{type(self).__name__}: a plain SupervisorEnv has no "
+                                  "robot link; subclass SupervisorEmitterReceiver or "
+                                  "RobotSupervisor, or override _act")
+
+    def _advance(self) -> None:
+        for _ in range(self.timestep // self.simulator.getBasicTimeStep()):
+            self.simulator.step()
+
+    def _check_action(self, action):
+        space = self.action_space
+        if isinstance(space, gym.spaces.Box):
+            a = np.asarray(action, dtype=np.float64)
+            if a.shape != space.shape:
+                raise ValueError(f"{type(self).__name__}.step: action of shape {a.shape}, "
+                                 f"expected {space.shape}")
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"{type(self).__name__}.step: action {a.tolist()} is not finite")
+        return action
+
+    def _info(self) -> dict:
+        info = self.get_info()
+        if info is None:
+            return {}
+        if not isinstance(info, dict):
+            raise TypeError(f"{type(self).__name__}.get_info() returned "
+                            f"{type(info).__name__}; expected a dict")
+        return info
+
+
+DeepbotsSupervisorEnv = SupervisorEnv

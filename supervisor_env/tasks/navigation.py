@@ -1,0 +1,121 @@
+"""The seed's task (§7): e-puck obstacle avoidance and target acquisition.
+
+Observation (10 float32 values), normalised:
+
+- ``ps0..ps7`` raw IR values divided by 4095 (the lookup table's maximum) and clipped to
+  [0, 1]: 0 is nothing in range, 1 is touching;
+- the Euclidean distance to the target divided by the arena diagonal, in [0, 1];
+- the bearing of the target in the robot frame divided by pi, in [-1, 1] (positive: the
+  target is to the left).
+
+Action: ``[gas, wheel]`` in [-1, 1]: left wheel ``gas - wheel``, right wheel
+``gas + wheel``, each clipped to [-1, 1] and scaled to the motor's max velocity (so
+``wheel > 0`` turns left). Reward presets are picked by name from :data:`REWARDS`.
+
+Used as a mixin before a scheme class: the subclass provides :meth:`ir_values` (from the
+radio in the two-process scheme, from the devices in the single-process one).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from gymnasium import spaces
+
+IR_NAMES = tuple(f"ps{i}" for i in range(8))
+IR_MAX = 4095.0
+
+
+@dataclass(frozen=True)
+class StepState:
+    distance: float
+    previous_distance: float
+    collided: bool
+    reached: bool
+
+
+def seed_reward(s: StepState) -> float:
+    """Seed §7.4: -10 on collision, +500 within the threshold, else -d_target."""
+    if s.collided:
+        return -10.0
+    if s.reached:
+        return 500.0
+    return -s.distance
+
+
+REWARDS: dict[str, Callable[[StepState], float]] = {"seed": seed_reward}
+
+
+def wheel_velocities(gas: float, wheel: float, max_velocity: float) -> tuple[float, float]:
+    """``[gas, wheel]`` in [-1, 1] to (left, right) wheel velocities within the limit."""
+    left = min(1.0, max(-1.0, float(gas) - float(wheel)))
+    right = min(1.0, max(-1.0, float(gas) + float(wheel)))
+    return left * max_velocity, right * max_velocity
+
+
+class NavigationTask:
+    """Observation, reward and termination of the navigation task (a mixin)."""
+
+    robot_def = "EPUCK"
+    target_def = "TARGET"
+
+    def setup_task(self, *, threshold: float = 0.05, reward: str = "seed",
+                   terminate_on_collision: bool = True) -> None:
+        if reward not in REWARDS:
+            raise ValueError(f"reward={reward!r}: expected one of {', '.join(REWARDS)}")
+        if threshold <= 0:
+            raise ValueError(f"threshold={threshold}: expected a distance > 0 (m)")
+        self.threshold, self.reward_name = float(threshold), reward
+        self.reward_fn = REWARDS[reward]
+        self.terminate_on_collision = terminate_on_collision
+        w, h = self.world.arena.size
+        self.diagonal = math.hypot(w, h)
+        self.observation_space = spaces.Box(
+            np.array([0.0] * 8 + [0.0, -1.0], dtype=np.float32),
+            np.ones(10, dtype=np.float32), dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
+        self._state: StepState | None = None
+        self._distance = 0.0
+
+    def ir_values(self) -> list[float]:
+        """The 8 raw IR values of this step."""
+        raise NotImplementedError
+
+    def target_geometry(self) -> tuple[float, float]:
+        """(distance, bearing) of the target from the robot, by privileged access."""
+        x, y, yaw = self.getFromDef(self.robot_def).pose2d()
+        tx, ty, _ = self.getFromDef(self.target_def).getPosition()
+        d = math.hypot(tx - x, ty - y)
+        bearing = math.atan2(math.sin(math.atan2(ty - y, tx - x) - yaw),
+                             math.cos(math.atan2(ty - y, tx - x) - yaw))
+        return d, bearing
+
+    def get_observations(self) -> np.ndarray:
+        ir = self.ir_values()
+        if len(ir) != 8:
+            raise ValueError(f"expected 8 IR values, got {len(ir)}")
+        d, bearing = self.target_geometry()
+        collided = bool(self.simulator.robots[self.robot_def].collided)
+        prev = d if self.episode_steps == 0 else self._distance
+        self._state = StepState(d, prev, collided, d < self.threshold)
+        self._distance = d
+        obs = np.empty(10, dtype=np.float32)
+        obs[:8] = np.clip(np.asarray(ir, dtype=np.float64) / IR_MAX, 0.0, 1.0)
+        obs[8] = min(d / self.diagonal, 1.0)
+        obs[9] = bearing / math.pi
+        return obs
+
+    def get_reward(self, action) -> float:
+        return float(self.reward_fn(self._state))
+
+    def is_terminated(self) -> bool:
+        s = self._state
+        return s.reached or (self.terminate_on_collision and s.collided)
+
+    def get_info(self) -> dict:
+        s = self._state
+        return {"distance": s.distance, "collision": s.collided, "success": s.reached,
+                "episode_steps": self.episode_steps}

@@ -1,0 +1,69 @@
+"""The simulator as the step link sees it: device tables, actuator commands, sensor readings.
+
+A controller's commands are ``{"motors": {name: [position | None, velocity | None]},
+"enable": {name: period_ms}}`` (``None`` position means velocity control, Webots' inf;
+period 0 disables). Readings are ``{name: float | [float, ...]}`` for the enabled
+devices: the cache a controller's ``getValue`` reads. Both the local and the zenoh link
+go through :meth:`WorldHost.round`, so the two schemes execute identical calls.
+"""
+
+from __future__ import annotations
+
+import math
+
+from worlds import Simulator
+
+
+class WorldHost:
+    """Serves the robots of one :class:`~worlds.Simulator` to their controllers."""
+
+    def __init__(self, sim: Simulator):
+        self.sim = sim
+
+    def info(self, robot: str) -> dict:
+        """What a controller learns at hello: its devices and the basic time step."""
+        r = self.sim.robots[robot]
+        return {"robot": robot, "model": r.model,
+                "basic_time_step": self.sim.getBasicTimeStep(),
+                "devices": {d.name: {"kind": d.kind, **d.params} for d in r.devices.values()}}
+
+    def clock(self) -> tuple[int, float]:
+        """(control steps, simulated seconds) since the last reset."""
+        return self.sim.steps, self.sim.time
+
+    def apply(self, robot: str, commands: dict) -> None:
+        r = self.sim.robots[robot]
+        for name, period in commands.get("enable", {}).items():
+            if name not in r.devices:
+                raise KeyError(f"robot {robot!r} has no device {name!r}")
+            if period and period > 0:
+                r.enabled.add(name)
+            else:
+                r.enabled.discard(name)
+                r.readings.pop(name, None)
+        for name, (position, velocity) in commands.get("motors", {}).items():
+            if name not in r.motors:
+                raise KeyError(f"robot {robot!r} has no motor {name!r}")
+            r.set_motor(name, math.inf if position is None else position, velocity)
+
+    def readings(self, robot: str) -> dict:
+        out = {}
+        for name, v in self.sim.robots[robot].readings.items():
+            out[name] = list(v) if isinstance(v, tuple) else v
+        return out
+
+    def round(self, commands: dict[str, dict], ms: int) -> dict[str, dict]:
+        """Apply every robot's commands, advance ``ms`` (0: only re-sense), read sensors."""
+        enabled = False
+        for robot, cmd in commands.items():
+            self.apply(robot, cmd)
+            enabled = enabled or bool(cmd.get("enable"))
+        basic = self.sim.getBasicTimeStep()
+        if ms % basic:
+            raise ValueError(f"step({ms}) is not a multiple of the basic time step {basic} ms")
+        if ms:
+            for _ in range(ms // basic):
+                self.sim.step()
+        elif enabled:
+            self.sim.sense()
+        return {r: self.readings(r) for r in commands}

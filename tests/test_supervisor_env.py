@@ -1,0 +1,234 @@
+"""The supervisor side in one process: the SupervisorEnv contract, RobotSupervisor, tasks."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from examples.cartpole.supervisor import CartPoleRobotSupervisor
+from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
+from supervisor_env import (
+    CSVSupervisorEnv,
+    DeepbotsSupervisorEnv,
+    EmitterReceiverSupervisorEnv,
+    RobotSupervisor,
+    RobotSupervisorEnv,
+    SupervisorCSV,
+    SupervisorEmitterReceiver,
+    SupervisorEnv,
+)
+from supervisor_env.tasks.navigation import REWARDS, StepState, wheel_velocities
+
+
+class Bare(SupervisorEnv):
+    """A supervisor without spaces and with deepbots' None info."""
+
+    def get_observations(self):
+        return np.zeros(1, np.float32)
+
+    def get_reward(self, action):
+        return 0.0
+
+    def get_info(self):
+        return None
+
+
+def test_deepbots_aliases():
+    assert DeepbotsSupervisorEnv is SupervisorEnv
+    assert EmitterReceiverSupervisorEnv is SupervisorEmitterReceiver
+    assert CSVSupervisorEnv is SupervisorCSV and RobotSupervisorEnv is RobotSupervisor
+
+
+def test_spaces_are_required_and_step_needs_reset():
+    env = Bare("nav_fixed_empty")
+    with pytest.raises(RuntimeError, match="before reset"):
+        env.step(np.zeros(1))
+    with pytest.raises(TypeError, match="observation_space is not set"):
+        env.reset()
+    env.observation_space = gym.spaces.Box(-1, 1, (1,))
+    env.action_space = gym.spaces.Box(-1, 1, (2,))
+    obs, info = env.reset(seed=0)
+    assert info == {}  # None from get_info becomes a valid info dict
+    with pytest.raises(NotImplementedError, match="no robot link"):
+        env.step(np.zeros(2))
+    env.close()
+
+
+def test_bad_arguments_are_named():
+    with pytest.raises(ValueError, match="render_mode='human'"):
+        Bare("nav_fixed_empty", render_mode="human")
+    with pytest.raises(ValueError, match="timestep=40"):
+        Bare("nav_fixed_empty", timestep=40)
+
+
+@pytest.fixture
+def nav():
+    env = EpuckNavigationRobotSupervisor("nav_fixed_empty", render_mode="rgb_array")
+    yield env
+    env.close()
+
+
+def test_reset_returns_a_real_observation(nav):
+    obs, info = nav.reset(seed=0)
+    assert obs.shape == (10,) and obs.dtype == np.float32 and nav.observation_space.contains(obs)
+    assert np.all(obs[:8] > 0)  # real IR values, not a placeholder of zeros
+    # robot (-0.35, -0.35) facing 45 deg, target (0.35, 0.35): straight ahead, 0.99 m away
+    assert obs[8] == pytest.approx(math.hypot(0.7, 0.7) / math.hypot(1, 1), abs=1e-3)
+    assert obs[9] == pytest.approx(0.0, abs=1e-3)
+    assert info["distance"] == pytest.approx(0.99, abs=1e-2) and info["success"] is False
+
+
+def test_driving_straight_reaches_the_target_with_the_seed_reward(nav):
+    nav.reset(seed=0)
+    rewards = []
+    for _ in range(400):
+        obs, r, terminated, truncated, info = nav.step(np.array([1.0, 0.0], np.float32))
+        rewards.append(r)
+        if terminated or truncated:
+            break
+    assert terminated and not truncated and info["success"]
+    assert rewards[-1] == 500.0 and all(-1.0 < r < 0 for r in rewards[:-1])
+    assert info["distance"] < nav.threshold
+    assert 200 < info["episode_steps"] < 320  # ~0.94 m at 0.128 m/s = 230 steps
+
+
+def test_collision_terminates_with_minus_ten():
+    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles")
+    env.reset(seed=0)
+    for _ in range(600):
+        _, r, terminated, truncated, info = env.step(np.array([1.0, 0.0], np.float32))
+        if terminated or truncated:
+            break
+    env.close()
+    assert terminated and info["collision"] and r == -10.0
+
+
+def test_truncation_at_the_step_limit():
+    env = EpuckNavigationRobotSupervisor("nav_fixed_empty", max_episode_steps=5)
+    env.reset(seed=0)
+    flags = [env.step(np.zeros(2, np.float32))[2:4] for _ in range(5)]
+    env.close()
+    assert flags == [(False, False)] * 4 + [(False, True)]
+
+
+def test_collision_need_not_terminate():
+    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", terminate_on_collision=False,
+                                         max_episode_steps=400)
+    env.reset(seed=0)
+    hits = 0
+    for _ in range(400):
+        _, r, terminated, truncated, info = env.step(np.array([1.0, 0.0], np.float32))
+        hits += info["collision"]
+        assert not terminated or info["success"]
+        if truncated:
+            break
+    env.close()
+    assert hits > 1
+
+
+def test_action_mapping_and_reward_presets():
+    assert wheel_velocities(1.0, 0.0, 6.28) == (6.28, 6.28)
+    assert wheel_velocities(0.0, 1.0, 6.28) == (-6.28, 6.28)  # wheel > 0 turns left
+    assert wheel_velocities(1.0, 1.0, 2.0) == (0.0, 2.0)  # clipped per wheel
+    seed = REWARDS["seed"]
+    assert seed(StepState(0.3, 0.3, True, False)) == -10.0
+    assert seed(StepState(0.01, 0.02, False, True)) == 500.0
+    assert seed(StepState(0.3, 0.31, False, False)) == -0.3
+    with pytest.raises(ValueError, match="reward='nope'"):
+        EpuckNavigationRobotSupervisor("nav_fixed_empty", reward="nope")
+
+
+def test_action_shape_is_checked(nav):
+    nav.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action of shape \(3,\), expected \(2,\)"):
+        nav.step(np.zeros(3))
+    with pytest.raises(ValueError, match="not finite"):
+        nav.step(np.array([np.nan, 0.0]))
+
+
+def test_render_is_a_top_view_with_the_target(nav):
+    nav.reset(seed=0)
+    frame = nav.render()
+    assert frame.shape == (320, 320, 3) and frame.dtype == np.uint8
+    red = (frame[:, :, 0] > 200) & (frame[:, :, 1] < 80) & (frame[:, :, 2] < 80)
+    rows, cols = np.nonzero(red)
+    assert red.sum() > 20
+    from worlds.render import world_to_pixel
+    col, row = world_to_pixel(0.35, 0.35, (1.0, 1.0))
+    assert abs(cols.mean() - col) < 4 and abs(rows.mean() - row) < 4
+
+
+def test_same_seed_same_episode():
+    def run(seed):
+        env = EpuckNavigationRobotSupervisor("nav_all_random")
+        obs, _ = env.reset(seed=seed)
+        rng = np.random.default_rng(1)
+        out = [obs]
+        for _ in range(80):
+            out.append(env.step(rng.uniform(-1, 1, 2).astype(np.float32))[0])
+        env.close()
+        return np.array(out)
+    a, b, c = run(5), run(5), run(6)
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
+
+
+@pytest.mark.parametrize("make", [
+    lambda: EpuckNavigationRobotSupervisor("nav_all_random"),
+    lambda: CartPoleRobotSupervisor(),
+])
+def test_check_env_single_process(make):
+    env = make()
+    check_env(env, skip_render_check=True)
+    env.close()
+
+
+def test_cartpole_task():
+    env = CartPoleRobotSupervisor()
+    obs, info = env.reset(seed=0)
+    assert obs.shape == (4,) and obs[1] == 0.0 and obs[3] == 0.0
+    assert abs(info["pole_angle"]) <= 0.05 and info["pole_angle"] != 0.0
+    steps = 0
+    while True:  # no action: the tilted pole falls
+        obs, r, terminated, truncated, info = env.step(np.zeros(1, np.float32))
+        steps += 1
+        assert r == 1.0
+        if terminated or truncated:
+            break
+    env.close()
+    assert terminated and abs(info["pole_angle"]) > math.radians(15) and steps < 200
+
+
+class Minimal(RobotSupervisor):
+    def __init__(self):
+        super().__init__("nav_fixed_empty")
+        self.observation_space = gym.spaces.Box(0, 5000, (1,))
+        self.action_space = gym.spaces.Box(-1, 1, (1,))
+        self.ps0 = self.getDevice("ps0")
+        self.ps0.enable(self.timestep)
+        self.motor = self.getDevice("left wheel motor")
+
+    def get_observations(self):
+        return np.array([self.ps0.getValue()], np.float32)
+
+    def get_reward(self, action):
+        return 0.0
+
+    def get_info(self):
+        return {}
+
+    def apply_action(self, action):
+        self.motor.setPosition(float("inf"))
+        self.motor.setVelocity(float(action[0]) * 6.0)
+
+
+def test_robot_supervisor_uses_the_device_api():
+    env = Minimal()
+    obs, _ = env.reset(seed=0)
+    assert obs[0] > 0  # sensors enabled in __init__ are read at reset
+    env.step(np.array([1.0]))
+    assert env.simulator.robots["EPUCK"].motors["left wheel motor"].velocity == 6.0
+    with pytest.raises(KeyError, match="no device 'lidar'"):
+        env.getDevice("lidar")
+    env.close()
