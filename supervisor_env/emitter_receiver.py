@@ -111,10 +111,11 @@ class SupervisorEmitterReceiver(SupervisorEnv):
         for name, ref in refs.items():
             if ref is None:
                 where = self.world.path or self.world.name
-                connect = ",".join(self.transport.listen) or "<your zenoh config>"
+                join = (f"--connect {','.join(self.transport.listen)}" if self.transport.listen
+                        else "--config <the robot's zenoh json5>")
                 print(f"zenbots: waiting for robot {name!r}: run\n  zenbots robot --world "
-                      f"{where} --robot {name} --run-id {self.transport.run_id} "
-                      f"--connect {connect}", file=sys.stderr, flush=True)
+                      f"{where} --robot {name} --run-id {self.transport.run_id} {join}",
+                      file=sys.stderr, flush=True)
                 continue
             p = SPAWN.Process(target=run_controller, name=f"controller-{name}", daemon=True,
                               args=(ref, name, self.transport.connector()))

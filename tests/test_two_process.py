@@ -199,3 +199,23 @@ def test_sb3_trains_on_the_two_process_env():
         assert env.action_space.contains(action)
     finally:
         env.close()
+
+
+LEAKY = """
+import numpy as np
+from examples.epuck_navigation.supervisor import EpuckNavigationSupervisor
+from transport import TransportConfig, ZenohBus
+bus = ZenohBus(TransportConfig.listener())
+bus.subscribe(bus.prefix + "/x", lambda data, key: None)  # a callback subscriber, never closed
+env = EpuckNavigationSupervisor("nav_fixed_empty")
+env.reset(seed=0)
+env.step(np.zeros(2, np.float32))
+print("done", flush=True)
+"""
+
+
+def test_no_hang_at_exit_even_without_close():
+    """zenoh hangs an exit with an open callback session; zenbots closes it at exit."""
+    r = subprocess.run([sys.executable, "-c", LEAKY], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 0 and r.stdout.strip() == "done", r.stderr

@@ -7,6 +7,9 @@ Both offer ``put(key, data)``, ``subscribe(key, callback)``, ``token(key)`` and
 
 from __future__ import annotations
 
+import atexit
+import threading
+import weakref
 from collections import defaultdict
 from collections.abc import Callable
 
@@ -64,7 +67,9 @@ class LocalBus:
 class ZenohBus:
     """A zenoh session. Reliable, BLOCK congestion control: nothing is dropped.
 
-    Use it as a context manager: a session left open can hang interpreter exit.
+    Use it as a context manager or call ``close()``. A session still open at interpreter
+    exit is closed by an exit hook, because an open zenoh session with callback
+    subscribers otherwise hangs the exit.
     """
 
     def __init__(self, config: TransportConfig):
@@ -72,6 +77,8 @@ class ZenohBus:
         self.prefix = config.prefix
         zenoh.init_log_from_env_or("error")
         self.session = zenoh.open(config.zenoh_config())
+        self._finalizer = weakref.finalize(self, _close_session, self.session)
+        _OPEN.add(self._finalizer)
         self._publishers: dict[str, zenoh.Publisher] = {}
         self._handles: list = []  # declared subscribers and tokens, kept alive until close
 
@@ -112,11 +119,37 @@ class ZenohBus:
 
     def close(self) -> None:
         if self.session is not None:
-            self.session.close()
+            self._publishers.clear()
+            self._handles.clear()
             self.session = None
+            _OPEN.discard(self._finalizer)
+            self._finalizer()
 
     def __enter__(self) -> ZenohBus:
         return self
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _close_session(session: zenoh.Session) -> None:
+    """Close once, at ``close()``, at garbage collection or at interpreter exit."""
+    session.close()
+
+
+_OPEN: set[weakref.finalize] = set()
+
+
+def _close_all() -> None:
+    for fin in list(_OPEN):
+        fin()
+    _OPEN.clear()
+
+
+# Interpreter exit first joins non-daemon threads, and an open session's callback
+# thread never ends, so plain atexit hooks would never run. threading's own exit hooks
+# run before that join (concurrent.futures uses them the same way).
+try:
+    threading._register_atexit(_close_all)
+except (AttributeError, RuntimeError):  # pragma: no cover - other interpreters
+    atexit.register(_close_all)

@@ -112,7 +112,7 @@ class _Inbox:
             self.cond.notify_all()
 
     def take(self, accept: Callable[[dict], bool], timeout: float, peer=None,
-             what: str = "") -> dict:
+             what: str = "", hint: str | None = None) -> dict:
         """Pop the first message that ``accept`` takes, dropping the ones it refuses."""
         deadline = time.monotonic() + timeout
         with self.cond:
@@ -125,9 +125,9 @@ class _Inbox:
                     peer.check()
                 left = deadline - time.monotonic()
                 if left <= 0:
+                    hint = hint or f"peer {getattr(peer, 'name', '?')!r} hung or stopped?"
                     raise PeerTimeoutError(f"no {what} on {self.key} within {timeout:g} s "
-                                           f"(peer {getattr(peer, 'name', '?')!r} hung or "
-                                           "stopped?)")
+                                           f"({hint})")
                 self.cond.wait(min(left, 0.05))
 
 
@@ -148,7 +148,9 @@ class ZenohStepClient:
     def hello(self, timeout: float | None = None) -> dict:
         """Wait for the simulator's hello and return its ``info``."""
         msg = self.inbox.take(lambda m: m.get("kind") == "hello", timeout or self.timeout,
-                              self.peer, "hello from the simulator")
+                              self.peer, "hello from the supervisor",
+                              "is it running with this run id, at a reachable endpoint, with "
+                              "matching TLS certificates and user/password?")
         return msg.get("info", {})
 
     def _notice(self, msg: dict) -> bool:
