@@ -35,7 +35,11 @@ def peer(cfg: TransportConfig) -> None:
         def raw_echo():
             pub = bus._publisher(f"{bus.prefix}/raw/pong")
             while not stop.is_set():
-                pub.put(raw_sub.recv().payload.to_bytes())  # blocking, like the layers
+                try:
+                    sample = raw_sub.recv()  # blocking, like the layers
+                except zenoh.ZError:  # the session closed under us: done
+                    return
+                pub.put(sample.payload.to_bytes())
 
         rx, tx = Receiver(bus, channel=1), Emitter(bus, channel=2)
         rx.enable(32)
