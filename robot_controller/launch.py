@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib
 import os
+import signal
 
 from transport import TransportConfig
 
@@ -31,11 +32,16 @@ def controller_environment(robot: str, config: TransportConfig) -> dict[str, str
             "ZENBOTS_TIMEOUT": repr(config.timeout_s)}
 
 
-def run_controller(ref: str, robot: str, config: TransportConfig) -> None:
+def run_controller(ref: str, robot: str, config: TransportConfig,
+                   ignore_sigint: bool = False) -> None:
     """Process entry point: build the controller class named by ``ref`` and run it.
 
-    The session is closed however the controller ends.
+    The session is closed however the controller ends. A controller started by its
+    supervisor ignores Ctrl-C (``ignore_sigint``): the terminal's SIGINT reaches the whole
+    process group, and the supervisor, not the signal, ends the controller.
     """
+    if ignore_sigint:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
     os.environ.update(controller_environment(robot, config))
     cls = import_ref(ref, "controller class")
     controller = cls()

@@ -13,6 +13,7 @@ file, optional) and ``ZENBOTS_TIMEOUT`` (seconds). The single-process
 
 from __future__ import annotations
 
+import math
 import os
 import threading
 import time
@@ -60,7 +61,9 @@ class Robot:
             self._bus, self._owns_bus = ZenohBus(config), True
             try:
                 self._peer = Peer(self._bus, SUPERVISOR)
-                link = ZenohStepClient(self._bus, name, config.timeout_s, self._peer, self._cond)
+                # Steps wait as long as the supervisor lives (it may pause to learn or to
+                # evaluate); its death or a frozen process (lease expiry) ends the wait.
+                link = ZenohStepClient(self._bus, name, None, self._peer, self._cond)
                 self._bus.token(alive_key(self._bus.prefix, name))
                 info = link.hello(config.timeout_s)
             except BaseException:
@@ -68,7 +71,6 @@ class Robot:
                 raise
         self._link, self._name = link, name or (info or {}).get("robot", "robot")
         self._info = info or {}
-        self._timeout = getattr(config, "timeout_s", 10.0)
         self._pending: dict[str, dict] = {"motors": {}, "enable": {}}
         self._readings: dict = {}
         self._devices: dict[str, object] = {}
@@ -135,10 +137,10 @@ class Robot:
 
     def wait_for_packet(self, receiver: Receiver, timeout: float | None = None) -> bool:
         """Block until ``receiver`` holds a packet (True), or until the supervisor starts a
-        new episode or ends the simulation (False). Raises
-        :class:`~transport.PeerDiedError` or :class:`~transport.PeerTimeoutError`."""
-        timeout = self._timeout if timeout is None else timeout
-        deadline = time.monotonic() + timeout
+        new episode or ends the simulation (False). Without ``timeout`` it waits as long as
+        the supervisor lives. Raises :class:`~transport.PeerDiedError` or
+        :class:`~transport.PeerTimeoutError`."""
+        deadline = math.inf if timeout is None else time.monotonic() + timeout
         with self._cond:
             while True:
                 if self._link.has_notice():

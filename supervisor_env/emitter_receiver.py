@@ -118,7 +118,7 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                       file=sys.stderr, flush=True)
                 continue
             p = SPAWN.Process(target=run_controller, name=f"controller-{name}", daemon=True,
-                              args=(ref, name, self.transport.connector()))
+                              args=(ref, name, self.transport.connector(), True))
             p.start()
             self.processes[name] = p
         for name, ref in refs.items():

@@ -87,9 +87,8 @@ class SupervisorEnv(gym.Env, abc.ABC):
                 raise TypeError(f"{type(self).__name__}.{attr} is not set: assign a "
                                 f"gymnasium.spaces object in __init__")
         super().reset(seed=seed)
-        self.simulator.reset(seed)
+        self.simulator.reset(seed, sense=False)
         self.randomize_episode()
-        self.simulator.sense()
         self.episode += 1
         self.episode_steps = 0
         self._begin_episode()
@@ -130,7 +129,9 @@ class SupervisorEnv(gym.Env, abc.ABC):
 
     # --- the step template ----------------------------------------------------------------
     def _begin_episode(self) -> None:
-        """Bring the controllers into the new episode (sensors read the reset state)."""
+        """Bring the controllers into the new episode; the sensors read the reset state
+        exactly once, after the controllers' pending commands (enables) are applied."""
+        self.simulator.sense()
 
     def _act(self, action) -> None:
         raise NotImplementedError(f"{type(self).__name__}: a plain SupervisorEnv has no "

@@ -53,17 +53,15 @@ class WorldHost:
         return out
 
     def round(self, commands: dict[str, dict], ms: int) -> dict[str, dict]:
-        """Apply every robot's commands, advance ``ms`` (0: only re-sense), read sensors."""
-        enabled = False
-        for robot, cmd in commands.items():
-            self.apply(robot, cmd)
-            enabled = enabled or bool(cmd.get("enable"))
+        """Apply every robot's commands, advance ``ms`` (0: only sense), read sensors."""
         basic = self.sim.getBasicTimeStep()
         if ms % basic:
             raise ValueError(f"step({ms}) is not a multiple of the basic time step {basic} ms")
+        for robot, cmd in commands.items():
+            self.apply(robot, cmd)
         if ms:
             for _ in range(ms // basic):
                 self.sim.step()
-        elif enabled:
+        else:  # the reset round: read the reset state once, with the devices now enabled
             self.sim.sense()
         return {r: self.readings(r) for r in commands}

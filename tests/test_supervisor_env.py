@@ -232,3 +232,22 @@ def test_robot_supervisor_uses_the_device_api():
     with pytest.raises(KeyError, match="no device 'lidar'"):
         env.getDevice("lidar")
     env.close()
+
+
+def test_a_seeded_episode_is_the_same_in_a_fresh_env_and_after_others():
+    def episode(env, seed):
+        obs, _ = env.reset(seed=seed)
+        out = [obs]
+        for a in np.random.default_rng(0).uniform(-1, 1, (40, 2)).astype(np.float32):
+            out.append(env.step(a)[0])
+        return np.array(out)
+
+    fresh = EpuckNavigationRobotSupervisor("nav_random_obstacles")
+    a = episode(fresh, 9)
+    fresh.close()
+    used = EpuckNavigationRobotSupervisor("nav_random_obstacles")
+    episode(used, 1)
+    episode(used, 2)
+    b = episode(used, 9)
+    used.close()
+    assert np.array_equal(a, b)

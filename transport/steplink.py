@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import collections
 import json
+import math
 import threading
 import time
 from collections.abc import Callable
@@ -111,10 +112,15 @@ class _Inbox:
             self.items.append(msg)
             self.cond.notify_all()
 
-    def take(self, accept: Callable[[dict], bool], timeout: float, peer=None,
+    def take(self, accept: Callable[[dict], bool], timeout: float | None, peer=None,
              what: str = "", hint: str | None = None) -> dict:
-        """Pop the first message that ``accept`` takes, dropping the ones it refuses."""
-        deadline = time.monotonic() + timeout
+        """Pop the first message that ``accept`` takes, dropping the ones it refuses.
+
+        ``timeout=None`` waits as long as ``peer`` lives (its death still ends the wait).
+        """
+        if timeout is None and peer is None:
+            raise ValueError("an unbounded wait needs a peer to watch")
+        deadline = math.inf if timeout is None else time.monotonic() + timeout
         with self.cond:
             while True:
                 while self.items:
@@ -133,9 +139,10 @@ class _Inbox:
 
 class ZenohStepClient:
     """Controller side over zenoh. ``cond`` may be shared with the robot's receivers, so
-    one wait wakes on a packet or on a notice (new episode, end)."""
+    one wait wakes on a packet or on a notice (new episode, end). With ``timeout=None`` a
+    step waits as long as the simulator lives: it may pause to learn or evaluate."""
 
-    def __init__(self, bus, robot: str, timeout: float = 10.0, peer=None,
+    def __init__(self, bus, robot: str, timeout: float | None = 10.0, peer=None,
                  cond: threading.Condition | None = None):
         self.bus, self.robot, self.timeout, self.peer = bus, robot, timeout, peer
         base = f"{bus.prefix}/step/{robot}"

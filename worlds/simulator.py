@@ -152,12 +152,13 @@ class Simulator:
         self.rng = np.random.default_rng(None if seed is None else [seed, 1])
 
     # --- stepping ----------------------------------------------------------------
-    def reset(self, seed: int | None = None) -> Layout:
+    def reset(self, seed: int | None = None, sense: bool = True) -> Layout:
         """Reset time, bodies and motors, applying the world's randomisation.
 
         With ``seed`` the layout and the sensor noise restart from that seed, so the
         same seed and actions give a bit-identical run. Without it they continue
-        their streams.
+        their streams. ``sense=False`` leaves the sensor cache empty for the caller to
+        fill once its devices are enabled (so the noise drawn never depends on history).
         """
         if seed is not None:
             self._seed(seed)
@@ -172,7 +173,8 @@ class Simulator:
                 self._add_obstacle(ob)
         self._place(layout)
         self.steps = 0
-        self._sense()
+        if sense:
+            self._sense()
         return layout
 
     def step(self) -> None:

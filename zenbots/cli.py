@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 from transport.config import EXTERNAL_ENDPOINT, EXTERNAL_RUN_ID
 from transport.errors import TransportError
@@ -66,6 +67,120 @@ def _cmd_robot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _load_agent(run_dir: Path, checkpoint: str | None, env):
+    from agents.checkpoint import latest_checkpoint, load_checkpoint
+    from agents.ddpg import DDPG
+    from agents.presets import DDPGConfig
+
+    path = Path(checkpoint) if checkpoint else latest_checkpoint(run_dir)
+    ck = load_checkpoint(path)
+    agent = DDPG(env.observation_space, env.action_space, DDPGConfig(**ck["ddpg"]))
+    agent.load_state_dict(ck["agent"])
+    return agent, path, ck["step"]
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    from agents.presets import preset
+    from agents.train import TrainConfig, Trainer
+    from zenbots.runs import RunSpec, make_env
+
+    if args.resume:
+        run_dir = Path(args.resume)
+        spec = RunSpec.load(run_dir)
+        for flag in ("world", "scheme", "preset", "seed", "out"):
+            if getattr(args, flag) is not None:
+                raise ValueError(f"--resume {run_dir}: --{flag} is fixed by the run; only "
+                                 "--steps may change")
+        if args.steps is not None:
+            spec.steps = args.steps
+    else:
+        if args.world is None or args.out is None:
+            raise ValueError("--world and --out are required (or --resume DIR)")
+        run_dir = Path(args.out)
+        if (run_dir / "run.json").exists():
+            raise ValueError(f"--out {run_dir} already holds a run; continue it with "
+                             f"--resume {run_dir}, or choose another --out")
+        spec = RunSpec(world=args.world, scheme=args.scheme or "two-process",
+                       preset=args.preset or "seed", seed=args.seed or 0,
+                       steps=args.steps or 100_000, eval_every=args.eval_every,
+                       eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every,
+                       log_every=args.log_every)
+        if args.max_episode_steps:
+            spec.env["max_episode_steps"] = args.max_episode_steps
+        load_world(spec.world)  # fail on a bad world before anything is written
+    cfg = preset(spec.preset)
+    if args.warmup is not None:
+        cfg = cfg.replace(warmup_steps=args.warmup)
+    spec.save(run_dir)
+    tc = TrainConfig(spec.steps, spec.seed, spec.eval_every, spec.eval_episodes,
+                     spec.checkpoint_every, spec.log_every)
+    trainer = Trainer(lambda: make_env(spec.world, spec.scheme, **spec.env), run_dir, cfg, tc,
+                      progress=not args.quiet)
+    print(f"zenbots train: {spec.world} ({spec.scheme}), preset {spec.preset}, seed "
+          f"{spec.seed}, {spec.steps} steps -> {run_dir}", file=sys.stderr)
+    summary = trainer.run(resume=bool(args.resume))
+    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    state = "interrupted, checkpoint saved" if summary["interrupted"] else "done"
+    print(f"zenbots train: {state} at step {summary['steps']} ({summary['episodes']} "
+          f"episodes, {summary['wall_s']:.0f} s); resume with: zenbots train --resume "
+          f"{run_dir}", file=sys.stderr)
+    return 130 if summary["interrupted"] else 0
+
+
+def _cmd_eval(args: argparse.Namespace) -> int:
+    from agents.evaluate import evaluate
+    from zenbots.runs import RunSpec, make_env
+
+    spec = RunSpec.load(Path(args.run))
+    env = make_env(args.world or spec.world, args.scheme or spec.scheme, **spec.env)
+    try:
+        agent, path, step = _load_agent(Path(args.run), args.checkpoint, env)
+        result = evaluate(agent.act, env, args.episodes, args.seed)
+    finally:
+        env.close()
+    result.update(world=args.world or spec.world, checkpoint=str(path), trained_steps=step)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(f"{result['world']}: {args.episodes} episodes, policy of step {step}: success "
+              f"{result['success_rate']:.0%}, collision {result['collision_rate']:.0%}, "
+              f"timeout {result['timeout_rate']:.0%}, mean return {result['mean_return']:.1f}, "
+              f"mean length {result['mean_episode_steps']:.0f} steps")
+    return 0
+
+
+def _cmd_render(args: argparse.Namespace) -> int:
+    from zenbots.media import render_episode
+    from zenbots.runs import RunSpec, make_env
+
+    spec = RunSpec.load(Path(args.run))
+    env = make_env(args.world or spec.world, "single-process", render_mode="rgb_array",
+                   **spec.env)
+    try:
+        agent, _, step = _load_agent(Path(args.run), args.checkpoint, env)
+        out = render_episode(agent.act, env, Path(args.out), args.seed)
+    finally:
+        env.close()
+    outcome = ("reached the target" if out["success"] else "collided" if out["collision"]
+               else "timed out")
+    print(f"{args.out}: {out['frames']} frames; the policy of step {step} {outcome} after "
+          f"{out['steps']} steps")
+    return 0
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from agents.metrics import read_metrics
+    from zenbots.media import plot_metrics
+    from zenbots.runs import RunSpec
+
+    spec = RunSpec.load(Path(args.run))
+    rows = read_metrics(Path(args.run))
+    plot_metrics(rows, Path(args.out), f"{spec.world} ({spec.scheme}), preset {spec.preset}, "
+                 f"seed {spec.seed}")
+    print(f"{args.out}: {sum(r['kind'] == 'episode' for r in rows)} episodes plotted")
+    return 0
+
+
 def _positive_float(text: str) -> float:
     try:
         v = float(text)
@@ -109,8 +224,49 @@ def build_parser() -> argparse.ArgumentParser:
                    f"(default {EXTERNAL_ENDPOINT} unless --config)")
     r.add_argument("--config", help="a zenoh json5 config file (routers, TLS, user/password)")
     r.add_argument("--timeout", type=_positive_float, default=10.0,
-                   help="seconds a wait may last before the supervisor counts as hung")
+                   help="seconds to wait for the supervisor to answer the join")
     r.set_defaults(func=_cmd_robot)
+
+    t = sub.add_parser("train", help="train DDPG on a world (two-process by default)")
+    t.add_argument("--world", help="bundled world name or path")
+    t.add_argument("--scheme", choices=("two-process", "single-process"))
+    t.add_argument("--preset", help="DDPG preset (default: seed)")
+    t.add_argument("--steps", type=_positive_int, help="total environment steps (100000)")
+    t.add_argument("--seed", type=int)
+    t.add_argument("--out", help="the run directory to create")
+    t.add_argument("--resume", metavar="DIR", help="continue the run in DIR exactly")
+    t.add_argument("--eval-every", type=int, default=10_000, help="steps between evaluations")
+    t.add_argument("--eval-episodes", type=_positive_int, default=10)
+    t.add_argument("--checkpoint-every", type=_positive_int, default=10_000)
+    t.add_argument("--log-every", type=_positive_int, default=1_000,
+                   help="steps per logged mean of the losses")
+    t.add_argument("--max-episode-steps", type=_positive_int, help="the env's step limit")
+    t.add_argument("--warmup", type=int, help="random steps before learning (preset's)")
+    t.add_argument("--quiet", action="store_true", help="no progress line")
+    t.set_defaults(func=_cmd_train)
+
+    e = sub.add_parser("eval", help="evaluate a run's policy without noise on fresh seeds")
+    e.add_argument("--run", required=True, help="a run directory")
+    e.add_argument("--episodes", type=_positive_int, default=20)
+    e.add_argument("--seed", type=int, default=0, help="evaluation seed (never a training one)")
+    e.add_argument("--world", help="evaluate in another world")
+    e.add_argument("--scheme", choices=("two-process", "single-process"))
+    e.add_argument("--checkpoint", help="a checkpoint file (default: the latest)")
+    e.add_argument("--json", action="store_true")
+    e.set_defaults(func=_cmd_eval)
+
+    g = sub.add_parser("render", help="a GIF of one evaluation episode, top view")
+    g.add_argument("--run", required=True)
+    g.add_argument("--out", required=True, help="the .gif to write")
+    g.add_argument("--seed", type=int, default=0)
+    g.add_argument("--world")
+    g.add_argument("--checkpoint")
+    g.set_defaults(func=_cmd_render)
+
+    q = sub.add_parser("plot", help="learning curves of a run as a PNG")
+    q.add_argument("--run", required=True)
+    q.add_argument("--out", required=True, help="the .png to write")
+    q.set_defaults(func=_cmd_plot)
     return p
 
 
@@ -121,6 +277,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"zenbots {args.command}: interrupted", file=sys.stderr)
         return 130
-    except (WorldError, ValueError, KeyError, RuntimeError, TransportError) as e:
+    except (WorldError, ValueError, KeyError, RuntimeError, TransportError,
+            FileNotFoundError) as e:
         print(f"zenbots {args.command}: error: {e}", file=sys.stderr)
         return 2

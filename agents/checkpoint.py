@@ -1,0 +1,63 @@
+"""Atomic checkpoints: a kill during a save never leaves the latest one unreadable.
+
+``<dir>/checkpoints/step_<N>.pt`` is written to a temporary file, flushed to disk and
+renamed into place; only then is ``latest.json`` (also replaced atomically) pointed at
+it. The newest ``keep`` checkpoints are kept.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import torch
+
+
+def _atomic_write(path: Path, write) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    try:
+        with open(tmp, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    dir_fd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(dir_fd)
+    finally:
+        os.close(dir_fd)
+
+
+def save_checkpoint(run_dir: Path, step: int, state: dict, keep: int = 2) -> Path:
+    ckdir = Path(run_dir) / "checkpoints"
+    ckdir.mkdir(parents=True, exist_ok=True)
+    path = ckdir / f"step_{step:09d}.pt"
+    _atomic_write(path, lambda f: torch.save(state, f))
+    _atomic_write(ckdir / "latest.json",
+                  lambda f: f.write(json.dumps({"file": path.name, "step": step}).encode()))
+    for old in sorted(ckdir.glob("step_*.pt"))[:-keep]:
+        old.unlink(missing_ok=True)
+    return path
+
+
+def latest_checkpoint(run_dir: Path) -> Path:
+    ckdir = Path(run_dir) / "checkpoints"
+    pointer = ckdir / "latest.json"
+    if not pointer.is_file():
+        raise FileNotFoundError(f"{run_dir}: no checkpoint (expected {pointer}); is this a "
+                                "zenbots run directory?")
+    path = ckdir / json.loads(pointer.read_text())["file"]
+    if not path.is_file():
+        raise FileNotFoundError(f"{pointer} names {path.name}, which is missing")
+    return path
+
+
+def load_checkpoint(path: Path) -> dict:
+    try:
+        return torch.load(path, map_location="cpu", weights_only=False)
+    except Exception as e:
+        raise ValueError(f"{path}: not a readable checkpoint ({e})") from None

@@ -1,0 +1,59 @@
+"""DDPG hyperparameters by name. ``seed`` is the report's Table 1 and §7.5.
+
+Where the report is silent or ambiguous, this is what ``seed`` chooses:
+
+- Actor output: the report ends the actor in a sigmoid. A sigmoid spans (0, 1) while
+  gas and wheel span [-1, 1], so the sigmoid is rescaled onto the action bounds,
+  ``low + (high - low) * sigmoid(x)``.
+- Critic output: the report lists "LeakyReLU -> LeakyReLU -> LeakyReLU -> ReLU". A ReLU
+  on Q would clamp the negative returns of the ``-d_target`` reward at 0 and stop all
+  learning, so the three LeakyReLUs are the 400, 300 and 200 layers and Q is linear.
+- OU noise: mu 0, theta 0.2, sigma 0.15 per control step (dt = 1); stationary std 0.25.
+- Warm-up: not given; 1,000 uniformly random steps fill the buffer before the policy
+  acts and the updates begin. One update per environment step after that.
+- Weight initialisation: PyTorch's defaults (not given).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class DDPGConfig:
+    actor_hidden: tuple[int, ...] = (400, 300, 200)
+    critic_hidden: tuple[int, ...] = (400, 300)  # on the observation; the action joins after
+    critic_head: tuple[int, ...] = (200,)  # on [features, action]
+    actor_output: str = "sigmoid"  # "sigmoid" (rescaled to the bounds) or "tanh"
+    batch_norm: bool = False  # on the observation input and the pre-action hidden layers
+    actor_lr: float = 2.5e-4
+    critic_lr: float = 2.5e-4
+    batch_size: int = 64
+    buffer_size: int = 1_000_000
+    tau: float = 0.001
+    gamma: float = 0.99
+    ou_mu: float = 0.0
+    ou_theta: float = 0.2
+    ou_sigma: float = 0.15
+    warmup_steps: int = 1_000
+    updates_per_step: int = 1
+    threads: int = 1
+
+    def replace(self, **changes) -> DDPGConfig:
+        unknown = set(changes) - {f.name for f in dataclasses.fields(self)}
+        if unknown:
+            raise ValueError(f"unknown DDPG settings: {', '.join(sorted(unknown))}")
+        return dataclasses.replace(self, **changes)
+
+
+PRESETS: dict[str, DDPGConfig] = {
+    "seed": DDPGConfig(),
+}
+
+
+def preset(name: str) -> DDPGConfig:
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise ValueError(f"preset {name!r}: expected one of {', '.join(PRESETS)}") from None

@@ -1,0 +1,206 @@
+"""The DDPG training loop: gymnasium in, checkpoints and metrics out. Resumes exactly.
+
+Everything that decides a run is seeded from one seed: the networks (torch), the replay
+sampling, the warm-up actions and the OU noise (numpy streams), and every episode's reset
+(:func:`~agents.evaluate.train_seed`). A checkpoint holds the networks, targets,
+optimisers, buffer, noise and RNG states and counters, and the actions of the episode in
+progress: on resume that episode is replayed from its reset seed (the envs are
+deterministic), so a resumed run continues bit for bit as an uninterrupted one would.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from agents.buffer import ReplayBuffer
+from agents.checkpoint import latest_checkpoint, load_checkpoint, save_checkpoint
+from agents.ddpg import DDPG
+from agents.evaluate import evaluate, train_seed
+from agents.metrics import Metrics
+from agents.noise import OUNoise
+from agents.presets import DDPGConfig
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    total_steps: int
+    seed: int = 0
+    eval_every: int = 10_000  # 0: no periodic evaluation
+    eval_episodes: int = 10
+    checkpoint_every: int = 10_000
+    log_every: int = 1_000  # mean losses over this many steps
+
+
+class Trainer:
+    def __init__(self, env_fn: Callable, run_dir: Path, ddpg: DDPGConfig, train: TrainConfig,
+                 eval_env_fn: Callable | None = None, progress: bool = True):
+        self.env_fn, self.eval_env_fn = env_fn, eval_env_fn or env_fn
+        self.run_dir, self.cfg, self.tc = Path(run_dir), ddpg, train
+        self.progress = progress
+        self.env = self.eval_env = self.agent = None
+        self.obs: np.ndarray | None = None  # the env's current observation
+        self._saved_at = -1
+        self.step = self.episode = 0
+        self.ep_return, self.ep_actions = 0.0, []
+        self.recent = deque(maxlen=20)  # (return, success) of the last episodes
+        self.losses: dict[str, list[float]] = {}
+        self.last_eval: dict | None = None
+
+    # --- set-up ----------------------------------------------------------------------
+    def _build(self) -> None:
+        self.env = self.env_fn()
+        obs_space, act_space = self.env.observation_space, self.env.action_space
+        seed = self.tc.seed
+        self.agent = DDPG(obs_space, act_space, self.cfg, seed)
+        self.rng = np.random.default_rng([seed, 1])  # warm-up actions
+        self.buffer = ReplayBuffer(obs_space.shape[0], act_space.shape[0],
+                                   self.cfg.buffer_size, np.random.default_rng([seed, 2]))
+        self.noise = OUNoise(act_space.shape[0], self.cfg.ou_mu, self.cfg.ou_theta,
+                             self.cfg.ou_sigma, np.random.default_rng([seed, 3]))
+        self.low, self.high = act_space.low, act_space.high
+
+    def state_dict(self) -> dict:
+        return {"format": 1, "step": self.step, "ddpg": dataclasses.asdict(self.cfg),
+                "train": dataclasses.asdict(self.tc), "agent": self.agent.state_dict(),
+                "buffer": self.buffer.state_dict(), "noise": self.noise.state_dict(),
+                "rng": self.rng.bit_generator.state, "torch_rng": torch.get_rng_state(),
+                "episode": self.episode, "ep_return": self.ep_return,
+                "ep_actions": np.array(self.ep_actions, np.float32), "obs": self.obs,
+                "recent": list(self.recent), "last_eval": self.last_eval,
+                "losses": {k: list(v) for k, v in self.losses.items()}}
+
+    def _load(self, ck: dict) -> None:
+        self.agent.load_state_dict(ck["agent"])
+        self.buffer.load_state_dict(ck["buffer"])
+        self.noise.load_state_dict(ck["noise"])
+        self.rng.bit_generator.state = ck["rng"]
+        torch.set_rng_state(ck["torch_rng"])
+        self.step, self.episode, self.ep_return = ck["step"], ck["episode"], ck["ep_return"]
+        self.ep_actions = list(ck["ep_actions"])
+        self.recent.extend(tuple(r) for r in ck["recent"])
+        self.last_eval = ck["last_eval"]
+        self.losses = {k: list(v) for k, v in ck["losses"].items()}
+
+    def _start_episode(self, replay: list | None = None) -> None:
+        self.obs = None
+        obs, _ = self.env.reset(seed=train_seed(self.tc.seed, self.episode))
+        for a in replay or ():  # bring the env back to where the checkpoint left it
+            obs, *_ = self.env.step(a)
+        self.obs = obs
+
+    def save(self) -> None:
+        if self._saved_at != self.step:
+            save_checkpoint(self.run_dir, self.step, self.state_dict())
+            self._saved_at = self.step
+
+    # --- the loop ------------------------------------------------------------------------
+    def run(self, resume: bool = False) -> dict:
+        """Train to ``total_steps``; returns a summary. Ctrl-C saves and stops cleanly."""
+        self._build()
+        ck = load_checkpoint(latest_checkpoint(self.run_dir)) if resume else None
+        if ck is not None:
+            self._load(ck)
+        self.metrics = Metrics(self.run_dir, resume_step=self.step if resume else None)
+        t0, s0, interrupted = time.monotonic(), self.step, False
+        try:
+            self._start_episode(self.ep_actions)
+            if ck is not None and ck["obs"] is not None and not np.array_equal(self.obs,
+                                                                               ck["obs"]):
+                raise RuntimeError("resume: replaying the interrupted episode did not reach "
+                                   "the checkpoint's observation; the env is not deterministic")
+            self._saved_at = self.step if ck is not None else -1
+            while self.step < self.tc.total_steps:
+                self._one_step()
+                self._periodic(t0, s0)
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            try:
+                if self.agent is not None:  # nothing is lost, however the run ends
+                    self.save()
+            finally:
+                self.metrics.close()
+                self.close()
+        if self.progress:
+            print(file=sys.stderr)
+        return {"steps": self.step, "episodes": self.episode, "interrupted": interrupted,
+                "wall_s": time.monotonic() - t0, "last_eval": self.last_eval}
+
+    def _one_step(self) -> None:
+        cfg, obs = self.cfg, self.obs
+        if self.step < cfg.warmup_steps:
+            action = self.rng.uniform(self.low, self.high).astype(np.float32)
+        else:
+            action = np.clip(self.agent.act(obs) + self.noise(), self.low, self.high).astype(
+                np.float32)
+        next_obs, reward, terminated, truncated, info = self.env.step(action)
+        self.buffer.add(obs, action, reward, next_obs, terminated)
+        self.obs = next_obs
+        self.ep_actions.append(action)
+        self.ep_return += float(reward)
+        self.step += 1
+        if self.step > cfg.warmup_steps:
+            for _ in range(cfg.updates_per_step):
+                for k, v in self.agent.update(*self.buffer.sample(cfg.batch_size)).items():
+                    self.losses.setdefault(k, []).append(v)
+        if not (terminated or truncated):
+            return
+        success = bool(info.get("success", False))
+        self.recent.append((self.ep_return, success))
+        self.metrics.log("episode", self.step, episode=self.episode, ret=self.ep_return,
+                         length=len(self.ep_actions), success=success,
+                         collision=bool(info.get("collision", False)), truncated=truncated)
+        self.episode += 1
+        self.ep_return, self.ep_actions = 0.0, []
+        self.noise.reset()
+        self._start_episode()
+
+    def _periodic(self, t0: float, s0: int) -> None:
+        tc, step = self.tc, self.step
+        if step % tc.log_every == 0 and self.losses:
+            self.metrics.log("train", step, **{k: float(np.mean(v))
+                                               for k, v in self.losses.items()})
+            self.losses = {}
+            self.metrics.flush()
+        if tc.eval_every and step % tc.eval_every == 0:
+            if self.eval_env is None:
+                self.eval_env = self.eval_env_fn()
+            self.last_eval = evaluate(self.agent.act, self.eval_env, tc.eval_episodes, tc.seed)
+            self.metrics.log("eval", step, **self.last_eval)
+        if step % tc.checkpoint_every == 0 or step == tc.total_steps:
+            self.save()
+        if self.progress and (step % 200 == 0 or step == tc.total_steps):
+            self._print_progress(t0, s0)
+
+    def _print_progress(self, t0: float, s0: int) -> None:
+        rate = (self.step - s0) / max(time.monotonic() - t0, 1e-9)
+        parts = [f"step {self.step}/{self.tc.total_steps}", f"{rate:.0f} steps/s",
+                 f"episodes {self.episode}"]
+        if self.recent:
+            parts.append(f"return {np.mean([r for r, _ in self.recent]):.1f}")
+            parts.append(f"success {np.mean([s for _, s in self.recent]):.0%}")
+        losses = getattr(self, "_shown_losses", None)
+        if self.losses:
+            losses = {k: v[-1] for k, v in self.losses.items()}
+            self._shown_losses = losses
+        if losses:
+            parts.append(f"critic {losses['critic_loss']:.3g} actor {losses['actor_loss']:.3g}")
+        if self.last_eval:
+            parts.append(f"eval success {self.last_eval['success_rate']:.0%}")
+        end = "\r" if sys.stderr.isatty() else "\n"
+        print(" | ".join(parts), end=end, file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        for env in (self.env, self.eval_env):
+            if env is not None:
+                env.close()
+        self.env = self.eval_env = None

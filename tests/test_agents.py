@@ -1,0 +1,209 @@
+"""agents/: the DDPG core, its noise and buffer, checkpoints, and exact resume."""
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+from gymnasium import spaces
+
+from agents.buffer import ReplayBuffer
+from agents.checkpoint import latest_checkpoint, load_checkpoint, save_checkpoint
+from agents.ddpg import DDPG
+from agents.evaluate import eval_seed, evaluate, train_seed
+from agents.metrics import read_metrics
+from agents.noise import OUNoise
+from agents.presets import DDPGConfig, preset
+from agents.train import TrainConfig, Trainer
+
+OBS = spaces.Box(-1, 1, (3,), np.float32)
+ACT = spaces.Box(-1, 1, (2,), np.float32)
+SMALL = DDPGConfig(actor_hidden=(16, 16), critic_hidden=(16, 16), critic_head=(8,),
+                   warmup_steps=50, buffer_size=1000)
+
+
+def test_seed_preset_is_table_1():
+    c = preset("seed")
+    assert (c.actor_hidden, c.critic_hidden, c.critic_head) == ((400, 300, 200), (400, 300),
+                                                               (200,))
+    assert (c.actor_lr, c.critic_lr, c.batch_size, c.buffer_size, c.tau, c.gamma) == (
+        2.5e-4, 2.5e-4, 64, 1_000_000, 0.001, 0.99)
+    assert (c.ou_mu, c.ou_theta, c.ou_sigma) == (0.0, 0.2, 0.15)
+    with pytest.raises(ValueError, match="preset 'nope'"):
+        preset("nope")
+    with pytest.raises(ValueError, match="unknown DDPG settings: lr"):
+        c.replace(lr=1)
+
+
+def test_networks_have_the_seed_shapes():
+    agent = DDPG(spaces.Box(-1, 1, (10,)), ACT, preset("seed"))
+    widths = [m.out_features for m in agent.actor.modules() if isinstance(m, torch.nn.Linear)]
+    assert widths == [400, 300, 200, 2]
+    lin = [m for m in agent.critic.modules() if isinstance(m, torch.nn.Linear)]
+    assert [(m.in_features, m.out_features) for m in lin] == [(10, 400), (400, 300),
+                                                              (302, 200), (200, 1)]
+    a = agent.act(np.zeros(10, np.float32))
+    assert a.shape == (2,) and np.all(np.abs(a) < 1)  # the rescaled sigmoid stays in bounds
+
+
+def test_td_target_masks_terminated_only():
+    agent = DDPG(OBS, ACT, SMALL, seed=0)
+    rew = torch.tensor([1.0, 1.0, -2.0])
+    nxt = torch.tensor([[0.1, 0.2, 0.3], [0.1, 0.2, 0.3], [-0.5, 0.0, 0.5]])
+    term = torch.tensor([0.0, 1.0, 0.0])  # the first and last are truncations or mid-episode
+    with torch.no_grad():
+        q_next = agent.critic_target(nxt, agent.actor_target(nxt))
+    y = agent.td_target(rew, nxt, term)
+    assert y[0] == pytest.approx(1.0 + 0.99 * q_next[0].item())
+    assert y[1] == 1.0  # terminal: no bootstrap
+    assert y[2] == pytest.approx(-2.0 + 0.99 * q_next[2].item())
+    assert q_next[0] != 0
+
+
+def test_update_moves_targets_by_tau_and_freezes_the_critic_for_the_actor():
+    agent = DDPG(OBS, ACT, SMALL.replace(tau=0.5), seed=0)
+    before = [p.clone() for p in agent.critic_target.parameters()]
+    rng = np.random.default_rng(0)
+    batch = (rng.random((8, 3), dtype=np.float32), rng.random((8, 2), dtype=np.float32),
+             rng.random(8, dtype=np.float32), rng.random((8, 3), dtype=np.float32),
+             np.zeros(8, np.float32))
+    out = agent.update(*batch)
+    assert set(out) == {"critic_loss", "actor_loss", "q"}
+    for b, t, s in zip(before, agent.critic_target.parameters(), agent.critic.parameters(),
+                       strict=True):
+        assert torch.allclose(t, b + 0.5 * (s - b))
+    assert all(p.requires_grad for p in agent.critic.parameters())
+    assert all(p.grad is None or p.grad.abs().sum() > 0 for p in agent.actor.parameters())
+
+
+def test_ou_noise_statistics():
+    noise = OUNoise(2, 0.0, 0.2, 0.15, np.random.default_rng(0))
+    x = np.array([noise() for _ in range(200_000)])
+    stationary = 0.15 / np.sqrt(1 - 0.8**2)  # 0.25
+    assert np.abs(x.mean(0)).max() < 0.01
+    assert x.std(0) == pytest.approx([stationary] * 2, rel=0.03)
+    lag1 = [np.corrcoef(x[:-1, i], x[1:, i])[0, 1] for i in range(2)]
+    assert lag1 == pytest.approx([0.8, 0.8], abs=0.01)
+    noise.reset()
+    assert np.all(noise.x == 0)
+
+
+def test_buffer_wraps_around_and_round_trips():
+    buf = ReplayBuffer(1, 1, 5, np.random.default_rng(0))
+    for i in range(7):
+        buf.add([i], [i], i, [i + 1], i == 6)
+    assert len(buf) == 5 and buf.ptr == 2
+    assert buf.obs[:, 0].tolist() == [5, 6, 2, 3, 4]  # 0 and 1 were overwritten
+    assert buf.term.tolist() == [0, 1, 0, 0, 0]
+    obs, *_ = buf.sample(100)
+    assert set(obs[:, 0].tolist()) == {2, 3, 4, 5, 6}
+    other = ReplayBuffer(1, 1, 5, np.random.default_rng(9))
+    other.load_state_dict(buf.state_dict())
+    assert np.array_equal(other.obs, buf.obs) and other.ptr == 2
+    assert np.array_equal(other.sample(10)[0], buf.sample(10)[0])  # the RNG state too
+    assert ReplayBuffer(10, 2, 1_000_000, np.random.default_rng(0)).nbytes == 96_000_000
+
+
+def test_an_interrupted_save_leaves_the_previous_checkpoint(tmp_path, monkeypatch):
+    save_checkpoint(tmp_path, 10, {"step": 10, "w": torch.ones(3)})
+
+    def dying_save(obj, f):
+        f.write(b"half a checkpoint")
+        raise KeyboardInterrupt  # killed mid-write
+
+    monkeypatch.setattr(torch, "save", dying_save)
+    with pytest.raises(KeyboardInterrupt):
+        save_checkpoint(tmp_path, 20, {"step": 20})
+    latest = latest_checkpoint(tmp_path)
+    assert load_checkpoint(latest)["step"] == 10
+    assert not list((tmp_path / "checkpoints").glob("*.tmp"))
+    (tmp_path / "checkpoints" / "latest.json").write_text(json.dumps({"file": "gone.pt"}))
+    with pytest.raises(FileNotFoundError, match="gone.pt, which is missing"):
+        latest_checkpoint(tmp_path)
+
+
+def test_checkpoints_keep_the_newest_two(tmp_path):
+    for step in (1, 2, 3):
+        save_checkpoint(tmp_path, step, {"step": step})
+    names = sorted(p.name for p in (tmp_path / "checkpoints").glob("*.pt"))
+    assert names == ["step_000000002.pt", "step_000000003.pt"]
+
+
+def test_train_and_eval_seeds_never_meet():
+    train = {train_seed(s, i) for s in range(3) for i in range(2000)}
+    ev = {eval_seed(s, i) for s in range(3) for i in range(2000)}
+    assert not train & ev and len(train) == 6000
+
+
+class Corridor(gym.Env):
+    """Walk right to x >= 1 (terminated), or time out after 20 steps (truncated)."""
+
+    observation_space = spaces.Box(-5, 5, (3,), np.float32)
+    action_space = ACT
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.x, self.t = float(self.np_random.uniform(-0.5, 0.5)), 0
+        return self._obs(), {}
+
+    def _obs(self):
+        return np.array([self.x, self.t / 20, 1.0], np.float32)
+
+    def step(self, action):
+        self.x += 0.1 * float(action[0])
+        self.t += 1
+        done = self.x >= 1.0
+        return self._obs(), float(done) - 0.01, done, self.t >= 20 and not done, {
+            "success": done}
+
+
+def test_buffer_stores_terminated_not_truncated(tmp_path):
+    trainer = Trainer(Corridor, tmp_path, SMALL.replace(warmup_steps=400),
+                      TrainConfig(400, seed=0, eval_every=0, checkpoint_every=1000),
+                      progress=False)
+    trainer.run()
+    ck = load_checkpoint(latest_checkpoint(tmp_path))
+    episodes = [r for r in read_metrics(tmp_path) if r["kind"] == "episode"]
+    terminated = sum(not r["truncated"] for r in episodes)
+    assert ck["buffer"]["term"].sum() == terminated
+    assert any(r["truncated"] for r in episodes)
+
+
+def test_evaluation_is_noise_free_and_repeatable():
+    agent = DDPG(Corridor.observation_space, ACT, SMALL, seed=3)
+    env = Corridor()
+    a, b = evaluate(agent.act, env, 3, seed=5), evaluate(agent.act, env, 3, seed=5)
+    assert a == b and set(a) == {"episodes", "success_rate", "collision_rate", "timeout_rate",
+                                 "mean_return", "mean_episode_steps"}
+
+
+def _state(run_dir):
+    ck = load_checkpoint(latest_checkpoint(run_dir))
+    return ck, [r for r in read_metrics(run_dir)]
+
+
+def test_resume_equals_an_uninterrupted_run(tmp_path):
+    from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
+
+    def env():
+        return EpuckNavigationRobotSupervisor("nav_random_empty", max_episode_steps=120)
+
+    cfg = SMALL.replace(warmup_steps=100)
+
+    def tc(steps):
+        return TrainConfig(steps, seed=4, eval_every=200, eval_episodes=1, checkpoint_every=130,
+                           log_every=50)
+
+    Trainer(env, tmp_path / "whole", cfg, tc(520), progress=False).run()
+    Trainer(env, tmp_path / "split", cfg, tc(290), progress=False).run()  # stops mid-episode
+    Trainer(env, tmp_path / "split", cfg, tc(520), progress=False).run(resume=True)
+    (a, ma), (b, mb) = _state(tmp_path / "whole"), _state(tmp_path / "split")
+    assert a["step"] == b["step"] == 520 and a["episode"] == b["episode"] > 3
+    for k in a["agent"]["actor"]:
+        assert torch.equal(a["agent"]["actor"][k], b["agent"]["actor"][k]), k
+    for k in a["agent"]["critic_target"]:
+        assert torch.equal(a["agent"]["critic_target"][k], b["agent"]["critic_target"][k]), k
+    assert np.array_equal(a["buffer"]["obs"], b["buffer"]["obs"])
+    assert np.array_equal(a["noise"]["x"], b["noise"]["x"])
+    assert ma == mb  # the same episodes, losses and evaluations, row for row

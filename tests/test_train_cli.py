@@ -1,0 +1,114 @@
+"""The training workflow through the command line: train, eval, render, plot, Ctrl-C, resume."""
+
+import json
+import os
+import signal
+import struct
+import subprocess
+import sys
+import time
+
+import pytest
+from PIL import Image
+
+from agents.checkpoint import latest_checkpoint, load_checkpoint
+from agents.metrics import read_metrics
+from zenbots.cli import main
+
+SHORT = ["--world", "nav_random_empty", "--steps", "400", "--warmup", "150", "--seed", "2",
+         "--eval-every", "200", "--eval-episodes", "1", "--checkpoint-every", "200",
+         "--max-episode-steps", "100", "--log-every", "100", "--quiet"]
+
+
+def tfrecords(path) -> list[bytes]:
+    """The records of a TensorBoard event file (length-prefixed, CRC-framed)."""
+    data, out, i = path.read_bytes(), [], 0
+    while i < len(data):
+        (n,) = struct.unpack_from("<Q", data, i)
+        out.append(data[i + 12:i + 12 + n])
+        i += 12 + n + 4
+    return out
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("runs") / "demo"
+    assert main(["train", *SHORT, "--out", str(out)]) == 0  # two-process by default
+    return out
+
+
+def test_train_writes_checkpoint_metrics_and_events(run):
+    ck = load_checkpoint(latest_checkpoint(run))
+    assert ck["step"] == 400 and ck["buffer"]["size"] == 400
+    spec = json.loads((run / "run.json").read_text())
+    assert spec["scheme"] == "two-process" and spec["env"] == {"max_episode_steps": 100}
+    rows = read_metrics(run)
+    kinds = {r["kind"] for r in rows}
+    assert kinds == {"episode", "train", "eval"}
+    assert sum(r["kind"] == "eval" for r in rows) == 2
+    events = list((run / "tensorboard").glob("events.out.tfevents.*"))
+    records = b"".join(tfrecords(events[0]))
+    assert b"episode/ret" in records and b"train/critic_loss" in records
+    assert b"eval/success_rate" in records
+
+
+def test_eval_json_keys(run, capsys):
+    assert main(["eval", "--run", str(run), "--episodes", "2", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ("episodes", "success_rate", "collision_rate", "timeout_rate", "mean_return",
+                "mean_episode_steps"):
+        assert key in out
+    assert out["episodes"] == 2 and out["success_rate"] + out["collision_rate"] + out[
+        "timeout_rate"] <= 1.0 + 1e-9
+
+
+def test_plot_and_render(run, tmp_path):
+    png, gif = tmp_path / "curves.png", tmp_path / "episode.gif"
+    assert main(["plot", "--run", str(run), "--out", str(png)]) == 0
+    assert main(["render", "--run", str(run), "--out", str(gif)]) == 0
+    assert Image.open(png).size[0] > 500
+    img = Image.open(gif)
+    assert img.n_frames > 20 and img.size == (320, 320)
+
+
+def test_bad_invocations_are_named(run, tmp_path, capsys):
+    assert main(["train", *SHORT, "--out", str(run)]) == 2
+    assert "already holds a run; continue it with --resume" in capsys.readouterr().err
+    assert main(["train", "--resume", str(run), "--world", "nav_fixed_empty"]) == 2
+    assert "--world is fixed by the run" in capsys.readouterr().err
+    assert main(["eval", "--run", str(tmp_path / "nothing")]) == 2
+    assert "no run.json" in capsys.readouterr().err
+    assert main(["train", "--world", "nav_nowhere", "--out", str(tmp_path / "x")]) == 2
+    assert "no such world file or bundled world" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()  # nothing written for a bad world
+
+
+def test_ctrl_c_saves_stops_the_robot_and_resumes(tmp_path):
+    out = tmp_path / "interrupted"
+    cmd = [sys.executable, "-m", "zenbots", "train", *SHORT[:-1], "--steps", "100000",
+           "--eval-every", "0", "--out", str(out)]
+    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        for line in proc.stderr:  # progress lines
+            if line.startswith("step 400/"):
+                break
+        os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole group
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, err
+    assert "interrupted, checkpoint saved" in err and "Traceback" not in err
+    ck = load_checkpoint(latest_checkpoint(out))
+    assert ck["step"] >= 400
+    deadline = time.monotonic() + 10  # the controller process is gone too (zombies of the
+    while time.monotonic() < deadline:  # exited group are reaped by init within a second)
+        try:
+            os.killpg(proc.pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.1)
+    else:
+        pytest.fail("processes of the training run outlived it")
+    assert main(["train", "--resume", str(out), "--steps", str(ck["step"] + 50), "--quiet"]) == 0
+    assert load_checkpoint(latest_checkpoint(out))["step"] == ck["step"] + 50
