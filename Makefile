@@ -13,8 +13,19 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -e '.[dev]'
 	touch $(STAMP)
 
+DEMO := runs/demo
+
+# A short two-process DDPG training of nav_random_empty, then its evaluation, plot and GIF.
 demo: $(STAMP)
-	$(BIN)/zenbots sim --world nav_all_random --steps 300 --seed 1
+	rm -rf $(DEMO)
+	$(BIN)/zenbots train --world nav_random_empty --steps 6000 --seed 1 --out $(DEMO) \
+		--eval-every 3000 --eval-episodes 5 --max-episode-steps 300
+	$(BIN)/zenbots eval --run $(DEMO) --episodes 10
+	$(BIN)/zenbots plot --run $(DEMO) --out $(DEMO)/curves.png
+	$(BIN)/zenbots render --run $(DEMO) --out $(DEMO)/episode.gif
+	@echo "demo done: learning curves in $(DEMO)/curves.png, an episode in $(DEMO)/episode.gif,"
+	@echo "metrics in $(DEMO)/metrics.jsonl and $(DEMO)/tensorboard; continue it with"
+	@echo "  $(BIN)/zenbots train --resume $(DEMO) --steps 100000"
 
 test: $(STAMP)
 	$(BIN)/ruff check .
