@@ -1,7 +1,9 @@
-"""DDPG (Lillicrap et al. 2016) as the seed uses it, readable top to bottom.
+"""DDPG (Lillicrap et al. 2016) as the seed uses it, readable top to bottom, with TD3's
+three fixes (Fujimoto et al. 2018) as options: twin critics (the target takes their
+minimum), target policy smoothing, and a delayed actor.
 
 Efficient on a CPU: one thread by default, fused Adam, ``torch._foreach_lerp_`` soft
-updates, and the critic's parameters frozen during the actor step (no wasted gradients).
+updates, and the critics' parameters frozen during the actor step (no wasted gradients).
 """
 
 from __future__ import annotations
@@ -34,17 +36,22 @@ class DDPG:
             np.float32)
         self.actor = Actor(obs_dim, act_dim, config.actor_hidden, self.low, self.high,
                            config.actor_output, config.batch_norm)
-        self.critic = Critic(obs_dim, act_dim, config.critic_hidden, config.critic_head,
-                             config.batch_norm)
+        n_critics = 2 if config.twin_critics else 1
+        self.critics = torch.nn.ModuleList(
+            Critic(obs_dim, act_dim, config.critic_hidden, config.critic_head,
+                   config.batch_norm) for _ in range(n_critics))
+        self.critic = self.critics[0]  # the one the actor climbs
         self.actor_target = copy.deepcopy(self.actor).eval()
-        self.critic_target = copy.deepcopy(self.critic).eval()
-        for p in (*self.actor_target.parameters(), *self.critic_target.parameters()):
+        self.critic_targets = copy.deepcopy(self.critics).eval()
+        self.critic_target = self.critic_targets[0]
+        for p in (*self.actor_target.parameters(), *self.critic_targets.parameters()):
             p.requires_grad_(False)
         self.actor_opt = torch.optim.Adam(self.actor.parameters(), config.actor_lr, fused=True)
-        self.critic_opt = torch.optim.Adam(self.critic.parameters(), config.critic_lr,
+        self.critic_opt = torch.optim.Adam(self.critics.parameters(), config.critic_lr,
                                            fused=True)
-        self._sources = _floats(self.actor) + _floats(self.critic)
-        self._targets = _floats(self.actor_target) + _floats(self.critic_target)
+        self._low_t, self._high_t = torch.from_numpy(self.low), torch.from_numpy(self.high)
+        self._sources = _floats(self.actor) + _floats(self.critics)
+        self._targets = _floats(self.actor_target) + _floats(self.critic_targets)
         self.updates = 0
         self._training: bool | None = None
 
@@ -52,7 +59,7 @@ class DDPG:
         """Switch train/eval mode (BatchNorm) only when it changes: the switch costs ~20 us."""
         if self._training is not training:
             self.actor.train(training)
-            self.critic.train(training)
+            self.critics.train(training)
             self._training = training
 
     def act(self, obs: np.ndarray) -> np.ndarray:
@@ -63,56 +70,69 @@ class DDPG:
             return self.actor(x)[0].numpy()
 
     def update(self, obs, act, rew, next_obs, terminated) -> dict[str, float]:
-        """One gradient step of critic and actor and a soft target update.
+        """One gradient step of the critic(s); every ``policy_delay``-th call also one of
+        the actor and a soft target update.
 
         The TD target masks ``terminated`` only, so a time-limit truncation bootstraps.
         """
+        cfg = self.config
         obs, act, rew, next_obs, term = (torch.as_tensor(x) for x in
                                          (obs, act, rew, next_obs, terminated))
         self._mode(True)
         y = self.td_target(rew, next_obs, term)
-        q = self.critic(obs, act)
-        critic_loss = F.mse_loss(q, y)
+        qs = [c(obs, act) for c in self.critics]
+        critic_loss = sum(F.mse_loss(q, y) for q in qs)
         self.critic_opt.zero_grad(set_to_none=True)
         critic_loss.backward()
         self.critic_opt.step()
+        self.updates += 1
+        out = {"critic_loss": critic_loss.item(), "q": qs[0].mean().item()}
+        if self.updates % cfg.policy_delay:
+            return out
 
-        for p in self.critic.parameters():
+        for p in self.critics.parameters():
             p.requires_grad_(False)
         actor_loss = -self.critic(obs, self.actor(obs)).mean()
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
         self.actor_opt.step()
-        for p in self.critic.parameters():
+        for p in self.critics.parameters():
             p.requires_grad_(True)
 
         with torch.no_grad():
-            torch._foreach_lerp_(self._targets, self._sources, self.config.tau)
-        self.updates += 1
-        return {"critic_loss": critic_loss.item(), "actor_loss": actor_loss.item(),
-                "q": q.mean().item()}
+            torch._foreach_lerp_(self._targets, self._sources, cfg.tau)
+        out["actor_loss"] = actor_loss.item()
+        return out
 
     def td_target(self, rew, next_obs, terminated) -> torch.Tensor:
-        """``r + gamma (1 - terminated) Q'(s', mu'(s'))``: a truncated transition
-        (``terminated`` 0) bootstraps from its true next observation."""
+        """``r + gamma (1 - terminated) min_i Q'_i(s', mu'(s') + eps)``: a truncated
+        transition (``terminated`` 0) bootstraps from its true next observation. ``eps`` is
+        TD3's clipped target noise (0 for DDPG); with one critic the min is that critic."""
+        cfg = self.config
         with torch.no_grad():
             next_obs = torch.as_tensor(next_obs)
-            q_next = self.critic_target(next_obs, self.actor_target(next_obs))
-            return torch.as_tensor(rew) + self.config.gamma * (
-                1.0 - torch.as_tensor(terminated)) * q_next
+            a = self.actor_target(next_obs)
+            if cfg.target_noise > 0:
+                eps = (torch.randn_like(a) * cfg.target_noise).clamp(-cfg.target_noise_clip,
+                                                                     cfg.target_noise_clip)
+                a = torch.maximum(torch.minimum(a + eps, self._high_t), self._low_t)
+            q_next = self.critic_targets[0](next_obs, a)
+            for c in self.critic_targets[1:]:
+                q_next = torch.minimum(q_next, c(next_obs, a))
+            return torch.as_tensor(rew) + cfg.gamma * (1.0 - torch.as_tensor(terminated)) * q_next
 
     def state_dict(self) -> dict:
-        return {"actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
+        return {"actor": self.actor.state_dict(), "critic": self.critics.state_dict(),
                 "actor_target": self.actor_target.state_dict(),
-                "critic_target": self.critic_target.state_dict(),
+                "critic_target": self.critic_targets.state_dict(),
                 "actor_opt": self.actor_opt.state_dict(),
                 "critic_opt": self.critic_opt.state_dict(), "updates": self.updates}
 
     def load_state_dict(self, state: dict) -> None:
         self.actor.load_state_dict(state["actor"])
-        self.critic.load_state_dict(state["critic"])
+        self.critics.load_state_dict(state["critic"])
         self.actor_target.load_state_dict(state["actor_target"])
-        self.critic_target.load_state_dict(state["critic_target"])
+        self.critic_targets.load_state_dict(state["critic_target"])
         self.actor_opt.load_state_dict(state["actor_opt"])
         self.critic_opt.load_state_dict(state["critic_opt"])
         self.updates = state["updates"]

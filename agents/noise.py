@@ -31,3 +31,33 @@ class OUNoise:
     def load_state_dict(self, state: dict) -> None:
         self.x[:] = state["x"]
         self.rng.bit_generator.state = state["rng"]
+
+
+class GaussianNoise:
+    """Independent ``N(0, sigma^2)`` per step (TD3's exploration)."""
+
+    def __init__(self, size: int, sigma: float, rng: np.random.Generator):
+        if sigma < 0:
+            raise ValueError(f"Gaussian noise needs sigma >= 0, got {sigma}")
+        self.size, self.sigma, self.rng = size, sigma, rng
+
+    def reset(self) -> None:
+        pass
+
+    def __call__(self) -> np.ndarray:
+        return self.sigma * self.rng.standard_normal(self.size)
+
+    def state_dict(self) -> dict:
+        return {"x": np.zeros(self.size), "rng": self.rng.bit_generator.state}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.rng.bit_generator.state = state["rng"]
+
+
+def make_noise(config, size: int, rng: np.random.Generator):
+    """The exploration noise a :class:`~agents.presets.DDPGConfig` names."""
+    if config.exploration == "ou":
+        return OUNoise(size, config.ou_mu, config.ou_theta, config.ou_sigma, rng)
+    if config.exploration == "gaussian":
+        return GaussianNoise(size, config.gaussian_sigma, rng)
+    raise ValueError(f"exploration {config.exploration!r}: expected 'ou' or 'gaussian'")

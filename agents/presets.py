@@ -33,9 +33,15 @@ class DDPGConfig:
     buffer_size: int = 1_000_000
     tau: float = 0.001
     gamma: float = 0.99
+    exploration: str = "ou"  # "ou" or "gaussian"
     ou_mu: float = 0.0
     ou_theta: float = 0.2
     ou_sigma: float = 0.15
+    gaussian_sigma: float = 0.1  # std of "gaussian" exploration, in action units
+    twin_critics: bool = False  # TD3: the target is the minimum of two critics
+    target_noise: float = 0.0  # TD3: std of the target policy smoothing noise
+    target_noise_clip: float = 0.5
+    policy_delay: int = 1  # TD3: actor and target updates every this many critic updates
     warmup_steps: int = 1_000
     updates_per_step: int = 1
     threads: int = 1
@@ -49,6 +55,12 @@ class DDPGConfig:
 
 PRESETS: dict[str, DDPGConfig] = {
     "seed": DDPGConfig(),
+    # TD3's fixes on a smaller, faster DDPG; used with the task's "progress" reward.
+    "tuned": DDPGConfig(actor_hidden=(256, 256), critic_hidden=(256,), critic_head=(256,),
+                        actor_output="tanh", actor_lr=1e-3, critic_lr=1e-3, batch_size=128,
+                        tau=0.005, exploration="gaussian", gaussian_sigma=0.2,
+                        twin_critics=True, target_noise=0.2, target_noise_clip=0.5,
+                        policy_delay=2, warmup_steps=5_000),
 }
 
 

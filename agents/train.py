@@ -26,7 +26,7 @@ from agents.checkpoint import latest_checkpoint, load_checkpoint, save_checkpoin
 from agents.ddpg import DDPG
 from agents.evaluate import evaluate, train_seed
 from agents.metrics import Metrics
-from agents.noise import OUNoise
+from agents.noise import make_noise
 from agents.presets import DDPGConfig
 
 
@@ -64,8 +64,7 @@ class Trainer:
         self.rng = np.random.default_rng([seed, 1])  # warm-up actions
         self.buffer = ReplayBuffer(obs_space.shape[0], act_space.shape[0],
                                    self.cfg.buffer_size, np.random.default_rng([seed, 2]))
-        self.noise = OUNoise(act_space.shape[0], self.cfg.ou_mu, self.cfg.ou_theta,
-                             self.cfg.ou_sigma, np.random.default_rng([seed, 3]))
+        self.noise = make_noise(self.cfg, act_space.shape[0], np.random.default_rng([seed, 3]))
         self.low, self.high = act_space.low, act_space.high
 
     def state_dict(self) -> dict:

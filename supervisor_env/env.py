@@ -14,6 +14,7 @@ the observation, reward, flags and info of the new state are returned.
 from __future__ import annotations
 
 import abc
+import math
 from pathlib import Path
 
 import gymnasium as gym
@@ -149,7 +150,7 @@ class SupervisorEnv(gym.Env, abc.ABC):
             if a.shape != space.shape:
                 raise ValueError(f"{type(self).__name__}.step: action of shape {a.shape}, "
                                  f"expected {space.shape}")
-            if not np.all(np.isfinite(a)):
+            if not math.isfinite(a.sum()):  # a NaN or an inf anywhere makes the sum one
                 raise ValueError(f"{type(self).__name__}.step: action {a.tolist()} is not finite")
         return action
 

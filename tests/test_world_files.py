@@ -37,9 +37,9 @@ def write(tmp_path, text, name="w.toml"):
     return p
 
 
-def test_six_bundled_worlds_load():
+def test_bundled_worlds_load():
     names = sorted(p.stem for p in bundled_worlds())
-    assert names == sorted(NAV + ["cartpole"])
+    assert names == sorted(NAV + ["cartpole", "nav_unseen_more", "nav_unseen_large"])
     for n in names:
         w = load_world(n)
         assert w.name == n and w.description

@@ -42,10 +42,7 @@ class LookupTable:
             raise ValueError("lookup table needs >= 2 rows of (distance, value, noise) "
                              "with increasing distances")
         self.distance, self.value, self.noise = a[:, 0].copy(), a[:, 1].copy(), a[:, 2].copy()
-
-    @property
-    def max_range(self) -> float:
-        return float(self.distance[-1])
+        self.max_range = float(self.distance[-1])
 
     def ideal(self, d):
         """Noise-free value for distance(s) ``d``."""

@@ -13,6 +13,7 @@ from worlds import devices as dv
 from worlds.epuck import EPUCK, IR_LOOKUP, IR_SENSORS, ir_rays_local, urdf_path
 from worlds.spec import RobotSpec
 
+IR_NAMES = tuple(name for name, *_ in IR_SENSORS)
 STATIC_GROUP = 1  # arena, walls, obstacles; rays carry group 1, so every mask includes it
 ALL_GROUPS = 0xFFFF
 
@@ -182,11 +183,11 @@ class EpuckRobot(SimRobot):
     def update(self, rng: np.random.Generator, touching: bool) -> None:
         self.collided = touching
         en, out = self.enabled, self.readings
-        if any(name in en for name, *_ in IR_SENSORS):
-            values = self.ir_lookup(self.ir_distances(), rng)
-            for (name, *_), v in zip(IR_SENSORS, values, strict=True):
+        if not en.isdisjoint(IR_NAMES):
+            values = self.ir_lookup(self.ir_distances(), rng).tolist()
+            for name, v in zip(IR_NAMES, values, strict=True):
                 if name in en:
-                    out[name] = float(v)
+                    out[name] = v
         for name, j in self.encoders.items():
             if name in en:
                 out[name] = pb.getJointState(self.body, j, physicsClientId=self.client)[0]

@@ -107,6 +107,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
                        log_every=args.log_every)
         if args.max_episode_steps:
             spec.env["max_episode_steps"] = args.max_episode_steps
+        if args.reward:
+            spec.env["reward"] = args.reward
         load_world(spec.world)  # fail on a bad world before anything is written
     cfg = preset(spec.preset)
     if args.warmup is not None:
@@ -181,6 +183,18 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from zenbots.bench import format_table, run
+
+    result = run(quick=args.quick, log=lambda m: print(f"zenbots bench: {m}", file=sys.stderr))
+    text = json.dumps(result, indent=2)
+    if args.out:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.out).write_text(text + "\n")
+    print(text if args.json else format_table(result))
+    return 0
+
+
 def _positive_float(text: str) -> float:
     try:
         v = float(text)
@@ -241,6 +255,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--log-every", type=_positive_int, default=1_000,
                    help="steps per logged mean of the losses")
     t.add_argument("--max-episode-steps", type=_positive_int, help="the env's step limit")
+    t.add_argument("--reward", help="the task's reward preset (e.g. seed, progress)")
     t.add_argument("--warmup", type=int, help="random steps before learning (preset's)")
     t.add_argument("--quiet", action="store_true", help="no progress line")
     t.set_defaults(func=_cmd_train)
@@ -267,10 +282,23 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--run", required=True)
     q.add_argument("--out", required=True, help="the .png to write")
     q.set_defaults(func=_cmd_plot)
+
+    b = sub.add_parser("bench", help="speed and memory against the floors and SB3, side by side")
+    b.add_argument("--quick", action="store_true", help="fewer repeats, under a minute")
+    b.add_argument("--json", action="store_true", help="print the JSON instead of a table")
+    b.add_argument("--out", help="also write the JSON to this file")
+    b.set_defaults(func=_cmd_bench)
+    sub.add_parser("table2", help="train and evaluate the seed's Table 2 "
+                   "(zenbots table2 --help)", add_help=False)
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["table2"]:  # its own parser: many options of its own
+        from zenbots.table2 import main as table2
+
+        return table2(argv[1:])
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

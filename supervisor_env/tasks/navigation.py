@@ -46,7 +46,21 @@ def seed_reward(s: StepState) -> float:
     return -s.distance
 
 
-REWARDS: dict[str, Callable[[StepState], float]] = {"seed": seed_reward}
+PROGRESS = 100.0  # reward per metre of progress towards the target
+
+
+def progress_reward(s: StepState) -> float:
+    """Progress ``100 (d_{t-1} - d_t)`` each step (a potential-based shaping term, in the
+    undiscounted sense: it sums to 100 per metre gained), +10 on arrival, -10 on collision.
+    A collision also forfeits the progress still to make, so crashing never pays."""
+    if s.collided:
+        return -10.0
+    gain = PROGRESS * (s.previous_distance - s.distance)
+    return gain + 10.0 if s.reached else gain
+
+
+REWARDS: dict[str, Callable[[StepState], float]] = {"seed": seed_reward,
+                                                    "progress": progress_reward}
 
 
 def wheel_velocities(gas: float, wheel: float, max_velocity: float) -> tuple[float, float]:
@@ -79,19 +93,23 @@ class NavigationTask:
         self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         self._state: StepState | None = None
         self._distance = 0.0
+        self._target = self._robot_node = None
 
     def ir_values(self) -> list[float]:
         """The 8 raw IR values of this step."""
         raise NotImplementedError
 
     def target_geometry(self) -> tuple[float, float]:
-        """(distance, bearing) of the target from the robot, by privileged access."""
-        x, y, yaw = self.getFromDef(self.robot_def).pose2d()
-        tx, ty, _ = self.getFromDef(self.target_def).getPosition()
+        """(distance, bearing) of the target from the robot, by privileged access. The
+        target is read once per episode: it does not move."""
+        if self.episode_steps == 0 or self._target is None:
+            self._robot_node = self.getFromDef(self.robot_def)
+            self._target = self.getFromDef(self.target_def).getPosition()[:2]
+        x, y, yaw = self._robot_node.pose2d()
+        tx, ty = self._target
         d = math.hypot(tx - x, ty - y)
-        bearing = math.atan2(math.sin(math.atan2(ty - y, tx - x) - yaw),
-                             math.cos(math.atan2(ty - y, tx - x) - yaw))
-        return d, bearing
+        heading = math.atan2(ty - y, tx - x) - yaw
+        return d, math.atan2(math.sin(heading), math.cos(heading))
 
     def get_observations(self) -> np.ndarray:
         ir = self.ir_values()
@@ -102,11 +120,8 @@ class NavigationTask:
         prev = d if self.episode_steps == 0 else self._distance
         self._state = StepState(d, prev, collided, d < self.threshold)
         self._distance = d
-        obs = np.empty(10, dtype=np.float32)
-        obs[:8] = np.clip(np.asarray(ir, dtype=np.float64) / IR_MAX, 0.0, 1.0)
-        obs[8] = min(d / self.diagonal, 1.0)
-        obs[9] = bearing / math.pi
-        return obs
+        return np.array([min(1.0, max(0.0, v / IR_MAX)) for v in ir]
+                        + [min(d / self.diagonal, 1.0), bearing / math.pi], dtype=np.float32)
 
     def get_reward(self, action) -> float:
         return float(self.reward_fn(self._state))

@@ -1,0 +1,26 @@
+"""``zenbots bench --quick --json``: every key there, every figure positive."""
+
+import json
+import subprocess
+import sys
+
+KEYS = ("raw_step_us", "single_process_step_us", "two_process_step_us", "zenoh_rtt_us",
+        "ddpg_update_us", "sb3_ddpg_update_us", "train_steps_per_s", "sb3_train_steps_per_s")
+RATIOS = ("single_over_raw", "two_over_raw", "ddpg_speedup_vs_sb3", "train_speedup_vs_sb3")
+
+
+def test_bench_quick_json(tmp_path):
+    out = tmp_path / "bench.json"
+    r = subprocess.run([sys.executable, "-m", "zenbots", "bench", "--quick", "--json", "--out",
+                        str(out)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    result = json.loads(r.stdout)
+    assert json.loads(out.read_text()) == result
+    for key in KEYS:
+        v = result[key]
+        assert 0 < v["min"] <= v["median"] <= v["max"], key
+    for key in RATIOS:
+        assert result["ratios"][key] > 0, key
+    assert len(result["targets"]) == 4 and result["machine"]["cores"] >= 1
+    # sanity between figures: a step over zenoh costs more than one without it
+    assert result["two_process_step_us"]["median"] > result["single_process_step_us"]["median"]

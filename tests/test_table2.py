@@ -1,0 +1,26 @@
+"""The Table 2 script on a tiny budget: runs, tables, resumable and skipping finished runs."""
+
+import json
+
+from zenbots.table2 import RECIPES, WORLDS, main
+
+
+def test_table2_tiny(tmp_path, capsys):
+    args = ["--recipes", "tuned", "--worlds", "nav_random_obstacles", "--seeds", "0", "--steps",
+            "200", "--episodes", "2", "--out", str(tmp_path / "runs"), "--results",
+            str(tmp_path / "res"), "--generalise"]
+    assert main(args) == 0
+    data = json.loads((tmp_path / "res" / "table2.json").read_text())
+    (row,) = data["rows"]
+    assert row["steps"] == 200 and row["episodes"] == 2
+    assert row["success_rate"] + row["collision_rate"] + row["timeout_rate"] == 1.0
+    assert {g["eval_world"] for g in data["generalisation"]} == {"nav_unseen_more",
+                                                                 "nav_unseen_large"}
+    md = (tmp_path / "res" / "table2.md").read_text()
+    assert "| nav_random_obstacles (4) | ✗ | tuned | 1 |" in md
+    done = tmp_path / "runs" / "tuned" / "nav_random_obstacles" / "seed0" / "done.json"
+    before = done.read_text()
+    assert main(args) == 0  # finished runs are skipped, not retrained
+    assert done.read_text() == before
+    assert len(json.loads((tmp_path / "res" / "table2.json").read_text())["rows"]) == 1
+    assert len(WORLDS) == 5 and {"seed", "tuned", "sb3_td3"} <= set(RECIPES)

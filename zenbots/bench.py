@@ -1,0 +1,363 @@
+"""``zenbots bench``: zenbots against its floors and its peers, side by side in one run.
+
+Every figure is the median over repeats of a block's per-item median, with the spread
+(min-max of the block medians). Things that are compared run interleaved, block by
+block, so the drift of a shared machine hits both alike; ratios come from those pairs.
+"""
+
+from __future__ import annotations
+
+import gc
+import math
+import multiprocessing as mp
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+SPAWN = mp.get_context("spawn")
+
+
+def _med(xs: list[float]) -> dict:
+    return {"median": statistics.median(xs), "min": min(xs), "max": max(xs), "n": len(xs)}
+
+
+def _block(fn: Callable[[], float], n: int) -> float:
+    """Median seconds of ``n`` calls of ``fn`` (each returns its own duration)."""
+    return statistics.median(fn() for _ in range(n))
+
+
+# --- peers in other processes -----------------------------------------------------------
+def _echo(cfg) -> None:
+    """The bare zenoh ping-pong peer: echo ping to pong, blocking recv, no zenbots layer."""
+    import zenoh
+
+    from transport import ZenohBus
+    from transport.liveliness import alive_key
+
+    with ZenohBus(cfg) as bus:
+        sub = bus.session.declare_subscriber(f"{bus.prefix}/ping", zenoh.handlers.FifoChannel(16))
+        pub = bus._publisher(f"{bus.prefix}/pong")
+        bus.token(alive_key(bus.prefix, "echo"))
+        while True:
+            try:
+                data = sub.recv().payload.to_bytes()
+            except zenoh.ZError:
+                return
+            if data == b"quit":
+                return
+            pub.put(data)
+
+
+# --- the measurements -------------------------------------------------------------------
+class Steps:
+    """raw, single-process and two-process steps of nav_all_random, and the zenoh floor."""
+
+    def __init__(self, world: str = "nav_all_random"):
+        import zenoh
+
+        from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
+        from examples.epuck_navigation.supervisor import EpuckNavigationSupervisor
+        from transport import TransportConfig, ZenohBus
+        from transport.liveliness import Peer
+        from worlds import Simulator, load_world
+        from worlds.epuck import IR_SENSORS
+
+        big = {"max_episode_steps": 10**9, "terminate_on_collision": False}
+        self.sim = Simulator(load_world(world), seed=0)
+        self.sim.reset(seed=0)
+        self.robot = next(iter(self.sim.robots.values()))
+        self.robot.enabled.update([n for n, *_ in IR_SENSORS] + ["touch"])
+        self.single = EpuckNavigationRobotSupervisor(world, **big)
+        self.two = EpuckNavigationSupervisor(world, **big)
+        self.single.reset(seed=0)
+        self.two.reset(seed=0)
+        self.rng = np.random.default_rng(0)
+        cfg = TransportConfig.listener()
+        self.bus = ZenohBus(cfg)
+        self.echo = SPAWN.Process(target=_echo, args=(cfg.connector(),), daemon=True)
+        self.echo.start()
+        Peer(self.bus, "echo").wait_alive(30)
+        self.pong = self.bus.session.declare_subscriber(f"{self.bus.prefix}/pong",
+                                                        zenoh.handlers.FifoChannel(16))
+        self.ping = self.bus._publisher(f"{self.bus.prefix}/ping")
+        while not self.ping.matching_status.matching:
+            time.sleep(0.01)
+        self.payload = b"0.1234567890123456," * 5  # the size of an action/observation CSV
+
+    def raw(self) -> float:
+        """Bare PyBullet: motors, 8 substeps, 8 IR rays, lookup + noise, contact check."""
+        import pybullet as pb
+
+        r, sim = self.robot, self.sim
+        left, right = self.rng.uniform(-6.28, 6.28, 2)
+        t = time.perf_counter()
+        r.set_motor("left wheel motor", math.inf, left)
+        r.set_motor("right wheel motor", math.inf, right)
+        r.apply_motors()
+        pb.stepSimulation(physicsClientId=sim.client)
+        r.ir_lookup(r.ir_distances(), sim.rng)
+        sim.in_collision(r)
+        return time.perf_counter() - t
+
+    def _env(self, env) -> float:
+        a = self.rng.uniform(-1, 1, 2).astype(np.float32)
+        t = time.perf_counter()
+        env.step(a)
+        return time.perf_counter() - t
+
+    def single_step(self) -> float:
+        return self._env(self.single)
+
+    def two_step(self) -> float:
+        return self._env(self.two)
+
+    def rtt(self) -> float:
+        t = time.perf_counter()
+        self.ping.put(self.payload)
+        self.pong.recv()
+        return time.perf_counter() - t
+
+    def reset_if_far(self) -> None:
+        """Keep the robots inside the arena's interesting part (random walks drift)."""
+        for env in (self.single, self.two):
+            if env.episode_steps > 2000:
+                env.reset(seed=env.episode)
+        if self.sim.steps > 2000:
+            self.sim.reset(seed=self.sim.steps)
+
+    def close(self) -> None:
+        self.ping.put(b"quit")
+        self.echo.join(5)
+        if self.echo.is_alive():
+            self.echo.kill()
+        self.bus.close()
+        self.two.close()
+        self.single.close()
+        self.sim.close()
+
+
+def _sb3_ddpg(env, warmup: int, seed: int = 0):
+    from stable_baselines3 import DDPG as SB3DDPG
+    from stable_baselines3.common.noise import OrnsteinUhlenbeckActionNoise
+    from torch import nn
+
+    from agents.presets import preset
+
+    c = preset("seed")
+    noise = OrnsteinUhlenbeckActionNoise(np.zeros(2), np.full(2, c.ou_sigma), theta=c.ou_theta,
+                                         dt=1.0)
+    return SB3DDPG("MlpPolicy", env, learning_rate=c.actor_lr, buffer_size=c.buffer_size,
+                   learning_starts=warmup, batch_size=c.batch_size, tau=c.tau, gamma=c.gamma,
+                   train_freq=1, gradient_steps=1, action_noise=noise, seed=seed, device="cpu",
+                   policy_kwargs={"net_arch": {"pi": list(c.actor_hidden),
+                                               "qf": [*c.critic_hidden, *c.critic_head]},
+                                  "activation_fn": nn.LeakyReLU}, verbose=0)
+
+
+class Learners:
+    """One zenbots DDPG update against one SB3 DDPG update; both training loops."""
+
+    def __init__(self, world: str = "nav_random_empty", warmup: int = 300):
+        import tempfile
+
+        import torch
+
+        from agents.presets import preset
+        from agents.train import TrainConfig, Trainer
+        from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
+
+        torch.set_num_threads(1)
+        cfg = preset("seed").replace(warmup_steps=warmup)
+        self.tmp = tempfile.TemporaryDirectory()
+        self.trainer = Trainer(lambda: EpuckNavigationRobotSupervisor(world), self.tmp.name, cfg,
+                               TrainConfig(10**9, seed=0, eval_every=0, checkpoint_every=10**9),
+                               progress=False)
+        self.trainer._build()
+        self.trainer.metrics = _NoMetrics()
+        self.trainer._start_episode()
+        for _ in range(warmup + 10):
+            self.trainer._one_step()
+        self.sb3_env = EpuckNavigationRobotSupervisor(world)
+        self.sb3 = _sb3_ddpg(self.sb3_env, warmup)
+        self.sb3.learn(total_timesteps=warmup + 10)
+        torch.set_num_threads(1)  # SB3 may change it
+
+    def update(self) -> float:
+        t, a = time.perf_counter(), self.trainer
+        a.agent.update(*a.buffer.sample(a.cfg.batch_size))
+        return time.perf_counter() - t
+
+    def sb3_update(self) -> float:
+        t = time.perf_counter()
+        self.sb3.train(gradient_steps=1, batch_size=64)
+        return time.perf_counter() - t
+
+    def train_block(self, n: int) -> float:
+        """Steps per second of zenbots' training loop (env step + update) over ``n``."""
+        t = time.perf_counter()
+        for _ in range(n):
+            self.trainer._one_step()
+        return n / (time.perf_counter() - t)
+
+    def sb3_train_block(self, n: int) -> float:
+        t = time.perf_counter()
+        self.sb3.learn(total_timesteps=n, reset_num_timesteps=False)
+        return n / (time.perf_counter() - t)
+
+    def close(self) -> None:
+        self.trainer.close()
+        self.sb3_env.close()
+        self.tmp.cleanup()
+
+
+class _NoMetrics:
+    def log(self, *a, **k) -> None:
+        pass
+
+    def flush(self) -> None:
+        pass
+
+
+MEMORY_PROBE = """
+import resource, numpy as np
+from agents.presets import preset
+from agents.train import TrainConfig, Trainer
+from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
+import tempfile
+tr = Trainer(lambda: EpuckNavigationRobotSupervisor("nav_random_empty"), tempfile.mkdtemp(),
+             preset("seed").replace(warmup_steps=50), TrainConfig(10**9, eval_every=0,
+             checkpoint_every=10**9), progress=False)
+tr._build()
+class M:
+    def log(self, *a, **k): pass
+tr.metrics = M()
+tr._start_episode()
+for _ in range(100):
+    tr._one_step()
+b, rng = tr.buffer, np.random.default_rng(0)
+n = b.capacity
+for name in ("obs", "next_obs", "act"):  # fill every slot: the pages are really committed
+    arr = getattr(b, name)
+    arr[:] = rng.random(arr.shape, dtype=np.float32)
+b.rew[:] = rng.random(n, dtype=np.float32)
+b.term[:] = 0
+b.size, b.ptr = n, 0
+for _ in range(200):
+    tr._one_step()
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, b.nbytes)
+tr.close()
+"""
+
+
+def memory() -> dict:
+    """Peak RSS of a training process whose 1e6 buffer is full (filled synthetically, then
+    200 training steps), measured in a fresh process."""
+    out = subprocess.run([sys.executable, "-c", MEMORY_PROBE], capture_output=True, text=True,
+                         timeout=600, check=True).stdout.split()
+    return {"peak_rss_mb": int(out[-2]) / 1024, "buffer_mb": int(out[-1]) / 2**20,
+            "how": "measured: a training process (single-process nav_random_empty, seed "
+                   "preset) with its 1e6 buffer filled to capacity, then 200 training steps"}
+
+
+def _version(dist: str) -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(dist)
+    except PackageNotFoundError:
+        return "?"
+
+
+def machine() -> dict:
+    import torch
+
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            names = [line.split(":", 1)[1].strip() for line in f if line.startswith("model name")]
+        cpu = names[0] if names else cpu
+    except OSError:
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
+            "torch": torch.__version__, "zenoh": _version("eclipse-zenoh"),
+            "torch_threads": torch.get_num_threads()}
+
+
+def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
+    """All the figures; ``quick`` takes under a minute, the full run about five."""
+    reps = 3 if quick else 7
+    n_step, n_rtt, n_upd = (150, 300, 40) if quick else (600, 1000, 150)
+    n_train = 100 if quick else 600
+    out: dict = {"quick": quick, "machine": machine()}
+    t0 = time.monotonic()
+    log("steps: raw PyBullet, single-process, two-process, bare zenoh ping-pong (interleaved)")
+    s = Steps()
+    try:
+        raw, single, two, rtt = [], [], [], []
+        for _ in range(reps):
+            raw.append(_block(s.raw, n_step) * 1e6)
+            single.append(_block(s.single_step, n_step) * 1e6)
+            two.append(_block(s.two_step, n_step) * 1e6)
+            rtt.append(_block(s.rtt, n_rtt) * 1e6)
+            s.reset_if_far()
+        gc.collect()
+    finally:
+        s.close()
+    out.update(raw_step_us=_med(raw), single_process_step_us=_med(single),
+               two_process_step_us=_med(two), zenoh_rtt_us=_med(rtt))
+    log("learners: zenbots DDPG against Stable-Baselines3 DDPG (interleaved)")
+    lr = Learners()
+    try:
+        upd, sb3_upd, tr, sb3_tr = [], [], [], []
+        for _ in range(reps):
+            upd.append(_block(lr.update, n_upd) * 1e6)
+            sb3_upd.append(_block(lr.sb3_update, n_upd) * 1e6)
+            tr.append(lr.train_block(n_train))
+            sb3_tr.append(lr.sb3_train_block(n_train))
+    finally:
+        lr.close()
+    out.update(ddpg_update_us=_med(upd), sb3_ddpg_update_us=_med(sb3_upd),
+               train_steps_per_s=_med(tr), sb3_train_steps_per_s=_med(sb3_tr))
+    if not quick:
+        log("memory: a training process with a full 1e6 buffer")
+        out["memory"] = memory()
+    m = {k: v["median"] for k, v in out.items() if isinstance(v, dict) and "median" in v}
+    pair = lambda a, b: statistics.median(x / y for x, y in zip(a, b, strict=True))  # noqa: E731
+    out["ratios"] = {
+        "single_over_raw": pair(single, raw),
+        "two_over_raw": pair(two, raw),
+        "ddpg_speedup_vs_sb3": pair(sb3_upd, upd),
+        "train_speedup_vs_sb3": pair(tr, sb3_tr),
+    }
+    out["targets"] = {
+        "single_over_raw <= 1.15": out["ratios"]["single_over_raw"] <= 1.15,
+        "two_process_step_us <= raw_step_us + 2 zenoh_rtt_us":
+            m["two_process_step_us"] <= m["raw_step_us"] + 2 * m["zenoh_rtt_us"],
+        "ddpg_speedup_vs_sb3 >= 1.25": out["ratios"]["ddpg_speedup_vs_sb3"] >= 1.25,
+        "train_speedup_vs_sb3 >= 1.2": out["ratios"]["train_speedup_vs_sb3"] >= 1.2,
+    }
+    out["wall_s"] = time.monotonic() - t0
+    return out
+
+
+def format_table(r: dict) -> str:
+    rows = [f"zenbots bench{' --quick' if r['quick'] else ''}: {r['machine']['cpu']}, "
+            f"{r['machine']['cores']} cores, Python {r['machine']['python']}, torch "
+            f"{r['machine']['torch']}, zenoh {r['machine']['zenoh']} ({r['wall_s']:.0f} s)",
+            f"{'key':<26} {'median':>10} {'min':>10} {'max':>10}"]
+    for k, v in r.items():
+        if isinstance(v, dict) and "median" in v:
+            rows.append(f"{k:<26} {v['median']:>10.1f} {v['min']:>10.1f} {v['max']:>10.1f}")
+    if "memory" in r:
+        rows.append(f"{'peak_rss_mb':<26} {r['memory']['peak_rss_mb']:>10.0f}   "
+                    f"(buffer {r['memory']['buffer_mb']:.0f} MB; {r['memory']['how']})")
+    rows.append("ratios: " + ", ".join(f"{k} {v:.2f}" for k, v in r["ratios"].items()))
+    rows += [f"  {'met ' if ok else 'MISSED'} {k}" for k, ok in r["targets"].items()]
+    return "\n".join(rows)
+

@@ -1,0 +1,247 @@
+"""The seed's Table 2, reproduced and extended: train, evaluate, tabulate.
+
+    zenbots table2 --recipes seed tuned --worlds nav_all_random --seeds 0 1 \\
+        --steps 100000 --out runs/table2 [--results docs/results]
+
+Each (recipe, world, seed) is a run directory ``<out>/<recipe>/<world>/seed<k>`` that
+``zenbots eval/render/plot`` understand; an unfinished one is resumed, a finished one is
+skipped, so the table can be built one configuration at a time. Training uses the
+single-process scheme, which is bit-for-bit the two-process one (tests/test_two_process.py)
+at a fifth of the cost. Every policy is then evaluated without noise on 100 episodes whose
+seeds training never uses, and the results go to ``<results>/table2.json`` and ``.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from agents.evaluate import eval_seed
+from zenbots.runs import RunSpec, make_env
+
+WORLDS = ("nav_fixed_empty", "nav_random_empty", "nav_fixed_obstacles", "nav_random_obstacles",
+          "nav_all_random")
+REPORT = {"nav_fixed_empty": "✓", "nav_random_empty": "✓", "nav_fixed_obstacles": "✓",
+          "nav_random_obstacles": "✗", "nav_all_random": "✗"}
+UNSEEN = ("nav_unseen_more", "nav_unseen_large")  # layouts no training run ever sees
+
+# A recipe: an agent preset (with overrides) and the task options, or an SB3 algorithm.
+RECIPES: dict[str, dict] = {
+    "seed": {"preset": "seed", "env": {}},
+    "tuned": {"preset": "tuned", "env": {"reward": "progress"}},
+    "sb3_td3": {"sb3": "TD3", "env": {"reward": "progress"}},
+    # ablations of tuned: one ingredient removed each
+    "tuned-seed_reward": {"preset": "tuned", "env": {}},
+    "tuned-no_td3": {"preset": "tuned", "env": {"reward": "progress"},
+                     "overrides": {"twin_critics": False, "target_noise": 0.0,
+                                   "policy_delay": 1}},
+    "tuned-ou_noise": {"preset": "tuned", "env": {"reward": "progress"},
+                       "overrides": {"exploration": "ou"}},
+    "tuned-seed_nets": {"preset": "tuned", "env": {"reward": "progress"},
+                        "overrides": {"actor_hidden": (400, 300, 200),
+                                      "critic_hidden": (400, 300), "critic_head": (200,)}},
+}
+
+
+def train_one(recipe: str, world: str, seed: int, steps: int, run_dir: Path) -> dict:
+    """Train (or resume, or skip) one run; returns its wall clock and steps."""
+    r = RECIPES[recipe]
+    done = run_dir / "done.json"
+    if done.exists() and json.loads(done.read_text())["steps"] >= steps:
+        return json.loads(done.read_text())
+    t0 = time.monotonic()
+    prior = json.loads((run_dir / "wall.json").read_text())["wall_s"] if (
+        run_dir / "wall.json").exists() else 0.0
+    if "sb3" in r:
+        steps_done = _train_sb3(r, world, seed, steps, run_dir)
+    else:
+        from agents.presets import preset
+        from agents.train import TrainConfig, Trainer
+
+        cfg = preset(r["preset"]).replace(**r.get("overrides", {}))
+        spec = RunSpec(world=world, scheme="single-process", preset=r["preset"], seed=seed,
+                       steps=steps, eval_every=0, checkpoint_every=25_000, env=dict(r["env"]))
+        spec.save(run_dir)
+        (run_dir / "recipe.json").write_text(json.dumps(r, indent=2) + "\n")
+        trainer = Trainer(lambda: make_env(world, "single-process", **spec.env), run_dir, cfg,
+                          TrainConfig(steps, seed, 0, 10, 25_000), progress=sys.stderr.isatty())
+        resume = (run_dir / "checkpoints" / "latest.json").exists()
+        summary = trainer.run(resume=resume)
+        if summary["interrupted"]:
+            raise KeyboardInterrupt
+        steps_done = summary["steps"]
+    wall = prior + time.monotonic() - t0
+    (run_dir / "wall.json").write_text(json.dumps({"wall_s": wall}) + "\n")
+    out = {"steps": steps_done, "wall_s": wall}
+    done.write_text(json.dumps(out) + "\n")
+    return out
+
+
+def _train_sb3(r: dict, world: str, seed: int, steps: int, run_dir: Path) -> int:
+    """SB3 TD3 as an outside anchor: its defaults, Gaussian action noise 0.1, 5,000 random
+    warm-up steps (as tuned), on the same env."""
+    from stable_baselines3 import TD3
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "recipe.json").write_text(json.dumps(r, indent=2) + "\n")
+    env = make_env(world, "single-process", **r["env"])
+    try:
+        env.reset(seed=seed)
+        model = TD3("MlpPolicy", env, learning_starts=5_000, seed=seed, device="cpu",
+                    action_noise=NormalActionNoise(np.zeros(2), np.full(2, 0.1)), verbose=0)
+        model.learn(total_timesteps=steps)
+        model.save(run_dir / "sb3_td3.zip")
+    finally:
+        env.close()
+    return steps
+
+
+def policy_of(recipe: str, run_dir: Path, env):
+    if "sb3" in RECIPES[recipe]:
+        from stable_baselines3 import TD3
+
+        model = TD3.load(run_dir / "sb3_td3.zip", device="cpu")
+        return lambda obs: model.predict(obs, deterministic=True)[0]
+    from agents.checkpoint import latest_checkpoint, load_checkpoint
+    from agents.ddpg import DDPG
+    from agents.presets import DDPGConfig
+
+    ck = load_checkpoint(latest_checkpoint(run_dir))
+    agent = DDPG(env.observation_space, env.action_space, DDPGConfig(**ck["ddpg"]))
+    agent.load_state_dict(ck["agent"])
+    return agent.act
+
+
+def evaluate_nav(policy, env, episodes: int = 100, seed: int = 0) -> dict:
+    """Outcome rates, mean steps to the target and path length over the straight line."""
+    node = env.unwrapped.getFromDef(env.unwrapped.robot_def)
+    outcomes, to_target, ratios = {"success": 0, "collision": 0, "timeout": 0}, [], []
+    for i in range(episodes):
+        obs, info = env.reset(seed=eval_seed(seed, i))
+        start, last = info["distance"], node.getPosition()[:2]
+        path, n = 0.0, 0
+        while True:
+            obs, _, terminated, truncated, info = env.step(policy(obs))
+            pos = node.getPosition()[:2]
+            path, last, n = path + math.dist(pos, last), pos, n + 1
+            if terminated or truncated:
+                break
+        if info["success"]:
+            outcomes["success"] += 1
+            to_target.append(n)
+            ratios.append(path / max(start - env.unwrapped.threshold, 1e-9))
+        elif info["collision"]:
+            outcomes["collision"] += 1
+        else:
+            outcomes["timeout"] += 1
+    def mean(v: list) -> float | None:
+        return float(np.mean(v)) if v else None
+
+    return {"episodes": episodes, **{f"{k}_rate": v / episodes for k, v in outcomes.items()},
+            "mean_steps_to_target": mean(to_target), "path_ratio": mean(ratios)}
+
+
+def evaluate_one(recipe: str, world: str, run_dir: Path, eval_world: str | None = None,
+                 episodes: int = 100) -> dict:
+    r = RECIPES[recipe]
+    env = make_env(eval_world or world, "single-process", **r["env"])
+    try:
+        return evaluate_nav(policy_of(recipe, run_dir, env), env, episodes, seed=0)
+    finally:
+        env.close()
+
+
+def markdown(rows: list[dict], gen: list[dict]) -> str:
+    def pct(v):
+        return "–" if v is None else f"{100 * v:.0f} %"
+
+    def num(v, f="{:.0f}"):
+        return "–" if v is None else f.format(v)
+
+    out = ["| configuration (Table 2 row) | report | recipe | seeds | success | collision | "
+           "timeout | steps to target | path / straight | env steps | wall clock |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    def keyfn(r: dict) -> tuple:
+        return (WORLDS.index(r["world"]) if r["world"] in WORLDS else 99,
+                list(RECIPES).index(r["recipe"]))
+
+    groups: dict[tuple, list[dict]] = {}
+    for r in sorted(rows, key=keyfn):
+        groups.setdefault((r["world"], r["recipe"]), []).append(r)
+    for (world, recipe), rs in groups.items():
+        def avg(k, rs=rs):
+            v = [r[k] for r in rs if r[k] is not None]
+            return float(np.mean(v)) if v else None
+        succ = " / ".join(pct(r["success_rate"]) for r in rs)
+        row = WORLDS.index(world) + 1 if world in WORLDS else "?"
+        out.append(f"| {world} ({row}) | {REPORT.get(world, '')} | {recipe} | {len(rs)} | "
+                   f"{pct(avg('success_rate'))} ({succ}) | {pct(avg('collision_rate'))} | "
+                   f"{pct(avg('timeout_rate'))} | {num(avg('mean_steps_to_target'))} | "
+                   f"{num(avg('path_ratio'), '{:.2f}')} | {num(avg('steps'))} | "
+                   f"{num(avg('wall_s') / 60 if avg('wall_s') else None, '{:.0f} min')} |")
+    if gen:
+        out += ["", "Generalisation: the same policies on layouts they never saw.", "",
+                "| trained on | evaluated on | recipe | seeds | success | collision | timeout |",
+                "|---|---|---|---|---|---|---|"]
+        g2: dict[tuple, list[dict]] = {}
+        for r in gen:
+            g2.setdefault((r["world"], r["eval_world"], r["recipe"]), []).append(r)
+        for (world, ew, recipe), rs in g2.items():
+            m = {k: float(np.mean([r[k] for r in rs])) for k in ("success_rate",
+                                                               "collision_rate", "timeout_rate")}
+            out.append(f"| {world} | {ew} | {recipe} | {len(rs)} | {pct(m['success_rate'])} | "
+                       f"{pct(m['collision_rate'])} | {pct(m['timeout_rate'])} |")
+    return "\n".join(out) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="zenbots table2", description=__doc__.splitlines()[0])
+    ap.add_argument("--recipes", nargs="+", default=["seed", "tuned"], choices=list(RECIPES))
+    ap.add_argument("--worlds", nargs="+", default=list(WORLDS))
+    ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1])
+    ap.add_argument("--steps", type=int, default=100_000)
+    ap.add_argument("--episodes", type=int, default=100)
+    ap.add_argument("--out", default="runs/table2")
+    ap.add_argument("--results", default="docs/results")
+    ap.add_argument("--generalise", action="store_true",
+                    help="also evaluate the rows 4 and 5 policies on unseen layouts")
+    args = ap.parse_args(argv)
+    results = Path(args.results)
+    results.mkdir(parents=True, exist_ok=True)
+    store = results / "table2.json"
+    data = json.loads(store.read_text()) if store.exists() else {"rows": [], "generalisation": []}
+    for recipe in args.recipes:
+        for world in args.worlds:
+            for seed in args.seeds:
+                run_dir = Path(args.out) / recipe / world / f"seed{seed}"
+                print(f"table2: {recipe} {world} seed {seed}", file=sys.stderr, flush=True)
+                trained = train_one(recipe, world, seed, args.steps, run_dir)
+                ev = evaluate_one(recipe, world, run_dir, episodes=args.episodes)
+                row = {"recipe": recipe, "world": world, "seed": seed, **trained, **ev,
+                       "run": str(run_dir)}
+                data["rows"] = [r for r in data["rows"] if (r["recipe"], r["world"], r["seed"])
+                                != (recipe, world, seed)] + [row]
+                if args.generalise and world in ("nav_random_obstacles", "nav_all_random"):
+                    for ew in UNSEEN:
+                        g = evaluate_one(recipe, world, run_dir, ew, args.episodes)
+                        data["generalisation"] = [
+                            r for r in data["generalisation"]
+                            if (r["recipe"], r["world"], r["seed"], r["eval_world"])
+                            != (recipe, world, seed, ew)] + [
+                            {"recipe": recipe, "world": world, "seed": seed, "eval_world": ew,
+                             **g}]
+                store.write_text(json.dumps(data, indent=2) + "\n")
+                (results / "table2.md").write_text(markdown(data["rows"],
+                                                            data["generalisation"]))
+                print(f"table2: {recipe} {world} seed {seed}: success "
+                      f"{ev['success_rate']:.0%}, collision {ev['collision_rate']:.0%}",
+                      file=sys.stderr, flush=True)
+    print((results / "table2.md").read_text())
+    return 0
