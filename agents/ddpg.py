@@ -16,6 +16,7 @@ import torch.nn.functional as F  # noqa: N812 - the PyTorch idiom
 from gymnasium import spaces
 
 from agents.networks import Actor, Critic
+from agents.normalize import RunningNorm
 from agents.presets import DDPGConfig
 
 
@@ -52,8 +53,17 @@ class DDPG:
         self._low_t, self._high_t = torch.from_numpy(self.low), torch.from_numpy(self.high)
         self._sources = _floats(self.actor) + _floats(self.critics)
         self._targets = _floats(self.actor_target) + _floats(self.critic_targets)
+        self.norm = RunningNorm(obs_dim) if config.obs_norm else None
         self.updates = 0
         self._training: bool | None = None
+
+    def observe(self, obs: np.ndarray) -> None:
+        """Count an observation seen in training into the normalisation statistics."""
+        if self.norm is not None:
+            self.norm.update(obs)
+
+    def _in(self, obs: torch.Tensor) -> torch.Tensor:
+        return obs if self.norm is None else self.norm(obs)
 
     def _mode(self, training: bool) -> None:
         """Switch train/eval mode (BatchNorm) only when it changes: the switch costs ~20 us."""
@@ -67,7 +77,7 @@ class DDPG:
         self._mode(False)
         with torch.inference_mode():
             x = torch.from_numpy(np.asarray(obs, dtype=np.float32)).unsqueeze(0)
-            return self.actor(x)[0].numpy()
+            return self.actor(self._in(x))[0].numpy()
 
     def update(self, obs, act, rew, next_obs, terminated) -> dict[str, float]:
         """One gradient step of the critic(s); every ``policy_delay``-th call also one of
@@ -78,6 +88,7 @@ class DDPG:
         cfg = self.config
         obs, act, rew, next_obs, term = (torch.as_tensor(x) for x in
                                          (obs, act, rew, next_obs, terminated))
+        obs, next_obs = self._in(obs), self._in(next_obs)
         self._mode(True)
         y = self.td_target(rew, next_obs, term)
         qs = [c(obs, act) for c in self.critics]
@@ -107,7 +118,8 @@ class DDPG:
     def td_target(self, rew, next_obs, terminated) -> torch.Tensor:
         """``r + gamma (1 - terminated) min_i Q'_i(s', mu'(s') + eps)``: a truncated
         transition (``terminated`` 0) bootstraps from its true next observation. ``eps`` is
-        TD3's clipped target noise (0 for DDPG); with one critic the min is that critic."""
+        TD3's clipped target noise (0 for DDPG); with one critic the min is that critic.
+        ``next_obs`` is as the networks see it (normalised, if ``obs_norm``)."""
         cfg = self.config
         with torch.no_grad():
             next_obs = torch.as_tensor(next_obs)
@@ -126,7 +138,8 @@ class DDPG:
                 "actor_target": self.actor_target.state_dict(),
                 "critic_target": self.critic_targets.state_dict(),
                 "actor_opt": self.actor_opt.state_dict(),
-                "critic_opt": self.critic_opt.state_dict(), "updates": self.updates}
+                "critic_opt": self.critic_opt.state_dict(), "updates": self.updates,
+                "norm": None if self.norm is None else self.norm.state_dict()}
 
     def load_state_dict(self, state: dict) -> None:
         self.actor.load_state_dict(state["actor"])
@@ -136,6 +149,8 @@ class DDPG:
         self.actor_opt.load_state_dict(state["actor_opt"])
         self.critic_opt.load_state_dict(state["critic_opt"])
         self.updates = state["updates"]
+        if self.norm is not None:
+            self.norm.load_state_dict(state["norm"])
 
 
 def _floats(module: torch.nn.Module) -> list[torch.Tensor]:

@@ -42,6 +42,8 @@ class DDPGConfig:
     target_noise: float = 0.0  # TD3: std of the target policy smoothing noise
     target_noise_clip: float = 0.5
     policy_delay: int = 1  # TD3: actor and target updates every this many critic updates
+    obs_norm: bool = False  # z-score observations by running statistics (clipped at 5)
+    train_every: int = 1  # one update round every this many environment steps
     warmup_steps: int = 1_000
     updates_per_step: int = 1
     threads: int = 1

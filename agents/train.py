@@ -143,11 +143,12 @@ class Trainer:
                 np.float32)
         next_obs, reward, terminated, truncated, info = self.env.step(action)
         self.buffer.add(obs, action, reward, next_obs, terminated)
+        self.agent.observe(next_obs)
         self.obs = next_obs
         self.ep_actions.append(action)
         self.ep_return += float(reward)
         self.step += 1
-        if self.step > cfg.warmup_steps:
+        if self.step > cfg.warmup_steps and self.step % cfg.train_every == 0:
             for _ in range(cfg.updates_per_step):
                 for k, v in self.agent.update(*self.buffer.sample(cfg.batch_size)).items():
                     self.losses.setdefault(k, []).append(v)

@@ -183,13 +183,49 @@ def _state(run_dir):
     return ck, [r for r in read_metrics(run_dir)]
 
 
-def test_resume_equals_an_uninterrupted_run(tmp_path):
+def test_running_norm():
+    from agents.normalize import RunningNorm
+
+    rng = np.random.default_rng(0)
+    x = rng.normal([1.0, -2.0], [0.5, 3.0], size=(5000, 2))
+    norm = RunningNorm(2, clip=3.0)
+    for row in x:
+        norm.update(row)
+    assert norm.mean == pytest.approx(x.mean(0)) and norm.std == pytest.approx(x.std(0))
+    z = norm(torch.tensor([[1.0, -2.0], [100.0, -2.0]]))
+    assert z[0].abs().max() < 0.1 and z[1, 0] == 3.0  # clipped
+    other = RunningNorm(2)
+    other.load_state_dict(norm.state_dict())
+    assert torch.equal(other(torch.ones(1, 2)), RunningNorm.__call__(norm, torch.ones(1, 2)))
+
+
+def test_td3_options_change_the_target():
+    td3 = SMALL.replace(twin_critics=True, target_noise=0.2, policy_delay=2)
+    agent = DDPG(OBS, ACT, td3, seed=0)
+    assert len(agent.critics) == 2
+    nxt = torch.zeros(4, 3)
+    with torch.no_grad():
+        a = agent.actor_target(nxt)
+        q = torch.minimum(*(c(nxt, a) for c in agent.critic_targets))
+    torch.manual_seed(0)
+    y = agent.td_target(torch.zeros(4), nxt, torch.zeros(4))
+    assert not torch.allclose(y, 0.99 * q)  # the smoothing noise moved the target action
+    batch = [np.zeros((4, 3), np.float32), np.zeros((4, 2), np.float32), np.zeros(4, np.float32),
+             np.zeros((4, 3), np.float32), np.zeros(4, np.float32)]
+    assert "actor_loss" not in agent.update(*batch)  # delayed actor: every second update
+    assert "actor_loss" in agent.update(*batch)
+
+
+@pytest.mark.parametrize("variant", [{}, {"twin_critics": True, "target_noise": 0.2,
+                                          "policy_delay": 2, "obs_norm": True,
+                                          "exploration": "gaussian", "train_every": 2}])
+def test_resume_equals_an_uninterrupted_run(tmp_path, variant):
     from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
 
     def env():
         return EpuckNavigationRobotSupervisor("nav_random_empty", max_episode_steps=120)
 
-    cfg = SMALL.replace(warmup_steps=100)
+    cfg = SMALL.replace(warmup_steps=100, **variant)
 
     def tc(steps):
         return TrainConfig(steps, seed=4, eval_every=200, eval_episodes=1, checkpoint_every=130,
