@@ -62,7 +62,7 @@ PRESETS: dict[str, DDPGConfig] = {
                         actor_output="tanh", actor_lr=1e-3, critic_lr=1e-3, batch_size=128,
                         tau=0.005, exploration="gaussian", gaussian_sigma=0.2,
                         twin_critics=True, target_noise=0.2, target_noise_clip=0.5,
-                        policy_delay=2, warmup_steps=5_000),
+                        policy_delay=2, warmup_steps=5_000, obs_norm=True),
 }
 
 

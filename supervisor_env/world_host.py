@@ -47,10 +47,8 @@ class WorldHost:
             r.set_motor(name, math.inf if position is None else position, velocity)
 
     def readings(self, robot: str) -> dict:
-        out = {}
-        for name, v in self.sim.robots[robot].readings.items():
-            out[name] = list(v) if isinstance(v, tuple) else v
-        return out
+        """A copy of the robot's sensor cache (tuples travel as JSON arrays)."""
+        return dict(self.sim.robots[robot].readings)
 
     def round(self, commands: dict[str, dict], ms: int) -> dict[str, dict]:
         """Apply every robot's commands, advance ``ms`` (0: only sense), read sensors."""

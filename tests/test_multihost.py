@@ -55,11 +55,10 @@ def tls(tmp_path):
             render("robot.json5", tmp_path, **subs), tmp_path)
 
 
-def test_robot_joins_over_tls_with_user_and_password(tls):
-    sup_cfg, robot_cfg, _ = tls
-    cfg = TransportConfig("tlsrun", config_file=str(sup_cfg))
+def join_and_drive(cfg: TransportConfig, robot_cfg: Path) -> None:
+    """An external robot joins the supervisor with its config, drives, and ends cleanly."""
     robot = robot_cli(cfg.run_id, robot_cfg)
-    try:
+    try:  # a peer whose endpoint is not up yet keeps retrying, so the robot may start first
         env = EpuckNavigationSupervisor("nav_fixed_empty", transport=cfg, external=True,
                                         join_timeout=60)
         try:
@@ -70,6 +69,11 @@ def test_robot_joins_over_tls_with_user_and_password(tls):
     finally:
         robot.kill()
     assert robot.returncode == 0 and "the simulation ended" in err, err
+
+
+def test_robot_joins_over_tls_with_user_and_password(tls):
+    sup_cfg, robot_cfg, _ = tls
+    join_and_drive(TransportConfig("tlsrun", config_file=str(sup_cfg)), robot_cfg)
 
 
 def test_a_wrong_password_is_refused(tls):
@@ -106,19 +110,7 @@ def test_a_router_relays_between_client_sessions(tmp_path):
     router.start()
     try:
         assert ready.wait(20)
-        cfg = TransportConfig("viarouter", config_file=str(client_cfg))
-        robot = robot_cli(cfg.run_id, client_cfg)
-        try:
-            env = EpuckNavigationSupervisor("nav_fixed_empty", transport=cfg, external=True,
-                                            join_timeout=60)
-            try:
-                assert drive(env) < 0.69
-            finally:
-                env.close()
-            _, err = robot.communicate(timeout=20)
-        finally:
-            robot.kill()
-        assert robot.returncode == 0, err
+        join_and_drive(TransportConfig("viarouter", config_file=str(client_cfg)), client_cfg)
     finally:
         stop.set()
         router.join(10)

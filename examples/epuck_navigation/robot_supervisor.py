@@ -8,12 +8,10 @@ from supervisor_env.tasks.navigation import NavigationTask
 
 
 class EpuckNavigationRobotSupervisor(NavigationTask, RobotSupervisor):
-    def __init__(self, world="nav_random_empty", *, threshold: float = 0.05,
-                 reward: str = "seed", terminate_on_collision: bool = True,
-                 max_episode_steps: int = 600, **kw):
-        super().__init__(world, max_episode_steps=max_episode_steps, **kw)
-        self.setup_task(threshold=threshold, reward=reward,
-                        terminate_on_collision=terminate_on_collision)
+    """One-process e-puck navigation, with the options of the two-process supervisor."""
+
+    def __init__(self, world="nav_random_empty", **kw):
+        super().__init__(world, **kw)
         self.epuck = EpuckDrive(self.robot, self.timestep)
 
     def ir_values(self) -> list[float]:

@@ -8,14 +8,8 @@ from supervisor_env.tasks.navigation import NavigationTask
 
 class EpuckNavigationSupervisor(NavigationTask, SupervisorCSV):
     """Two-process e-puck navigation. Task options: ``threshold`` (m), ``reward``
-    (a :data:`~supervisor_env.tasks.navigation.REWARDS` name), ``terminate_on_collision``."""
-
-    def __init__(self, world="nav_random_empty", *, threshold: float = 0.05,
-                 reward: str = "seed", terminate_on_collision: bool = True,
-                 max_episode_steps: int = 600, **kw):
-        super().__init__(world, max_episode_steps=max_episode_steps, **kw)
-        self.setup_task(threshold=threshold, reward=reward,
-                        terminate_on_collision=terminate_on_collision)
+    (a :data:`~supervisor_env.tasks.navigation.REWARDS` name), ``terminate_on_collision``,
+    ``max_episode_steps``; the rest goes to :class:`~supervisor_env.SupervisorCSV`."""
 
     def ir_values(self) -> list[float]:
         values = self.handle_receiver()

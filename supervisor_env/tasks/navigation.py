@@ -59,8 +59,19 @@ def progress_reward(s: StepState) -> float:
     return gain + 10.0 if s.reached else gain
 
 
+TIME_PENALTY = 0.01  # per step: standing still forever (-6 over 600 steps) beats no crash
+
+
+def progress_time_reward(s: StepState) -> float:
+    """:func:`progress_reward` minus 0.01 per step, so freezing beside an obstacle is no
+    longer free (a whole episode of it costs 6, still less than a crash)."""
+    r = progress_reward(s)
+    return r if s.collided else r - TIME_PENALTY
+
+
 REWARDS: dict[str, Callable[[StepState], float]] = {"seed": seed_reward,
-                                                    "progress": progress_reward}
+                                                    "progress": progress_reward,
+                                                    "progress_time": progress_time_reward}
 
 
 def wheel_velocities(gas: float, wheel: float, max_velocity: float) -> tuple[float, float]:
@@ -75,6 +86,14 @@ class NavigationTask:
 
     robot_def = "EPUCK"
     target_def = "TARGET"
+
+    def __init__(self, world="nav_random_empty", *, threshold: float = 0.05,
+                 reward: str = "seed", terminate_on_collision: bool = True,
+                 max_episode_steps: int = 600, **kw):
+        """Task options, then the scheme's own keyword arguments (``**kw``)."""
+        super().__init__(world, max_episode_steps=max_episode_steps, **kw)
+        self.setup_task(threshold=threshold, reward=reward,
+                        terminate_on_collision=terminate_on_collision)
 
     def setup_task(self, *, threshold: float = 0.05, reward: str = "seed",
                    terminate_on_collision: bool = True) -> None:
