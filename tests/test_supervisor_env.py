@@ -251,3 +251,16 @@ def test_a_seeded_episode_is_the_same_in_a_fresh_env_and_after_others():
     b = episode(used, 9)
     used.close()
     assert np.array_equal(a, b)
+
+
+def test_forward_only_drive_never_reverses():
+    env = EpuckNavigationRobotSupervisor("nav_fixed_empty", reverse=False)
+    assert env.drive_command(np.array([-1.0, 0.5], np.float32)) == [0.0, 0.5]
+    assert env.drive_command([1.0, 0.0]) == [1.0, 0.0]
+    env.reset(seed=0)
+    x0 = env.getFromDef("EPUCK").getPosition()[:2]
+    for _ in range(20):
+        env.step(np.array([-1.0, 0.0], np.float32))  # full "reverse": stands still
+    x1 = env.getFromDef("EPUCK").getPosition()[:2]
+    env.close()
+    assert math.dist(x0, x1) < 1e-3

@@ -10,7 +10,8 @@ Observation (10 float32 values), normalised:
 
 Action: ``[gas, wheel]`` in [-1, 1]: left wheel ``gas - wheel``, right wheel
 ``gas + wheel``, each clipped to [-1, 1] and scaled to the motor's max velocity (so
-``wheel > 0`` turns left). Reward presets are picked by name from :data:`REWARDS`.
+``wheel > 0`` turns left). With ``reverse=False`` gas maps onto [0, 1] (forward only).
+Reward presets are picked by name from :data:`REWARDS`.
 
 Used as a mixin before a scheme class: the subclass provides :meth:`ir_values` (from the
 radio in the two-process scheme, from the devices in the single-process one).
@@ -69,9 +70,18 @@ def progress_time_reward(s: StepState) -> float:
     return r if s.collided else r - TIME_PENALTY
 
 
+def progress_safe_reward(s: StepState) -> float:
+    """Progress, -0.03 per step and -30 on collision: freezing for a whole episode (-18)
+    costs more than a detour, and still less than a crash."""
+    if s.collided:
+        return -30.0
+    return progress_reward(s) - 0.03
+
+
 REWARDS: dict[str, Callable[[StepState], float]] = {"seed": seed_reward,
                                                     "progress": progress_reward,
-                                                    "progress_time": progress_time_reward}
+                                                    "progress_time": progress_time_reward,
+                                                    "progress_safe": progress_safe_reward}
 
 
 def wheel_velocities(gas: float, wheel: float, max_velocity: float) -> tuple[float, float]:
@@ -89,14 +99,14 @@ class NavigationTask:
 
     def __init__(self, world="nav_random_empty", *, threshold: float = 0.05,
                  reward: str = "seed", terminate_on_collision: bool = True,
-                 max_episode_steps: int = 600, **kw):
+                 reverse: bool = True, max_episode_steps: int = 600, **kw):
         """Task options, then the scheme's own keyword arguments (``**kw``)."""
         super().__init__(world, max_episode_steps=max_episode_steps, **kw)
         self.setup_task(threshold=threshold, reward=reward,
-                        terminate_on_collision=terminate_on_collision)
+                        terminate_on_collision=terminate_on_collision, reverse=reverse)
 
     def setup_task(self, *, threshold: float = 0.05, reward: str = "seed",
-                   terminate_on_collision: bool = True) -> None:
+                   terminate_on_collision: bool = True, reverse: bool = True) -> None:
         if reward not in REWARDS:
             raise ValueError(f"reward={reward!r}: expected one of {', '.join(REWARDS)}")
         if threshold <= 0:
@@ -104,6 +114,7 @@ class NavigationTask:
         self.threshold, self.reward_name = float(threshold), reward
         self.reward_fn = REWARDS[reward]
         self.terminate_on_collision = terminate_on_collision
+        self.reverse = reverse
         w, h = self.world.arena.size
         self.diagonal = math.hypot(w, h)
         self.observation_space = spaces.Box(
@@ -117,6 +128,15 @@ class NavigationTask:
     def ir_values(self) -> list[float]:
         """The 8 raw IR values of this step."""
         raise NotImplementedError
+
+    def drive_command(self, action) -> list[float]:
+        """The ``[gas, wheel]`` the robot applies for ``action``. With ``reverse=False``
+        gas in [-1, 1] maps onto [0, 1]: the robot only drives forward (and turns)."""
+        gas, wheel = float(action[0]), float(action[1])
+        return [gas if self.reverse else (gas + 1.0) / 2.0, wheel]
+
+    def _act(self, action) -> None:
+        super()._act(self.drive_command(action))
 
     def target_geometry(self) -> tuple[float, float]:
         """(distance, bearing) of the target from the robot, by privileged access. The
