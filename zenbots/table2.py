@@ -32,20 +32,19 @@ REPORT = {"nav_fixed_empty": "✓", "nav_random_empty": "✓", "nav_fixed_obstac
 UNSEEN = ("nav_unseen_more", "nav_unseen_large")  # layouts no training run ever sees
 
 # A recipe: an agent preset (with overrides) and the task options, or an SB3 algorithm.
+TUNED_ENV = {"reward": "progress_time", "reverse": False}
 RECIPES: dict[str, dict] = {
     "seed": {"preset": "seed", "env": {}},
-    "tuned": {"preset": "tuned", "env": {"reward": "progress"}},
-    "sb3_td3": {"sb3": "TD3", "env": {"reward": "progress"}},
+    "tuned": {"preset": "tuned", "env": TUNED_ENV},
+    "sb3_td3": {"sb3": "TD3", "env": TUNED_ENV},
     # ablations of tuned: one ingredient removed each
-    "tuned-seed_reward": {"preset": "tuned", "env": {}},
-    "tuned-no_td3": {"preset": "tuned", "env": {"reward": "progress"},
+    "tuned-reverse": {"preset": "tuned", "env": {"reward": "progress_time"}},
+    "tuned-seed_reward": {"preset": "tuned", "env": {"reverse": False}},
+    "tuned-no_td3": {"preset": "tuned", "env": TUNED_ENV,
                      "overrides": {"twin_critics": False, "target_noise": 0.0,
                                    "policy_delay": 1}},
-    "tuned-ou_noise": {"preset": "tuned", "env": {"reward": "progress"},
-                       "overrides": {"exploration": "ou"}},
-    "tuned-seed_nets": {"preset": "tuned", "env": {"reward": "progress"},
-                        "overrides": {"actor_hidden": (400, 300, 200),
-                                      "critic_hidden": (400, 300), "critic_head": (200,)}},
+    "tuned-no_obs_norm": {"preset": "tuned", "env": TUNED_ENV,
+                          "overrides": {"obs_norm": False}},
 }
 
 
