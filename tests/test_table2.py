@@ -24,3 +24,18 @@ def test_table2_tiny(tmp_path, capsys):
     assert done.read_text() == before
     assert len(json.loads((tmp_path / "res" / "table2.json").read_text())["rows"]) == 1
     assert len(WORLDS) == 5 and {"seed", "tuned", "sb3_td3"} <= set(RECIPES)
+
+
+def test_table2_merge(tmp_path):
+    part = {"rows": [{"recipe": "seed", "world": "nav_all_random", "seed": 0, "steps": 10,
+                      "wall_s": 60.0, "episodes": 2, "success_rate": 0.5,
+                      "collision_rate": 0.5, "timeout_rate": 0.0,
+                      "mean_steps_to_target": 100.0, "path_ratio": 1.2, "run": "x"}],
+            "generalisation": []}
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    a.write_text(json.dumps(part))
+    part["rows"][0]["seed"] = 1
+    b.write_text(json.dumps(part))
+    assert main(["--merge", str(a), str(b), "--results", str(tmp_path / "m")]) == 0
+    md = (tmp_path / "m" / "table2.md").read_text()
+    assert "| nav_all_random (5) | ✗ | seed | 2 | 50 % (50 % / 50 %) | 50 % |" in md

@@ -211,10 +211,23 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--results", default="docs/results")
     ap.add_argument("--generalise", action="store_true",
                     help="also evaluate the rows 4 and 5 policies on unseen layouts")
+    ap.add_argument("--merge", nargs="+", metavar="JSON",
+                    help="only merge these table2.json files (runs done in parallel) into "
+                         "--results, then print the table")
     args = ap.parse_args(argv)
     results = Path(args.results)
     results.mkdir(parents=True, exist_ok=True)
     store = results / "table2.json"
+    if args.merge:
+        merged: dict = {"rows": [], "generalisation": []}
+        for path in args.merge:
+            part = json.loads(Path(path).read_text())
+            for k in merged:
+                merged[k] += part.get(k, [])
+        store.write_text(json.dumps(merged, indent=2) + "\n")
+        (results / "table2.md").write_text(markdown(merged["rows"], merged["generalisation"]))
+        print((results / "table2.md").read_text())
+        return 0
     data = json.loads(store.read_text()) if store.exists() else {"rows": [], "generalisation": []}
     for recipe in args.recipes:
         for world in args.worlds:
