@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import math
 import os
-import threading
 import time
 
 from robot_controller.devices import KINDS, Device
@@ -52,7 +51,6 @@ class Robot:
 
     def __init__(self, name: str | None = None, config: TransportConfig | None = None, *,
                  link=None, bus=None, info: dict | None = None):
-        self._cond = threading.Condition()
         self._bus, self._owns_bus, self._peer = bus, False, None
         if link is None:  # a controller process: join the supervisor over zenoh
             env_name, env_cfg = config_from_environment() if config is None or name is None \
@@ -63,7 +61,7 @@ class Robot:
                 self._peer = Peer(self._bus, SUPERVISOR)
                 # Steps wait as long as the supervisor lives (it may pause to learn or to
                 # evaluate); its death or a frozen process (lease expiry) ends the wait.
-                link = ZenohStepClient(self._bus, name, None, self._peer, self._cond)
+                link = ZenohStepClient(self._bus, name, None, self._peer)
                 self._bus.token(alive_key(self._bus.prefix, name))
                 info = link.hello(config.timeout_s)
             except BaseException:
@@ -102,7 +100,7 @@ class Robot:
                 dev = Emitter(self._bus, name, node=self._name)
                 self._emitters.append(dev)
             else:
-                dev = Receiver(self._bus, name, node=self._name, cond=self._cond)
+                dev = Receiver(self._bus, name, node=self._name)
                 self._receivers.append(dev)
         else:
             spec = self._info.get("devices", {}).get(name)
@@ -141,21 +139,20 @@ class Robot:
         the supervisor lives. Raises :class:`~transport.PeerDiedError` or
         :class:`~transport.PeerTimeoutError`."""
         deadline = math.inf if timeout is None else time.monotonic() + timeout
-        with self._cond:
-            while True:
-                if self._link.has_notice():
-                    return False
-                if receiver.getQueueLength():
-                    return True
-                if self._peer is None:  # local link: nothing can arrive while we wait
-                    return False
-                self._peer.check()
-                left = deadline - time.monotonic()
-                if left <= 0:
-                    raise PeerTimeoutError(f"robot {self._name!r}: no packet on "
-                                           f"{receiver.key} and no notice from the supervisor "
-                                           f"within {timeout:g} s")
-                self._cond.wait(min(left, 0.05))
+        while True:
+            if receiver.getQueueLength():  # delivers what has arrived, notices too
+                return True
+            if self._link.has_notice():
+                return False
+            if self._peer is None:  # local link: nothing can arrive while we wait
+                return False
+            self._peer.check()
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise PeerTimeoutError(f"robot {self._name!r}: no packet on "
+                                       f"{receiver.key} and no notice from the supervisor "
+                                       f"within {timeout:g} s")
+            self._bus.wait(min(left, 0.05))
 
     def close(self) -> None:
         for r in self._receivers:

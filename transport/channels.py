@@ -50,10 +50,10 @@ class Emitter:
 
 
 class Receiver:
-    """A bounded packet queue filled by the bus; ``cond`` may be shared with other waits."""
+    """A bounded packet queue filled by the bus (during ``wait`` and ``getQueueLength``)."""
 
     def __init__(self, bus, name: str = "receiver", channel: int = 0, queue_size: int = 256,
-                 node: str = "", cond: threading.Condition | None = None):
+                 node: str = ""):
         self.bus, self.name, self.channel, self.node = bus, name, channel, node
         self.key = f"{bus.prefix}/radio"
         self.queue: collections.deque[Packet] = collections.deque()
@@ -62,7 +62,7 @@ class Receiver:
         self.errors: collections.deque[str] = collections.deque(maxlen=16)
         self._episode = 0
         self._period = 0
-        self._cond = cond or threading.Condition()
+        self._cond = threading.RLock()  # the queue is shared with the delivering thread
         self._unsubscribe = None
 
     # --- Webots API --------------------------------------------------------------
@@ -87,6 +87,7 @@ class Receiver:
         return self.channel
 
     def getQueueLength(self) -> int:
+        self.bus.poll()  # deliver what has arrived
         with self._cond:
             return len(self.queue)
 
@@ -139,16 +140,17 @@ class Receiver:
         is seen to die.
         """
         deadline = time.monotonic() + timeout
-        with self._cond:
-            while not self.queue:
-                if peer is not None:
-                    peer.check()
-                left = deadline - time.monotonic()
-                if left <= 0:
-                    raise PeerTimeoutError(f"receiver {self.name!r}: no packet on {self.key} "
-                                           f"within {timeout:g} s")
-                self._cond.wait(min(left, 0.05))
-            return self.queue[0]
+        while True:
+            with self._cond:
+                if self.queue:
+                    return self.queue[0]
+            if peer is not None:
+                peer.check()
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise PeerTimeoutError(f"receiver {self.name!r}: no packet on {self.key} "
+                                       f"within {timeout:g} s")
+            self.bus.wait(min(left, 0.05))
 
     def _on_frame(self, data: bytes, key: str) -> None:
         try:
@@ -169,4 +171,3 @@ class Receiver:
                 self.queue.popleft()
                 self.dropped += 1
             self.queue.append(p)
-            self._cond.notify_all()

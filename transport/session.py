@@ -1,14 +1,24 @@
 """A zenoh session with the few operations zenbots needs, and an in-process stand-in.
 
-Both offer ``put(key, data)``, ``subscribe(key, callback)``, ``token(key)`` and
-``watch(key, on_change)``, so channels and the step link run unchanged in one process
-(:class:`LocalBus`) or across processes and hosts (:class:`ZenohBus`).
+Both offer ``put(key, data)``, ``subscribe(key, callback)``, ``token(key)``,
+``watch(key, on_change)``, ``wait(timeout)`` and ``poll()``, so channels and the step
+link run unchanged in one process (:class:`LocalBus`) or across processes and hosts
+(:class:`ZenohBus`).
+
+Delivery in :class:`ZenohBus` is pulled, not pushed: every subscription under the run's
+prefix shares one zenoh FIFO channel, and the thread that waits (``wait``) receives from
+it and runs the callbacks itself. A sample thus wakes the waiting thread directly,
+instead of a zenoh thread taking the GIL to run a callback that then wakes the waiter.
+``poll()`` delivers what has arrived without blocking (``Receiver.getQueueLength``
+calls it).
 """
 
 from __future__ import annotations
 
 import atexit
 import threading
+import time
+import uuid
 import weakref
 from collections import defaultdict
 from collections.abc import Callable
@@ -54,6 +64,13 @@ class LocalBus:
             on_change(key, True)
         return lambda: self._watchers[key].remove(on_change)
 
+    def wait(self, timeout: float) -> None:
+        """Nothing arrives by itself in one process: let ``timeout`` (at most 10 ms) pass."""
+        time.sleep(min(max(timeout, 0.0), 0.01))
+
+    def poll(self) -> None:
+        pass
+
     def close(self) -> None:
         self._subs.clear()
 
@@ -81,6 +98,16 @@ class ZenohBus:
         _OPEN.add(self._finalizer)
         self._publishers: dict[str, zenoh.Publisher] = {}
         self._handles: list = []  # declared subscribers and tokens, kept alive until close
+        self._routes: dict[str, list[Callback]] = defaultdict(list)
+        self._mailbox = None  # the FIFO channel of every subscription under the prefix
+        self._pump = threading.Lock()  # one thread receives at a time
+        self._delivered = threading.Condition()  # the others wait for its deliveries
+        self._tick_key = f"{self.prefix}/tick/{uuid.uuid4().hex}"
+        self._ticker = threading.Condition()
+        self._pumping = 0
+        self._pump_started = 0.0
+        self._ticker_idle = True
+        self._closed = False
 
     def _publisher(self, key: str) -> zenoh.Publisher:
         pub = self._publishers.get(key)
@@ -99,11 +126,99 @@ class ZenohBus:
         return bool(self._publisher(key).matching_status.matching)
 
     def subscribe(self, key: str, callback: Callback) -> Callable[[], None]:
-        def on_sample(sample: zenoh.Sample) -> None:
-            callback(sample.payload.to_bytes(), str(sample.key_expr))
-        sub = self.session.declare_subscriber(key, on_sample)
-        self._handles.append(sub)
-        return sub.undeclare
+        """``callback(payload, key)`` runs in the thread that calls :meth:`wait` or
+        :meth:`poll` (for keys outside the prefix: in a zenoh thread)."""
+        if not key.startswith(self.prefix + "/"):
+            def on_sample(sample: zenoh.Sample) -> None:
+                callback(sample.payload.to_bytes(), str(sample.key_expr))
+            sub = self.session.declare_subscriber(key, on_sample)
+            self._handles.append(sub)
+            return sub.undeclare
+        if self._mailbox is None:
+            self._mailbox = self.session.declare_subscriber(
+                f"{self.prefix}/**", zenoh.handlers.FifoChannel(1 << 16))
+            self._handles.append(self._mailbox)
+            threading.Thread(target=self._tick, name="zenbots-tick", daemon=True).start()
+        self._routes[key].append(callback)
+        return lambda: self._routes[key].remove(callback)
+
+    def wait(self, timeout: float) -> None:
+        """Deliver what arrives; return after the first delivery, or within about
+        ``timeout`` (a ticker wakes a receive that has been blocked for 50 ms)."""
+        if self._mailbox is None or self._closed:
+            time.sleep(min(max(timeout, 0.0), 0.01))
+            return
+        if not self._pump.acquire(blocking=False):  # another thread receives: let it
+            with self._delivered:
+                self._delivered.wait(timeout)
+            return
+        try:
+            with self._ticker:
+                if self._closed:
+                    return
+                self._pumping += 1
+                self._pump_started = time.monotonic()
+                if self._ticker_idle:
+                    self._ticker.notify()
+            try:
+                sample = self._mailbox.recv()
+            except zenoh.ZError:  # the session closed under us
+                return
+            finally:
+                with self._ticker:
+                    self._pumping -= 1
+            self._dispatch(sample)
+            self._drain()
+        finally:
+            self._pump.release()
+            with self._delivered:
+                self._delivered.notify_all()
+
+    def poll(self) -> None:
+        """Deliver what has already arrived, without blocking."""
+        if self._mailbox is not None and not self._closed and self._pump.acquire(blocking=False):
+            try:
+                self._drain()
+            finally:
+                self._pump.release()
+
+    def _drain(self) -> None:
+        while self.session is not None:
+            try:
+                sample = self._mailbox.try_recv()
+            except zenoh.ZError:
+                return
+            if sample is None:
+                return
+            self._dispatch(sample)
+
+    def _dispatch(self, sample: zenoh.Sample) -> None:
+        key = str(sample.key_expr)
+        callbacks = self._routes.get(key)
+        if callbacks:
+            data = sample.payload.to_bytes()
+            for cb in list(callbacks):
+                cb(data, key)
+
+    def _tick(self) -> None:
+        """Wake a thread blocked receiving for 50 ms with a local sample, so that its
+        timeouts and its peers' deaths are noticed."""
+        with self._ticker:
+            while not self._closed:
+                if not self._pumping:
+                    self._ticker_idle = True
+                    self._ticker.wait()
+                    self._ticker_idle = False
+                    continue
+                started = self._pump_started
+                self._ticker.wait(0.05)
+                if (self._pumping and self._pump_started == started and not self._closed
+                        and time.monotonic() - started >= 0.045 and self.session is not None):
+                    try:
+                        self.session.put(self._tick_key, b"",
+                                         allowed_destination=zenoh.Locality.SESSION_LOCAL)
+                    except zenoh.ZError:
+                        return
 
     def token(self, key: str) -> Callable[[], None]:
         tok = self.session.liveliness().declare_token(key)
@@ -119,6 +234,13 @@ class ZenohBus:
 
     def close(self) -> None:
         if self.session is not None:
+            with self._ticker:
+                self._closed = True
+                self._ticker.notify_all()
+                if self._pumping:  # wake the receiving thread before the channel closes
+                    self.session.put(self._tick_key, b"",
+                                     allowed_destination=zenoh.Locality.SESSION_LOCAL)
+            self._routes.clear()
             self._publishers.clear()
             self._handles.clear()
             self.session = None

@@ -92,13 +92,12 @@ class LocalStepLink:
 class _Inbox:
     """Messages from one key, decoded and validated in the zenoh callback."""
 
-    def __init__(self, bus, key: str, required: tuple[str, ...],
-                 cond: threading.Condition | None = None):
-        self.key, self.required = key, required
+    def __init__(self, bus, key: str, required: tuple[str, ...]):
+        self.bus, self.key, self.required = bus, key, required
         self.items: collections.deque[dict] = collections.deque()
         self.rejected = 0
         self.errors: collections.deque[str] = collections.deque(maxlen=16)
-        self.cond = cond or threading.Condition()
+        self.cond = threading.RLock()  # the queue is shared with the delivering thread
         self.unsubscribe = bus.subscribe(key, self._on)
 
     def _on(self, data: bytes, key: str) -> None:
@@ -110,7 +109,6 @@ class _Inbox:
             return
         with self.cond:
             self.items.append(msg)
-            self.cond.notify_all()
 
     def take(self, accept: Callable[[dict], bool], timeout: float | None, peer=None,
              what: str = "", hint: str | None = None) -> dict:
@@ -121,33 +119,31 @@ class _Inbox:
         if timeout is None and peer is None:
             raise ValueError("an unbounded wait needs a peer to watch")
         deadline = math.inf if timeout is None else time.monotonic() + timeout
-        with self.cond:
-            while True:
+        while True:
+            with self.cond:
                 while self.items:
                     msg = self.items.popleft()
                     if accept(msg):
                         return msg
-                if peer is not None:
-                    peer.check()
-                left = deadline - time.monotonic()
-                if left <= 0:
-                    hint = hint or f"peer {getattr(peer, 'name', '?')!r} hung or stopped?"
-                    raise PeerTimeoutError(f"no {what} on {self.key} within {timeout:g} s "
-                                           f"({hint})")
-                self.cond.wait(min(left, 0.05))
+            if peer is not None:
+                peer.check()
+            left = deadline - time.monotonic()
+            if left <= 0:
+                hint = hint or f"peer {getattr(peer, 'name', '?')!r} hung or stopped?"
+                raise PeerTimeoutError(f"no {what} on {self.key} within {timeout:g} s "
+                                       f"({hint})")
+            self.bus.wait(min(left, 0.05))
 
 
 class ZenohStepClient:
-    """Controller side over zenoh. ``cond`` may be shared with the robot's receivers, so
-    one wait wakes on a packet or on a notice (new episode, end). With ``timeout=None`` a
-    step waits as long as the simulator lives: it may pause to learn or evaluate."""
+    """Controller side over zenoh. With ``timeout=None`` a step waits as long as the
+    simulator lives: it may pause to learn or evaluate."""
 
-    def __init__(self, bus, robot: str, timeout: float | None = 10.0, peer=None,
-                 cond: threading.Condition | None = None):
+    def __init__(self, bus, robot: str, timeout: float | None = 10.0, peer=None):
         self.bus, self.robot, self.timeout, self.peer = bus, robot, timeout, peer
         base = f"{bus.prefix}/step/{robot}"
         self.cmd_key, self.obs_key = f"{base}/cmd", f"{base}/obs"
-        self.inbox = _Inbox(bus, self.obs_key, ("e", "s"), cond)
+        self.inbox = _Inbox(bus, self.obs_key, ("e", "s"))
         self.episode = self.seq = self.k = self.stale = 0
         self.time = 0.0
         self.ended = False
@@ -165,8 +161,9 @@ class ZenohStepClient:
         return kind == "end" or (kind == "episode" and msg["e"] > self.episode)
 
     def has_notice(self) -> bool:
-        """Whether a new-episode or end notice is waiting (call with ``cond`` held)."""
-        return self.ended or any(self._notice(m) for m in self.inbox.items)
+        """Whether a new-episode or end notice is waiting."""
+        with self.inbox.cond:
+            return self.ended or any(self._notice(m) for m in self.inbox.items)
 
     def _absorb(self, msg: dict) -> None:
         if msg.get("kind") == "end":
