@@ -36,7 +36,7 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check .
 
 bench: $(STAMP)
-	$(BIN)/python bench/step_cost.py
+	$(BIN)/zenbots bench
 
 clean:
 	rm -rf $(VENV) build *.egg-info
