@@ -92,7 +92,6 @@ def _train_sb3(r: dict, world: str, seed: int, steps: int, run_dir: Path) -> int
     (run_dir / "recipe.json").write_text(json.dumps(r, indent=2) + "\n")
     env = make_env(world, "single-process", **r["env"])
     try:
-        env.reset(seed=seed)
         model = TD3("MlpPolicy", env, learning_starts=5_000, seed=seed, device="cpu",
                     action_noise=NormalActionNoise(np.zeros(2), np.full(2, 0.1)), verbose=0)
         model.learn(total_timesteps=steps)

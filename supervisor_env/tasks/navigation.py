@@ -70,18 +70,9 @@ def progress_time_reward(s: StepState) -> float:
     return r if s.collided else r - TIME_PENALTY
 
 
-def progress_safe_reward(s: StepState) -> float:
-    """Progress, -0.03 per step and -30 on collision: freezing for a whole episode (-18)
-    costs more than a detour, and still less than a crash."""
-    if s.collided:
-        return -30.0
-    return progress_reward(s) - 0.03
-
-
 REWARDS: dict[str, Callable[[StepState], float]] = {"seed": seed_reward,
                                                     "progress": progress_reward,
-                                                    "progress_time": progress_time_reward,
-                                                    "progress_safe": progress_safe_reward}
+                                                    "progress_time": progress_time_reward}
 
 
 def wheel_velocities(gas: float, wheel: float, max_velocity: float) -> tuple[float, float]:
