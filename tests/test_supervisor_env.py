@@ -264,3 +264,41 @@ def test_forward_only_drive_never_reverses():
     x1 = env.getFromDef("EPUCK").getPosition()[:2]
     env.close()
     assert math.dist(x0, x1) < 1e-3
+
+
+def test_proximity_inverts_the_ir_lookup_table():
+    from supervisor_env.tasks.navigation import CLEARANCE_MARGIN, proximity
+    from worlds.epuck import IR_LOOKUP
+
+    far = IR_LOOKUP[-1][1]  # the value at the end of the range: nothing there
+    assert proximity([far] * 8) == 0.0
+    assert proximity([far] * 7 + [4095.0]) == 1.0  # one sensor touching decides
+    at = {d: raw for d, raw, _ in IR_LOOKUP}
+    assert proximity([at[0.02]] + [far] * 7) == pytest.approx(1 - 0.02 / CLEARANCE_MARGIN)
+    assert proximity([at[0.05]] + [far] * 7) == 0.0  # outside the margin
+    values = [proximity([v]) for v in np.linspace(far, 4095.0, 50)]
+    assert values == sorted(values)  # nearer never costs less
+
+
+def test_clearance_term_costs_exactly_weight_times_proximity():
+    """Same seed, same actions: the two rewards differ by 0.5 * proximity on every step
+    that does not collide, and the robot does run into the margin."""
+    from supervisor_env.tasks.navigation import proximity
+
+    envs = [EpuckNavigationRobotSupervisor("nav_fixed_obstacles", reward="progress_time",
+                                           clearance=c, terminate_on_collision=False,
+                                           max_episode_steps=300) for c in (0.0, 0.5)]
+    for env in envs:
+        env.reset(seed=3)
+    near = 0
+    for _ in range(300):
+        (_, r0, *_, info), (_, r1, *_) = (env.step(np.array([1.0, 0.0], np.float32))
+                                          for env in envs)
+        p = proximity(envs[0].ir_values())
+        near += p > 0
+        assert r0 - r1 == pytest.approx(0.0 if info["collision"] else 0.5 * p, abs=1e-9)
+    for env in envs:
+        env.close()
+    assert near > 5
+    with pytest.raises(ValueError, match="clearance=-1"):
+        EpuckNavigationRobotSupervisor("nav_fixed_empty", clearance=-1.0)

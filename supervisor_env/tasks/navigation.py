@@ -11,7 +11,8 @@ Observation (10 float32 values), normalised:
 Action: ``[gas, wheel]`` in [-1, 1]: left wheel ``gas - wheel``, right wheel
 ``gas + wheel``, each clipped to [-1, 1] and scaled to the motor's max velocity (so
 ``wheel > 0`` turns left). With ``reverse=False`` gas maps onto [0, 1] (forward only).
-Reward presets are picked by name from :data:`REWARDS`.
+Reward presets are picked by name from :data:`REWARDS`; ``clearance > 0`` adds the
+clearance term (:func:`proximity`) to any of them.
 
 Used as a mixin before a scheme class: the subclass provides :meth:`ir_values` (from the
 radio in the two-process scheme, from the devices in the single-process one).
@@ -26,8 +27,22 @@ from dataclasses import dataclass
 import numpy as np
 from gymnasium import spaces
 
+from worlds.epuck import IR_LOOKUP
+
 IR_NAMES = tuple(f"ps{i}" for i in range(8))
 IR_MAX = 4095.0
+CLEARANCE_MARGIN = 0.04  # m from a sensor: nearer than this, the clearance term bites
+# The lookup table inverted (raw value -> distance), ascending in raw value for np.interp.
+_RAW = np.array([row[1] for row in reversed(IR_LOOKUP)])
+_DIST = np.array([row[0] for row in reversed(IR_LOOKUP)])
+
+
+def proximity(ir: list[float], margin: float = CLEARANCE_MARGIN) -> float:
+    """How far into the safety margin the nearest obstacle is, in [0, 1]: 0 when every
+    sensor reads farther than ``margin`` (or nothing), 1 at contact. The distance of each
+    sensor is its raw value through the inverted lookup table."""
+    d = float(np.interp(max(ir), _RAW, _DIST))
+    return max(0.0, 1.0 - d / margin)
 
 
 @dataclass(frozen=True)
@@ -36,6 +51,7 @@ class StepState:
     previous_distance: float
     collided: bool
     reached: bool
+    proximity: float = 0.0  # see proximity()
 
 
 def seed_reward(s: StepState) -> float:
@@ -89,20 +105,25 @@ class NavigationTask:
     target_def = "TARGET"
 
     def __init__(self, world="nav_random_empty", *, threshold: float = 0.05,
-                 reward: str = "seed", terminate_on_collision: bool = True,
-                 reverse: bool = True, max_episode_steps: int = 600, **kw):
+                 reward: str = "seed", clearance: float = 0.0,
+                 terminate_on_collision: bool = True, reverse: bool = True,
+                 max_episode_steps: int = 600, **kw):
         """Task options, then the scheme's own keyword arguments (``**kw``)."""
         super().__init__(world, max_episode_steps=max_episode_steps, **kw)
-        self.setup_task(threshold=threshold, reward=reward,
+        self.setup_task(threshold=threshold, reward=reward, clearance=clearance,
                         terminate_on_collision=terminate_on_collision, reverse=reverse)
 
     def setup_task(self, *, threshold: float = 0.05, reward: str = "seed",
-                   terminate_on_collision: bool = True, reverse: bool = True) -> None:
+                   clearance: float = 0.0, terminate_on_collision: bool = True,
+                   reverse: bool = True) -> None:
         if reward not in REWARDS:
             raise ValueError(f"reward={reward!r}: expected one of {', '.join(REWARDS)}")
         if threshold <= 0:
             raise ValueError(f"threshold={threshold}: expected a distance > 0 (m)")
+        if not (math.isfinite(clearance) and clearance >= 0):
+            raise ValueError(f"clearance={clearance}: expected a weight >= 0 (0: off)")
         self.threshold, self.reward_name = float(threshold), reward
+        self.clearance = float(clearance)
         self.reward_fn = REWARDS[reward]
         self.terminate_on_collision = terminate_on_collision
         self.reverse = reverse
@@ -148,13 +169,19 @@ class NavigationTask:
         d, bearing = self.target_geometry()
         collided = bool(self.simulator.robots[self.robot_def].collided)
         prev = d if self.episode_steps == 0 else self._distance
-        self._state = StepState(d, prev, collided, d < self.threshold)
+        self._state = StepState(d, prev, collided, d < self.threshold, proximity(ir))
         self._distance = d
         return np.array([min(1.0, max(0.0, v / IR_MAX)) for v in ir]
                         + [min(d / self.diagonal, 1.0), bearing / math.pi], dtype=np.float32)
 
     def get_reward(self, action) -> float:
-        return float(self.reward_fn(self._state))
+        """The reward preset's value, minus ``clearance * proximity`` (the clearance
+        term: a cost per step for running inside the safety margin of an obstacle)."""
+        s = self._state
+        r = self.reward_fn(s)
+        if self.clearance and not s.collided:
+            r -= self.clearance * s.proximity
+        return float(r)
 
     def is_terminated(self) -> bool:
         s = self._state
