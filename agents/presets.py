@@ -57,12 +57,15 @@ class DDPGConfig:
 
 PRESETS: dict[str, DDPGConfig] = {
     "seed": DDPGConfig(),
-    # TD3's fixes on a smaller, faster DDPG; used with the task's "progress" reward.
+    # TD3's fixes on a smaller, faster DDPG; used with the task options of zenbots.table2's
+    # "tuned" recipe. No running obs normalisation: the task's observations are already in
+    # [0, 1] / [-1, 1], and z-scores clipped at 5 saturate the sparse IR channels (std
+    # ~0.01 on the raw scale: every reading nearer than ~3 cm looked the same).
     "tuned": DDPGConfig(actor_hidden=(256, 256), critic_hidden=(256,), critic_head=(256,),
                         actor_output="tanh", actor_lr=1e-3, critic_lr=1e-3, batch_size=128,
                         tau=0.005, exploration="gaussian", gaussian_sigma=0.2,
                         twin_critics=True, target_noise=0.2, target_noise_clip=0.5,
-                        policy_delay=2, warmup_steps=5_000, obs_norm=True),
+                        policy_delay=2, warmup_steps=5_000),
 }
 
 

@@ -302,3 +302,20 @@ def test_clearance_term_costs_exactly_weight_times_proximity():
     assert near > 5
     with pytest.raises(ValueError, match="clearance=-1"):
         EpuckNavigationRobotSupervisor("nav_fixed_empty", clearance=-1.0)
+
+
+def test_linear_ir_observation_is_linear_in_distance():
+    from supervisor_env.tasks.navigation import IR_OBS
+    from worlds.epuck import IR_LOOKUP
+
+    raws = [raw for _, raw, _ in IR_LOOKUP]
+    np.testing.assert_allclose(IR_OBS["linear"](raws), [1 - d / 0.07 for d, _, _ in IR_LOOKUP],
+                               atol=1e-12)
+    assert IR_OBS["linear"]([0.0])[0] == 0.0 and IR_OBS["linear"]([5000.0])[0] == 1.0
+    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", ir_obs="linear")
+    obs, _ = env.reset(seed=0)
+    assert env.observation_space.contains(obs)
+    np.testing.assert_allclose(obs[:8], IR_OBS["linear"](env.ir_values()), atol=1e-6)
+    env.close()
+    with pytest.raises(ValueError, match="ir_obs='log'"):
+        EpuckNavigationRobotSupervisor("nav_fixed_empty", ir_obs="log")

@@ -39,3 +39,22 @@ def test_table2_merge(tmp_path):
     assert main(["--merge", str(a), str(b), "--results", str(tmp_path / "m")]) == 0
     md = (tmp_path / "m" / "table2.md").read_text()
     assert "| nav_all_random (5) | ✗ | seed | 2 | 50 % (50 % / 50 %) | 50 % |" in md
+
+
+def test_each_ablation_changes_one_ingredient_of_tuned():
+    from agents.presets import preset
+
+    def settings(name: str) -> dict:
+        r = RECIPES[name]
+        cfg = preset(r["preset"]).replace(**r.get("overrides", {}))
+        return {**r["env"], **{f"agent.{k}": v for k, v in vars(cfg).items()}}
+
+    tuned = settings("tuned")
+    changed = {name: {k for k in tuned if settings(name)[k] != tuned[k]}
+               for name in RECIPES if name.startswith("tuned") and name != "tuned"}
+    assert changed == {
+        "tuned-clearance": {"clearance"}, "tuned-linear_ir": {"ir_obs"},
+        "tuned-forward_only": {"reverse"}, "tuned-progress": {"reward"},
+        "tuned-td3": {"agent.twin_critics", "agent.target_noise", "agent.policy_delay"},
+        "tuned+obs_norm": {"agent.obs_norm"}}
+    assert RECIPES["sb3_td3"]["env"] == RECIPES["tuned"]["env"]  # the anchor's very env

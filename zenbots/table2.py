@@ -32,19 +32,22 @@ REPORT = {"nav_fixed_empty": "✓", "nav_random_empty": "✓", "nav_fixed_obstac
 UNSEEN = ("nav_unseen_more", "nav_unseen_large")  # layouts no training run ever sees
 
 # A recipe: an agent preset (with overrides) and the task options, or an SB3 algorithm.
-TUNED_ENV = {"reward": "progress_time", "reverse": False}
+# tuned's task options: progress reward with a time cost, forward-only drive, the clearance
+# term (weight 0.2) and IR values linearised in distance (supervisor_env.tasks.navigation).
+TUNED_ENV = {"reward": "progress_time", "reverse": False, "clearance": 0.2,
+             "ir_obs": "linear"}
+NO_TD3 = {"twin_critics": False, "target_noise": 0.0, "policy_delay": 1}
 RECIPES: dict[str, dict] = {
     "seed": {"preset": "seed", "env": {}},
     "tuned": {"preset": "tuned", "env": TUNED_ENV},
     "sb3_td3": {"sb3": "TD3", "env": TUNED_ENV},
-    # ablations of tuned: one ingredient removed each
-    "tuned-reverse": {"preset": "tuned", "env": {"reward": "progress_time"}},
-    "tuned-seed_reward": {"preset": "tuned", "env": {"reverse": False}},
-    "tuned-no_td3": {"preset": "tuned", "env": TUNED_ENV,
-                     "overrides": {"twin_critics": False, "target_noise": 0.0,
-                                   "policy_delay": 1}},
-    "tuned-no_obs_norm": {"preset": "tuned", "env": TUNED_ENV,
-                          "overrides": {"obs_norm": False}},
+    # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
+    "tuned-clearance": {"preset": "tuned", "env": {**TUNED_ENV, "clearance": 0.0}},
+    "tuned-linear_ir": {"preset": "tuned", "env": {**TUNED_ENV, "ir_obs": "raw"}},
+    "tuned-forward_only": {"preset": "tuned", "env": {**TUNED_ENV, "reverse": True}},
+    "tuned-progress": {"preset": "tuned", "env": {**TUNED_ENV, "reward": "seed"}},
+    "tuned-td3": {"preset": "tuned", "env": TUNED_ENV, "overrides": NO_TD3},
+    "tuned+obs_norm": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"obs_norm": True}},
 }
 
 

@@ -2,8 +2,11 @@
 
 Observation (10 float32 values), normalised:
 
-- ``ps0..ps7`` raw IR values divided by 4095 (the lookup table's maximum) and clipped to
-  [0, 1]: 0 is nothing in range, 1 is touching;
+- ``ps0..ps7``: with ``ir_obs="raw"`` (the seed's) the raw IR values divided by 4095 (the
+  lookup table's maximum) and clipped to [0, 1]; with ``ir_obs="linear"`` the distance
+  each value implies (the inverted lookup table) as ``1 - d / 7 cm``, linear in distance.
+  Either way 0 is nothing in range and 1 is touching. The raw scale crowds 2-7 cm into
+  [0.016, 0.094]; the linear one spreads the whole range evenly;
 - the Euclidean distance to the target divided by the arena diagonal, in [0, 1];
 - the bearing of the target in the robot frame divided by pi, in [-1, 1] (positive: the
   target is to the left).
@@ -37,12 +40,22 @@ _RAW = np.array([row[1] for row in reversed(IR_LOOKUP)])
 _DIST = np.array([row[0] for row in reversed(IR_LOOKUP)])
 
 
+IR_RANGE = float(_DIST[0])  # 7 cm
+
+
+def ir_distance(raw):
+    """The distance (m) a raw IR value implies: the lookup table inverted, noise-free."""
+    return np.interp(raw, _RAW, _DIST)
+
+
 def proximity(ir: list[float], margin: float = CLEARANCE_MARGIN) -> float:
     """How far into the safety margin the nearest obstacle is, in [0, 1]: 0 when every
-    sensor reads farther than ``margin`` (or nothing), 1 at contact. The distance of each
-    sensor is its raw value through the inverted lookup table."""
-    d = float(np.interp(max(ir), _RAW, _DIST))
-    return max(0.0, 1.0 - d / margin)
+    sensor reads farther than ``margin`` (or nothing), 1 at contact."""
+    return max(0.0, 1.0 - float(ir_distance(max(ir))) / margin)
+
+
+IR_OBS = {"raw": lambda ir: np.clip(np.asarray(ir) / IR_MAX, 0.0, 1.0),
+          "linear": lambda ir: 1.0 - ir_distance(ir) / IR_RANGE}
 
 
 @dataclass(frozen=True)
@@ -105,19 +118,23 @@ class NavigationTask:
     target_def = "TARGET"
 
     def __init__(self, world="nav_random_empty", *, threshold: float = 0.05,
-                 reward: str = "seed", clearance: float = 0.0,
+                 reward: str = "seed", clearance: float = 0.0, ir_obs: str = "raw",
                  terminate_on_collision: bool = True, reverse: bool = True,
                  max_episode_steps: int = 600, **kw):
         """Task options, then the scheme's own keyword arguments (``**kw``)."""
         super().__init__(world, max_episode_steps=max_episode_steps, **kw)
         self.setup_task(threshold=threshold, reward=reward, clearance=clearance,
-                        terminate_on_collision=terminate_on_collision, reverse=reverse)
+                        ir_obs=ir_obs, terminate_on_collision=terminate_on_collision,
+                        reverse=reverse)
 
     def setup_task(self, *, threshold: float = 0.05, reward: str = "seed",
-                   clearance: float = 0.0, terminate_on_collision: bool = True,
-                   reverse: bool = True) -> None:
+                   clearance: float = 0.0, ir_obs: str = "raw",
+                   terminate_on_collision: bool = True, reverse: bool = True) -> None:
         if reward not in REWARDS:
             raise ValueError(f"reward={reward!r}: expected one of {', '.join(REWARDS)}")
+        if ir_obs not in IR_OBS:
+            raise ValueError(f"ir_obs={ir_obs!r}: expected one of {', '.join(IR_OBS)}")
+        self.ir_obs = IR_OBS[ir_obs]
         if threshold <= 0:
             raise ValueError(f"threshold={threshold}: expected a distance > 0 (m)")
         if not (math.isfinite(clearance) and clearance >= 0):
@@ -171,8 +188,8 @@ class NavigationTask:
         prev = d if self.episode_steps == 0 else self._distance
         self._state = StepState(d, prev, collided, d < self.threshold, proximity(ir))
         self._distance = d
-        return np.array([min(1.0, max(0.0, v / IR_MAX)) for v in ir]
-                        + [min(d / self.diagonal, 1.0), bearing / math.pi], dtype=np.float32)
+        return np.concatenate([self.ir_obs(ir), [min(d / self.diagonal, 1.0),
+                                                 bearing / math.pi]]).astype(np.float32)
 
     def get_reward(self, action) -> float:
         """The reward preset's value, minus ``clearance * proximity`` (the clearance
