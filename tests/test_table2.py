@@ -39,6 +39,27 @@ def test_table2_merge(tmp_path):
     assert main(["--merge", str(a), str(b), "--results", str(tmp_path / "m")]) == 0
     md = (tmp_path / "m" / "table2.md").read_text()
     assert "| nav_all_random (5) | ✗ | seed | 2 | 50 % (50 % / 50 %) | 50 % |" in md
+    assert "Ablation" not in md
+
+
+def test_ablations_get_their_own_table_beside_tuned(tmp_path):
+    def row(recipe, world, success):
+        return {"recipe": recipe, "world": world, "seed": 0, "steps": 10, "wall_s": 60.0,
+                "episodes": 10, "success_rate": success, "collision_rate": 1 - success,
+                "timeout_rate": 0.0, "mean_steps_to_target": 100.0, "path_ratio": 1.1,
+                "run": "x"}
+
+    part = tmp_path / "a.json"
+    part.write_text(json.dumps({"rows": [row("tuned", "nav_random_obstacles", 0.9),
+                                         row("tuned", "nav_all_random", 0.8),
+                                         row("tuned-clearance", "nav_random_obstacles", 0.3)],
+                                "generalisation": []}))
+    assert main(["--merge", str(part), "--results", str(tmp_path / "m")]) == 0
+    main_table, ablation = (tmp_path / "m" / "table2.md").read_text().split("Ablation")
+    assert "tuned-clearance" not in main_table and "| 90 % (90 %) |" in main_table
+    assert "| nav_random_obstacles (4) | ✗ | tuned | 1 | 90 % (90 %) |" in ablation
+    assert "| tuned-clearance | 1 | 30 % (30 %) | 70 % |" in ablation
+    assert "nav_all_random" not in ablation  # only the worlds that were ablated
 
 
 def test_each_ablation_changes_one_ingredient_of_tuned():

@@ -159,6 +159,10 @@ def evaluate_one(recipe: str, world: str, run_dir: Path, eval_world: str | None 
         env.close()
 
 
+def is_ablation(recipe: str) -> bool:
+    return recipe.startswith(("tuned-", "tuned+"))
+
+
 def markdown(rows: list[dict], gen: list[dict]) -> str:
     def pct(v):
         return "–" if v is None else f"{100 * v:.0f} %"
@@ -166,27 +170,39 @@ def markdown(rows: list[dict], gen: list[dict]) -> str:
     def num(v, f="{:.0f}"):
         return "–" if v is None else f.format(v)
 
-    out = ["| configuration (Table 2 row) | report | recipe | seeds | success | collision | "
-           "timeout | steps to target | path / straight | env steps | wall clock |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
     def keyfn(r: dict) -> tuple:
         return (WORLDS.index(r["world"]) if r["world"] in WORLDS else 99,
-                list(RECIPES).index(r["recipe"]))
+                list(RECIPES).index(r["recipe"]) if r["recipe"] in RECIPES else 99)
 
-    groups: dict[tuple, list[dict]] = {}
-    for r in sorted(rows, key=keyfn):
-        groups.setdefault((r["world"], r["recipe"]), []).append(r)
-    for (world, recipe), rs in groups.items():
-        def avg(k, rs=rs):
-            v = [r[k] for r in rs if r[k] is not None]
-            return float(np.mean(v)) if v else None
-        succ = " / ".join(pct(r["success_rate"]) for r in rs)
-        row = WORLDS.index(world) + 1 if world in WORLDS else "?"
-        out.append(f"| {world} ({row}) | {REPORT.get(world, '')} | {recipe} | {len(rs)} | "
-                   f"{pct(avg('success_rate'))} ({succ}) | {pct(avg('collision_rate'))} | "
-                   f"{pct(avg('timeout_rate'))} | {num(avg('mean_steps_to_target'))} | "
-                   f"{num(avg('path_ratio'), '{:.2f}')} | {num(avg('steps'))} | "
-                   f"{num(avg('wall_s') / 60 if avg('wall_s') else None, '{:.0f} min')} |")
+    def lines(rs_all: list[dict]) -> list[str]:
+        groups: dict[tuple, list[dict]] = {}
+        for r in sorted(rs_all, key=keyfn):
+            groups.setdefault((r["world"], r["recipe"]), []).append(r)
+        out = []
+        for (world, recipe), rs in groups.items():
+            def avg(k, rs=rs):
+                v = [r[k] for r in rs if r[k] is not None]
+                return float(np.mean(v)) if v else None
+            succ = " / ".join(pct(r["success_rate"]) for r in rs)
+            row = WORLDS.index(world) + 1 if world in WORLDS else "?"
+            wall = avg("wall_s")
+            out.append(f"| {world} ({row}) | {REPORT.get(world, '')} | {recipe} | {len(rs)} | "
+                       f"{pct(avg('success_rate'))} ({succ}) | {pct(avg('collision_rate'))} | "
+                       f"{pct(avg('timeout_rate'))} | {num(avg('mean_steps_to_target'))} | "
+                       f"{num(avg('path_ratio'), '{:.2f}')} | {num(avg('steps'))} | "
+                       f"{num(wall / 60 if wall else None, '{:.0f} min')} |")
+        return out
+
+    head = ["| configuration (Table 2 row) | report | recipe | seeds | success | collision | "
+            "timeout | steps to target | path / straight | env steps | wall clock |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
+    ablated = [r for r in rows if is_ablation(r["recipe"])]
+    out = head + lines([r for r in rows if not is_ablation(r["recipe"])])
+    if ablated:
+        worlds = {r["world"] for r in ablated}
+        out += ["", "Ablation: `tuned-X` is `tuned` with ingredient X removed, `tuned+X` with X "
+                "added.", ""] + head + lines(
+            [r for r in rows if r["world"] in worlds and r["recipe"] == "tuned"] + ablated)
     if gen:
         out += ["", "Generalisation: the same policies on layouts they never saw.", "",
                 "| trained on | evaluated on | recipe | seeds | success | collision | timeout |",
