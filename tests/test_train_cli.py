@@ -83,6 +83,22 @@ def test_bad_invocations_are_named(run, tmp_path, capsys):
     assert not (tmp_path / "x").exists()  # nothing written for a bad world
 
 
+def test_train_with_a_recipe_records_its_task_options(tmp_path, capsys):
+    from zenbots.table2 import RECIPES
+
+    out = tmp_path / "r"
+    args = ["train", *SHORT, "--scheme", "single-process", "--recipe", "tuned"]
+    assert main([*args, "--out", str(out)]) == 0
+    spec = json.loads((out / "run.json").read_text())
+    assert spec["preset"] == "tuned"
+    assert spec["env"] == {**RECIPES["tuned"]["env"], "max_episode_steps": 100}
+    assert load_checkpoint(latest_checkpoint(out))["ddpg"]["twin_critics"] is True
+    assert main([*args, "--out", str(tmp_path / "x"), "--preset", "seed"]) == 2
+    assert "--recipe tuned sets the preset" in capsys.readouterr().err
+    assert main([*args[:-1], "sb3_td3", "--out", str(tmp_path / "y")]) == 2
+    assert "--recipe 'sb3_td3': expected one of seed, tuned," in capsys.readouterr().err
+
+
 def test_ctrl_c_saves_stops_the_robot_and_resumes(tmp_path):
     out = tmp_path / "interrupted"
     cmd = [sys.executable, "-m", "zenbots", "train", *SHORT[:-1], "--steps", "100000",

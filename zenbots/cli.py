@@ -79,6 +79,20 @@ def _load_agent(run_dir: Path, checkpoint: str | None, env):
     return agent, path, ck["step"]
 
 
+def _recipe(name: str, preset_flag: str | None) -> tuple[dict, str]:
+    """The task options and preset of a zenbots table2 recipe (one without agent overrides,
+    which a run directory could not record)."""
+    from zenbots.table2 import RECIPES
+
+    if preset_flag is not None:
+        raise ValueError(f"--recipe {name} sets the preset; drop --preset {preset_flag}")
+    r = RECIPES.get(name)
+    usable = [k for k, v in RECIPES.items() if "sb3" not in v and not v.get("overrides")]
+    if r is None or "sb3" in r or r.get("overrides"):
+        raise ValueError(f"--recipe {name!r}: expected one of {', '.join(usable)}")
+    return dict(r["env"]), r["preset"]
+
+
 def _cmd_train(args: argparse.Namespace) -> int:
     from agents.presets import preset
     from agents.train import TrainConfig, Trainer
@@ -87,7 +101,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
     if args.resume:
         run_dir = Path(args.resume)
         spec = RunSpec.load(run_dir)
-        for flag in ("world", "scheme", "preset", "seed", "out"):
+        for flag in ("world", "scheme", "preset", "recipe", "seed", "out"):
             if getattr(args, flag) is not None:
                 raise ValueError(f"--resume {run_dir}: --{flag} is fixed by the run; only "
                                  "--steps may change")
@@ -100,11 +114,14 @@ def _cmd_train(args: argparse.Namespace) -> int:
         if (run_dir / "run.json").exists():
             raise ValueError(f"--out {run_dir} already holds a run; continue it with "
                              f"--resume {run_dir}, or choose another --out")
+        env, preset_name = {}, args.preset or "seed"
+        if args.recipe:
+            env, preset_name = _recipe(args.recipe, args.preset)
         spec = RunSpec(world=args.world, scheme=args.scheme or "two-process",
-                       preset=args.preset or "seed", seed=args.seed or 0,
+                       preset=preset_name, seed=args.seed or 0,
                        steps=args.steps or 100_000, eval_every=args.eval_every,
                        eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every,
-                       log_every=args.log_every)
+                       log_every=args.log_every, env=env)
         if args.max_episode_steps:
             spec.env["max_episode_steps"] = args.max_episode_steps
         if args.reward:
@@ -245,6 +262,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--world", help="bundled world name or path")
     t.add_argument("--scheme", choices=("two-process", "single-process"))
     t.add_argument("--preset", help="DDPG preset (default: seed)")
+    t.add_argument("--recipe", help="a zenbots table2 recipe: its preset and task options "
+                                    "(e.g. tuned)")
     t.add_argument("--steps", type=_positive_int, help="total environment steps (100000)")
     t.add_argument("--seed", type=int)
     t.add_argument("--out", help="the run directory to create")
