@@ -40,7 +40,7 @@ class DDPG:
         n_critics = 2 if config.twin_critics else 1
         self.critics = torch.nn.ModuleList(
             Critic(obs_dim, act_dim, config.critic_hidden, config.critic_head,
-                   config.batch_norm) for _ in range(n_critics))
+                   config.batch_norm, config.critic_layer_norm) for _ in range(n_critics))
         self.critic = self.critics[0]  # the one the actor climbs
         self.actor_target = copy.deepcopy(self.actor).eval()
         self.critic_targets = copy.deepcopy(self.critics).eval()

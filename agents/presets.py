@@ -27,6 +27,7 @@ class DDPGConfig:
     critic_head: tuple[int, ...] = (200,)  # on [features, action]
     actor_output: str = "sigmoid"  # "sigmoid" (rescaled to the bounds) or "tanh"
     batch_norm: bool = False  # on the observation input and the pre-action hidden layers
+    critic_layer_norm: bool = False  # LayerNorm after each hidden layer of the critic(s)
     actor_lr: float = 2.5e-4
     critic_lr: float = 2.5e-4
     batch_size: int = 64
@@ -60,12 +61,14 @@ PRESETS: dict[str, DDPGConfig] = {
     # TD3's fixes on a smaller, faster DDPG; used with the task options of zenbots.table2's
     # "tuned" recipe. No running obs normalisation: the task's observations are already in
     # [0, 1] / [-1, 1], and z-scores clipped at 5 saturate the sparse IR channels (std
-    # ~0.01 on the raw scale: every reading nearer than ~3 cm looked the same).
+    # ~0.01 on the raw scale: every reading nearer than ~3 cm looked the same). LayerNorm
+    # in the critics: without it a critic on the narrow data of a fixed world diverged late
+    # (critic loss 0.1 -> 6 between 30k and 90k steps, then the policy collapsed).
     "tuned": DDPGConfig(actor_hidden=(256, 256), critic_hidden=(256,), critic_head=(256,),
                         actor_output="tanh", actor_lr=1e-3, critic_lr=1e-3, batch_size=128,
                         tau=0.005, exploration="gaussian", gaussian_sigma=0.2,
                         twin_critics=True, target_noise=0.2, target_noise_clip=0.5,
-                        policy_delay=2, warmup_steps=5_000),
+                        policy_delay=2, warmup_steps=5_000, critic_layer_norm=True),
 }
 
 

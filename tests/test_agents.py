@@ -47,6 +47,18 @@ def test_networks_have_the_seed_shapes():
     assert a.shape == (2,) and np.all(np.abs(a) < 1)  # the rescaled sigmoid stays in bounds
 
 
+def test_critic_layer_norm_bounds_the_features_the_q_head_sees():
+    agent = DDPG(OBS, ACT, SMALL.replace(critic_layer_norm=True, twin_critics=True), seed=0)
+    for critic in (*agent.critics, *agent.critic_targets):
+        norms = [m for m in critic.modules() if isinstance(m, torch.nn.LayerNorm)]
+        assert [m.normalized_shape for m in norms] == [(16,), (16,), (8,)]
+    assert not any(isinstance(m, torch.nn.LayerNorm) for m in agent.actor.modules())
+    feats = {}
+    agent.critic.head.register_forward_hook(lambda m, i, o: feats.setdefault("x", o))
+    agent.critic(torch.full((4, 3), 1e4), torch.zeros(4, 2))  # far outside the data
+    assert feats["x"].abs().max() < 10  # LayerNorm then LeakyReLU: O(sqrt(width)), not 1e4
+
+
 def test_td_target_masks_terminated_only():
     agent = DDPG(OBS, ACT, SMALL, seed=0)
     rew = torch.tensor([1.0, 1.0, -2.0])

@@ -77,5 +77,5 @@ def test_each_ablation_changes_one_ingredient_of_tuned():
         "tuned-clearance": {"clearance"}, "tuned-linear_ir": {"ir_obs"},
         "tuned-forward_only": {"reverse"}, "tuned-progress": {"reward"},
         "tuned-td3": {"agent.twin_critics", "agent.target_noise", "agent.policy_delay"},
-        "tuned+obs_norm": {"agent.obs_norm"}}
+        "tuned+obs_norm": {"agent.obs_norm"}, "tuned-layer_norm": {"agent.critic_layer_norm"}}
     assert RECIPES["sb3_td3"]["env"] == RECIPES["tuned"]["env"]  # the anchor's very env

@@ -33,7 +33,8 @@ UNSEEN = ("nav_unseen_more", "nav_unseen_large")  # layouts no training run ever
 
 # A recipe: an agent preset (with overrides) and the task options, or an SB3 algorithm.
 # tuned's task options: progress reward with a time cost, forward-only drive, the clearance
-# term (weight 0.2) and IR values linearised in distance (supervisor_env.tasks.navigation).
+# term (weight 0.2) and IR values linearised in distance (supervisor_env.tasks.navigation);
+# the "tuned" preset has TD3's fixes and LayerNorm critics (agents/presets.py).
 TUNED_ENV = {"reward": "progress_time", "reverse": False, "clearance": 0.2,
              "ir_obs": "linear"}
 NO_TD3 = {"twin_critics": False, "target_noise": 0.0, "policy_delay": 1}
@@ -48,6 +49,8 @@ RECIPES: dict[str, dict] = {
     "tuned-progress": {"preset": "tuned", "env": {**TUNED_ENV, "reward": "seed"}},
     "tuned-td3": {"preset": "tuned", "env": TUNED_ENV, "overrides": NO_TD3},
     "tuned+obs_norm": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"obs_norm": True}},
+    "tuned-layer_norm": {"preset": "tuned", "env": TUNED_ENV,
+                         "overrides": {"critic_layer_norm": False}},
 }
 
 
