@@ -7,6 +7,7 @@ set -e
 Z=.venv/bin/zenbots
 A="--steps 100000 --out runs/table2 --results runs/results_l1"
 $Z table2 --recipes tuned --seeds 0 $A --generalise
-$Z table2 --recipes sb3_td3 --worlds nav_fixed_empty nav_random_empty nav_fixed_obstacles --seeds 0 $A
 $Z table2 --recipes tuned-layer_norm --worlds nav_fixed_empty nav_random_obstacles --seeds 0 $A
-$Z table2 --recipes tuned-clearance tuned-linear_ir --worlds nav_random_obstacles --seeds 0 $A
+$Z table2 --recipes tuned-clearance tuned-linear_ir tuned-forward_only tuned-progress --worlds nav_random_obstacles --seeds 0 $A
+# not run in the committed table (see docs/results/README.md): the SB3 anchor on rows 1-3
+# $Z table2 --recipes sb3_td3 --worlds nav_fixed_empty nav_random_empty nav_fixed_obstacles --seeds 0 $A

@@ -6,5 +6,4 @@ A="--steps 100000 --out runs/table2 --results runs/results_l2"
 $Z table2 --recipes tuned --seeds 1 $A --generalise
 $Z table2 --recipes sb3_td3 --worlds nav_random_obstacles nav_all_random --seeds 0 $A
 $Z table2 --recipes tuned-layer_norm --worlds nav_fixed_empty nav_random_obstacles --seeds 1 $A
-$Z table2 --recipes tuned-progress tuned-td3 tuned+obs_norm --worlds nav_random_obstacles --seeds 0 $A
-$Z table2 --recipes tuned-forward_only --worlds nav_random_obstacles --seeds 0 $A
+$Z table2 --recipes tuned-td3 tuned+obs_norm --worlds nav_random_obstacles --seeds 0 $A

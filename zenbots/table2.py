@@ -91,9 +91,11 @@ def train_one(recipe: str, world: str, seed: int, steps: int, run_dir: Path) -> 
 def _train_sb3(r: dict, world: str, seed: int, steps: int, run_dir: Path) -> int:
     """SB3 TD3 as an outside anchor: its defaults, Gaussian action noise 0.1, 5,000 random
     warm-up steps (as tuned), on the same env."""
+    import torch
     from stable_baselines3 import TD3
     from stable_baselines3.common.noise import NormalActionNoise
 
+    torch.set_num_threads(1)  # as our agent: two runs share the 2 cores without contention
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "recipe.json").write_text(json.dumps(r, indent=2) + "\n")
     env = make_env(world, "single-process", **r["env"])
