@@ -186,7 +186,8 @@ class NavigationTask:
         d, bearing = self.target_geometry()
         collided = bool(self.simulator.robots[self.robot_def].collided)
         prev = d if self.episode_steps == 0 else self._distance
-        self._state = StepState(d, prev, collided, d < self.threshold, proximity(ir))
+        near = proximity(ir) if self.clearance else 0.0  # only the clearance term reads it
+        self._state = StepState(d, prev, collided, d < self.threshold, near)
         self._distance = d
         return np.concatenate([self.ir_obs(ir), [min(d / self.diagonal, 1.0),
                                                  bearing / math.pi]]).astype(np.float32)
