@@ -79,18 +79,20 @@ class DDPG:
             x = torch.from_numpy(np.asarray(obs, dtype=np.float32)).unsqueeze(0)
             return self.actor(self._in(x))[0].numpy()
 
-    def update(self, obs, act, rew, next_obs, terminated) -> dict[str, float]:
+    def update(self, obs, act, rew, next_obs, terminated, horizon=None) -> dict[str, float]:
         """One gradient step of the critic(s); every ``policy_delay``-th call also one of
         the actor and a soft target update.
 
         The TD target masks ``terminated`` only, so a time-limit truncation bootstraps.
+        ``horizon`` (n-step returns): the steps each reward sums, discounting by
+        ``gamma ** horizon``; None is one step each.
         """
         cfg = self.config
         obs, act, rew, next_obs, term = (torch.as_tensor(x) for x in
                                          (obs, act, rew, next_obs, terminated))
         obs, next_obs = self._in(obs), self._in(next_obs)
         self._mode(True)
-        y = self.td_target(rew, next_obs, term)
+        y = self.td_target(rew, next_obs, term, horizon)
         qs = [c(obs, act) for c in self.critics]
         critic_loss = sum(F.mse_loss(q, y) for q in qs)
         self.critic_opt.zero_grad(set_to_none=True)
@@ -115,11 +117,12 @@ class DDPG:
         out["actor_loss"] = actor_loss.item()
         return out
 
-    def td_target(self, rew, next_obs, terminated) -> torch.Tensor:
-        """``r + gamma (1 - terminated) min_i Q'_i(s', mu'(s') + eps)``: a truncated
+    def td_target(self, rew, next_obs, terminated, horizon=None) -> torch.Tensor:
+        """``r + gamma^h (1 - terminated) min_i Q'_i(s', mu'(s') + eps)``: a truncated
         transition (``terminated`` 0) bootstraps from its true next observation. ``eps`` is
         TD3's clipped target noise (0 for DDPG); with one critic the min is that critic.
-        ``next_obs`` is as the networks see it (normalised, if ``obs_norm``)."""
+        ``h`` is ``horizon`` (1 if None). ``next_obs`` is as the networks see it
+        (normalised, if ``obs_norm``)."""
         cfg = self.config
         with torch.no_grad():
             next_obs = torch.as_tensor(next_obs)
@@ -131,7 +134,8 @@ class DDPG:
             q_next = self.critic_targets[0](next_obs, a)
             for c in self.critic_targets[1:]:
                 q_next = torch.minimum(q_next, c(next_obs, a))
-            return torch.as_tensor(rew) + cfg.gamma * (1.0 - torch.as_tensor(terminated)) * q_next
+            discount = cfg.gamma if horizon is None else cfg.gamma ** torch.as_tensor(horizon)
+            return torch.as_tensor(rew) + discount * (1.0 - torch.as_tensor(terminated)) * q_next
 
     def state_dict(self) -> dict:
         return {"actor": self.actor.state_dict(), "critic": self.critics.state_dict(),

@@ -44,6 +44,7 @@ class DDPGConfig:
     target_noise_clip: float = 0.5
     policy_delay: int = 1  # TD3: actor and target updates every this many critic updates
     obs_norm: bool = False  # z-score observations by running statistics (clipped at 5)
+    n_step: int = 1  # n-step returns: each stored reward sums this many steps (agents/train.py)
     train_every: int = 1  # one update round every this many environment steps
     warmup_steps: int = 1_000
     updates_per_step: int = 1
@@ -54,6 +55,10 @@ class DDPGConfig:
         if unknown:
             raise ValueError(f"unknown DDPG settings: {', '.join(sorted(unknown))}")
         return dataclasses.replace(self, **changes)
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.n_step, int) and self.n_step >= 1):
+            raise ValueError(f"n_step={self.n_step!r}: expected an int >= 1")
 
 
 PRESETS: dict[str, DDPGConfig] = {

@@ -51,6 +51,7 @@ class Trainer:
         self._saved_at = -1
         self.step = self.episode = 0
         self.ep_return, self.ep_actions = 0.0, []
+        self.pending: deque = deque()  # n-step returns: (obs, action, reward) not yet stored
         self.recent = deque(maxlen=20)  # (return, success) of the last episodes
         self.losses: dict[str, list[float]] = {}
         self.last_eval: dict | None = None
@@ -74,6 +75,7 @@ class Trainer:
                 "rng": self.rng.bit_generator.state, "torch_rng": torch.get_rng_state(),
                 "episode": self.episode, "ep_return": self.ep_return,
                 "ep_actions": np.array(self.ep_actions, np.float32), "obs": self.obs,
+                "pending": [(o, a, r) for o, a, r in self.pending],
                 "recent": list(self.recent), "last_eval": self.last_eval,
                 "losses": {k: list(v) for k, v in self.losses.items()}}
 
@@ -85,6 +87,7 @@ class Trainer:
         torch.set_rng_state(ck["torch_rng"])
         self.step, self.episode, self.ep_return = ck["step"], ck["episode"], ck["ep_return"]
         self.ep_actions = list(ck["ep_actions"])
+        self.pending = deque(tuple(p) for p in ck.get("pending", ()))
         self.recent.extend(tuple(r) for r in ck["recent"])
         self.last_eval = ck["last_eval"]
         self.losses = {k: list(v) for k, v in ck["losses"].items()}
@@ -142,7 +145,7 @@ class Trainer:
             action = np.clip(self.agent.act(obs) + self.noise(), self.low, self.high).astype(
                 np.float32)
         next_obs, reward, terminated, truncated, info = self.env.step(action)
-        self.buffer.add(obs, action, reward, next_obs, terminated)
+        self._store(obs, action, reward, next_obs, terminated, terminated or truncated)
         self.agent.observe(next_obs)
         self.obs = next_obs
         self.ep_actions.append(action)
@@ -150,7 +153,8 @@ class Trainer:
         self.step += 1
         if self.step > cfg.warmup_steps and self.step % cfg.train_every == 0:
             for _ in range(cfg.updates_per_step):
-                for k, v in self.agent.update(*self.buffer.sample(cfg.batch_size)).items():
+                batch = self.buffer.sample(cfg.batch_size, horizon=cfg.n_step > 1)
+                for k, v in self.agent.update(*batch).items():
                     self.losses.setdefault(k, []).append(v)
         if not (terminated or truncated):
             return
@@ -163,6 +167,23 @@ class Trainer:
         self.ep_return, self.ep_actions = 0.0, []
         self.noise.reset()
         self._start_episode()
+
+    def _store(self, obs, action, reward: float, next_obs, terminated: bool,
+               done: bool) -> None:
+        """Put a transition in the buffer; with ``n_step = n > 1`` the transition from n
+        steps back, its reward ``sum_i gamma^i r_{t-n+1+i}`` and horizon n. At an episode's
+        end the ones still pending go in with the rewards left (horizons n-1 ... 1),
+        bootstrapping from the last observation (unless the episode terminated)."""
+        n, gamma = self.cfg.n_step, self.cfg.gamma
+        if n == 1:
+            self.buffer.add(obs, action, reward, next_obs, terminated)
+            return
+        self.pending.append((obs, action, float(reward)))
+        while len(self.pending) == n or (done and self.pending):
+            ret = sum(gamma**i * r for i, (_, _, r) in enumerate(self.pending))
+            horizon = len(self.pending)
+            o, a, _ = self.pending.popleft()
+            self.buffer.add(o, a, ret, next_obs, terminated, horizon)
 
     def _periodic(self, t0: float, s0: int) -> None:
         tc, step = self.tc, self.step

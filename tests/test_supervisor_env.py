@@ -319,3 +319,28 @@ def test_linear_ir_observation_is_linear_in_distance():
     env.close()
     with pytest.raises(ValueError, match="ir_obs='log'"):
         EpuckNavigationRobotSupervisor("nav_fixed_empty", ir_obs="log")
+
+
+def test_history_stacks_the_last_frames_newest_first():
+    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", ir_obs="linear", history=3)
+    one = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", ir_obs="linear")
+    assert env.observation_space.shape == (30,)
+    obs, _ = env.reset(seed=2)
+    ref, _ = one.reset(seed=2)
+    np.testing.assert_array_equal(obs, np.tile(ref, 3))  # reset fills the older slots
+    frames = [ref, ref]
+    for t in range(5):
+        a = np.array([1.0, 0.3 * (-1) ** t], np.float32)
+        obs, *_ = env.step(a)
+        ref, *_ = one.step(a)
+        frames.insert(0, ref)
+        assert env.observation_space.contains(obs)
+        np.testing.assert_array_equal(obs, np.concatenate(frames[:3]))
+    obs, _ = env.reset(seed=4)  # a new episode forgets the old one
+    ref, _ = one.reset(seed=4)
+    np.testing.assert_array_equal(obs, np.tile(ref, 3))
+    env.close()
+    one.close()
+    for bad in (0, 1.5, True):
+        with pytest.raises(ValueError, match="history="):
+            EpuckNavigationRobotSupervisor("nav_fixed_empty", history=bad)

@@ -71,11 +71,13 @@ def test_each_ablation_changes_one_ingredient_of_tuned():
         return {**r["env"], **{f"agent.{k}": v for k, v in vars(cfg).items()}}
 
     tuned = settings("tuned")
-    changed = {name: {k for k in tuned if settings(name)[k] != tuned[k]}
+    changed = {name: {k for k in tuned.keys() | settings(name).keys()
+                      if settings(name).get(k) != tuned.get(k)}
                for name in RECIPES if name.startswith("tuned") and name != "tuned"}
     assert changed == {
         "tuned-clearance": {"clearance"}, "tuned-linear_ir": {"ir_obs"},
         "tuned-forward_only": {"reverse"}, "tuned-progress": {"reward"},
         "tuned-td3": {"agent.twin_critics", "agent.target_noise", "agent.policy_delay"},
-        "tuned+obs_norm": {"agent.obs_norm"}, "tuned-layer_norm": {"agent.critic_layer_norm"}}
+        "tuned+obs_norm": {"agent.obs_norm"}, "tuned-layer_norm": {"agent.critic_layer_norm"},
+        "tuned+history": {"history"}, "tuned+n_step": {"agent.n_step"}}
     assert RECIPES["sb3_td3"]["env"] == RECIPES["tuned"]["env"]  # the anchor's very env

@@ -51,6 +51,8 @@ RECIPES: dict[str, dict] = {
     "tuned+obs_norm": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"obs_norm": True}},
     "tuned-layer_norm": {"preset": "tuned", "env": TUNED_ENV,
                          "overrides": {"critic_layer_norm": False}},
+    "tuned+history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3}},
+    "tuned+n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 3}},
 }
 
 

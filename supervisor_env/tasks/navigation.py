@@ -11,6 +11,11 @@ Observation (10 float32 values), normalised:
 - the bearing of the target in the robot frame divided by pi, in [-1, 1] (positive: the
   target is to the left).
 
+With ``history=k > 1`` the observation is the last ``k`` such frames, newest first
+(``10 k`` values; at reset the first frame fills the older slots). One frame is memoryless,
+and an obstacle corner can slip between two IR rays (45 degrees apart at the front-right
+and front-left) in the step before contact; the older frames still show it.
+
 Action: ``[gas, wheel]`` in [-1, 1]: left wheel ``gas - wheel``, right wheel
 ``gas + wheel``, each clipped to [-1, 1] and scaled to the motor's max velocity (so
 ``wheel > 0`` turns left). With ``reverse=False`` gas maps onto [0, 1] (forward only).
@@ -119,22 +124,26 @@ class NavigationTask:
 
     def __init__(self, world="nav_random_empty", *, threshold: float = 0.05,
                  reward: str = "seed", clearance: float = 0.0, ir_obs: str = "raw",
-                 terminate_on_collision: bool = True, reverse: bool = True,
-                 max_episode_steps: int = 600, **kw):
+                 history: int = 1, terminate_on_collision: bool = True,
+                 reverse: bool = True, max_episode_steps: int = 600, **kw):
         """Task options, then the scheme's own keyword arguments (``**kw``)."""
         super().__init__(world, max_episode_steps=max_episode_steps, **kw)
         self.setup_task(threshold=threshold, reward=reward, clearance=clearance,
-                        ir_obs=ir_obs, terminate_on_collision=terminate_on_collision,
-                        reverse=reverse)
+                        ir_obs=ir_obs, history=history,
+                        terminate_on_collision=terminate_on_collision, reverse=reverse)
 
     def setup_task(self, *, threshold: float = 0.05, reward: str = "seed",
-                   clearance: float = 0.0, ir_obs: str = "raw",
+                   clearance: float = 0.0, ir_obs: str = "raw", history: int = 1,
                    terminate_on_collision: bool = True, reverse: bool = True) -> None:
         if reward not in REWARDS:
             raise ValueError(f"reward={reward!r}: expected one of {', '.join(REWARDS)}")
         if ir_obs not in IR_OBS:
             raise ValueError(f"ir_obs={ir_obs!r}: expected one of {', '.join(IR_OBS)}")
         self.ir_obs = IR_OBS[ir_obs]
+        if not (isinstance(history, int) and not isinstance(history, bool) and history >= 1):
+            raise ValueError(f"history={history!r}: expected a number of frames >= 1")
+        self.history = history
+        self._frames: list[np.ndarray] = []
         if threshold <= 0:
             raise ValueError(f"threshold={threshold}: expected a distance > 0 (m)")
         if not (math.isfinite(clearance) and clearance >= 0):
@@ -147,8 +156,8 @@ class NavigationTask:
         w, h = self.world.arena.size
         self.diagonal = math.hypot(w, h)
         self.observation_space = spaces.Box(
-            np.array([0.0] * 8 + [0.0, -1.0], dtype=np.float32),
-            np.ones(10, dtype=np.float32), dtype=np.float32)
+            np.tile(np.array([0.0] * 8 + [0.0, -1.0], dtype=np.float32), history),
+            np.ones(10 * history, dtype=np.float32), dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         self._state: StepState | None = None
         self._distance = 0.0
@@ -189,8 +198,15 @@ class NavigationTask:
         near = proximity(ir) if self.clearance else 0.0  # only the clearance term reads it
         self._state = StepState(d, prev, collided, d < self.threshold, near)
         self._distance = d
-        return np.concatenate([self.ir_obs(ir), [min(d / self.diagonal, 1.0),
-                                                 bearing / math.pi]]).astype(np.float32)
+        frame = np.concatenate([self.ir_obs(ir), [min(d / self.diagonal, 1.0),
+                                                  bearing / math.pi]]).astype(np.float32)
+        if self.history == 1:
+            return frame
+        if self.episode_steps == 0:
+            self._frames = [frame] * self.history
+        else:
+            self._frames = [frame, *self._frames[:-1]]
+        return np.concatenate(self._frames)
 
     def get_reward(self, action) -> float:
         """The reward preset's value, minus ``clearance * proximity`` (the clearance
