@@ -66,3 +66,21 @@ def test_driving_into_a_wall_collides_and_sets_touch():
 def test_ground_contact_is_not_a_collision(empty_sim):
     drive(empty_sim, 3.0, 2.0, steps=50)
     assert not empty_sim.in_collision(empty_sim.robots["EPUCK"])
+
+
+def test_clearance_is_the_true_gap_to_the_nearest_obstacle_or_wall():
+    """The body clearance (privileged, for the reward) of poses at known gaps from the box
+    and a wall, 'within' when nothing is that near, negative when penetrating."""
+    rng = np.random.default_rng(1)
+    with sim_with_box() as sim:
+        for _ in range(20):
+            gap = rng.uniform(0.001, 0.02)
+            r = place(sim, -(FACE + EPUCK.body_radius + gap), rng.uniform(-0.03, 0.03),
+                      rng.uniform(-math.pi, math.pi))
+            assert sim.clearance(r, 0.03) == pytest.approx(gap, abs=2e-4)
+        r = place(sim, 0.5 - EPUCK.body_radius - 0.007, 0.3, 1.0)  # beside the east wall
+        assert sim.clearance(r, 0.03) == pytest.approx(0.007, abs=2e-4)
+        r = place(sim, -0.25, 0.25, 0.0)  # 0.25 m from the box, 0.21 m from the walls
+        assert sim.clearance(r, 0.03) == 0.03
+        r = place(sim, -(FACE + EPUCK.body_radius - 0.003), 0.0, 0.0)
+        assert sim.clearance(r, 0.03) < 0

@@ -344,3 +344,54 @@ def test_history_stacks_the_last_frames_newest_first():
     for bad in (0, 1.5, True):
         with pytest.raises(ValueError, match="history="):
             EpuckNavigationRobotSupervisor("nav_fixed_empty", history=bad)
+
+
+def test_smoothness_term_costs_the_action_change_and_shows_the_last_action():
+    """Same seed, same random actions: the rewards differ by exactly
+    smooth * |a_t - a_t-1|_1 / 2 (zeros before the first), and the observation ends with
+    the action just applied."""
+    kw = {"reward": "progress_time", "ir_obs": "linear", "terminate_on_collision": False}
+    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", smooth=0.1, history=2, **kw)
+    ref = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", history=2, **kw)
+    assert env.observation_space.shape == (22,)
+    obs, _ = env.reset(seed=5)
+    o_ref, _ = ref.reset(seed=5)
+    np.testing.assert_array_equal(obs, np.concatenate([o_ref, [0.0, 0.0]]))
+    rng, previous = np.random.default_rng(0), np.zeros(2)
+    for _ in range(40):
+        a = rng.uniform(-1, 1, 2).astype(np.float32)
+        (obs, r, *_), (o_ref, r_ref, *_) = env.step(a), ref.step(a)
+        np.testing.assert_array_equal(obs, np.concatenate([o_ref, a]))
+        assert r_ref - r == pytest.approx(0.05 * np.abs(a - previous).sum(), abs=1e-6)
+        previous = a
+    obs, _ = env.reset(seed=6)  # a new episode starts from zeros again
+    np.testing.assert_array_equal(obs[-2:], [0.0, 0.0])
+    env.close()
+    ref.close()
+    with pytest.raises(ValueError, match="smooth=-0.1"):
+        EpuckNavigationRobotSupervisor("nav_fixed_empty", smooth=-0.1)
+
+
+def test_body_clearance_term_uses_the_true_gap():
+    from supervisor_env.tasks.navigation import BODY_MARGIN
+
+    kw = {"reward": "progress_time", "terminate_on_collision": False, "max_episode_steps": 300}
+    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", clearance=0.5,
+                                         clearance_from="body", **kw)
+    ref = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", **kw)
+    env.reset(seed=3)
+    ref.reset(seed=3)
+    near = 0
+    for _ in range(300):
+        (_, r, *_, info), (_, r_ref, *_) = (e.step(np.array([1.0, 0.0], np.float32))
+                                            for e in (env, ref))
+        sim = env.simulator
+        gap = sim.clearance(sim.robots["EPUCK"], BODY_MARGIN)
+        near += gap < BODY_MARGIN
+        cost = 0.0 if info["collision"] else 0.5 * min(1.0, 1.0 - gap / BODY_MARGIN)
+        assert r_ref - r == pytest.approx(cost, abs=1e-9)
+    assert near > 5
+    env.close()
+    ref.close()
+    with pytest.raises(ValueError, match="clearance_from='lidar'"):
+        EpuckNavigationRobotSupervisor("nav_fixed_empty", clearance_from="lidar")

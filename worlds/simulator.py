@@ -77,11 +77,13 @@ class Simulator:
         pb.setCollisionFilterGroupMask(self.ground, -1, STATIC_GROUP, ALL_GROUPS,
                                        physicsClientId=c)
         pb.changeDynamics(self.ground, -1, lateralFriction=1.0, physicsClientId=c)
+        self.wall_bodies: list[int] = []
         if w.arena.walls:
             t, h = w.arena.wall_thickness, w.arena.wall_height
             for x, y, sx, sy in ((hx + t / 2, 0, t / 2, hy + t), (-hx - t / 2, 0, t / 2, hy + t),
                                  (0, hy + t / 2, hx + t, t / 2), (0, -hy - t / 2, hx + t, t / 2)):
-                self._static_box((sx, sy, h / 2), (x, y, h / 2), 0.0, (0.6, 0.4, 0.3, 1))
+                self.wall_bodies.append(
+                    self._static_box((sx, sy, h / 2), (x, y, h / 2), 0.0, (0.6, 0.4, 0.3, 1)))
         self.obstacle_bodies: dict[str, int] = {}
         for ob in layout.obstacles:
             self._add_obstacle(ob)
@@ -199,6 +201,16 @@ class Simulator:
             if pt[2] != self.ground and pt[8] < PENETRATION:
                 return True
         return False
+
+    def clearance(self, robot: SimRobot, within: float) -> float:
+        """The gap (m) between the robot and the nearest wall or obstacle, by privileged
+        access (PyBullet's closest points); ``within`` when nothing is nearer than that,
+        negative when penetrating."""
+        gap = within
+        for body in (*self.wall_bodies, *self.obstacle_bodies.values()):
+            for pt in pb.getClosestPoints(robot.body, body, within, physicsClientId=self.client):
+                gap = min(gap, pt[8])
+        return gap
 
     @property
     def time(self) -> float:

@@ -53,6 +53,14 @@ RECIPES: dict[str, dict] = {
                          "overrides": {"critic_layer_norm": False}},
     "tuned+history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3}},
     "tuned+n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 3}},
+    "tuned+history+n_step": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3},
+                             "overrides": {"n_step": 3}},
+    "exp-hnb2": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3, "clearance_from": "body"},
+                 "overrides": {"n_step": 3}},
+    "exp-hnb4": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3, "clearance_from": "body",
+                                            "clearance": 0.4}, "overrides": {"n_step": 3}},
+    "exp-hns": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3, "smooth": 0.1},
+                "overrides": {"n_step": 3}},
 }
 
 

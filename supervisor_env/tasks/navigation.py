@@ -20,7 +20,14 @@ Action: ``[gas, wheel]`` in [-1, 1]: left wheel ``gas - wheel``, right wheel
 ``gas + wheel``, each clipped to [-1, 1] and scaled to the motor's max velocity (so
 ``wheel > 0`` turns left). With ``reverse=False`` gas maps onto [0, 1] (forward only).
 Reward presets are picked by name from :data:`REWARDS`; ``clearance > 0`` adds the
-clearance term (:func:`proximity`) to any of them.
+clearance term to any of them (how deep the nearest obstacle is inside a safety margin:
+with ``clearance_from="ir"`` from the IR readings, :func:`proximity`; with ``"body"`` from
+the true gap between the robot's body and the nearest wall or obstacle, which the
+supervisor knows by privileged access and which also sees what slips between two IR rays,
+:data:`BODY_MARGIN`), and ``smooth > 0`` the smoothness
+term, ``smooth * |a_t - a_{t-1}|_1 / 2`` per step (zigzag steering costs; the episode's
+first action is compared with zeros). With ``smooth > 0`` the observation also ends with
+the action just applied (2 values), so the cost of the next one is known to the policy.
 
 Used as a mixin before a scheme class: the subclass provides :meth:`ir_values` (from the
 radio in the two-process scheme, from the devices in the single-process one).
@@ -46,6 +53,8 @@ _DIST = np.array([row[0] for row in reversed(IR_LOOKUP)])
 
 
 IR_RANGE = float(_DIST[0])  # 7 cm
+BODY_MARGIN = 0.03  # m of gap around the body: nearer than this, the body clearance term bites
+CLEARANCE_FROM = ("ir", "body")
 
 
 def ir_distance(raw):
@@ -124,16 +133,19 @@ class NavigationTask:
 
     def __init__(self, world="nav_random_empty", *, threshold: float = 0.05,
                  reward: str = "seed", clearance: float = 0.0, ir_obs: str = "raw",
-                 history: int = 1, terminate_on_collision: bool = True,
-                 reverse: bool = True, max_episode_steps: int = 600, **kw):
+                 clearance_from: str = "ir", history: int = 1, smooth: float = 0.0,
+                 terminate_on_collision: bool = True, reverse: bool = True,
+                 max_episode_steps: int = 600, **kw):
         """Task options, then the scheme's own keyword arguments (``**kw``)."""
         super().__init__(world, max_episode_steps=max_episode_steps, **kw)
         self.setup_task(threshold=threshold, reward=reward, clearance=clearance,
-                        ir_obs=ir_obs, history=history,
-                        terminate_on_collision=terminate_on_collision, reverse=reverse)
+                        ir_obs=ir_obs, clearance_from=clearance_from, history=history,
+                        smooth=smooth, terminate_on_collision=terminate_on_collision,
+                        reverse=reverse)
 
     def setup_task(self, *, threshold: float = 0.05, reward: str = "seed",
-                   clearance: float = 0.0, ir_obs: str = "raw", history: int = 1,
+                   clearance: float = 0.0, ir_obs: str = "raw", clearance_from: str = "ir",
+                   history: int = 1, smooth: float = 0.0,
                    terminate_on_collision: bool = True, reverse: bool = True) -> None:
         if reward not in REWARDS:
             raise ValueError(f"reward={reward!r}: expected one of {', '.join(REWARDS)}")
@@ -150,14 +162,23 @@ class NavigationTask:
             raise ValueError(f"clearance={clearance}: expected a weight >= 0 (0: off)")
         self.threshold, self.reward_name = float(threshold), reward
         self.clearance = float(clearance)
+        if clearance_from not in CLEARANCE_FROM:
+            raise ValueError(f"clearance_from={clearance_from!r}: expected one of "
+                             f"{', '.join(CLEARANCE_FROM)}")
+        self.clearance_from = clearance_from
+        if not (math.isfinite(smooth) and smooth >= 0):
+            raise ValueError(f"smooth={smooth}: expected a weight >= 0 (0: off)")
+        self.smooth = float(smooth)
+        self._action = self._previous_action = np.zeros(2, np.float32)
         self.reward_fn = REWARDS[reward]
         self.terminate_on_collision = terminate_on_collision
         self.reverse = reverse
         w, h = self.world.arena.size
         self.diagonal = math.hypot(w, h)
-        self.observation_space = spaces.Box(
-            np.tile(np.array([0.0] * 8 + [0.0, -1.0], dtype=np.float32), history),
-            np.ones(10 * history, dtype=np.float32), dtype=np.float32)
+        low = np.tile(np.array([0.0] * 8 + [0.0, -1.0], dtype=np.float32), history)
+        if self.smooth:
+            low = np.concatenate([low, [-1.0, -1.0]]).astype(np.float32)
+        self.observation_space = spaces.Box(low, np.ones(len(low), np.float32), dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         self._state: StepState | None = None
         self._distance = 0.0
@@ -174,6 +195,8 @@ class NavigationTask:
         return [gas if self.reverse else (gas + 1.0) / 2.0, wheel]
 
     def _act(self, action) -> None:
+        self._previous_action = self._action
+        self._action = np.clip(np.asarray(action, np.float32), -1.0, 1.0)
         super()._act(self.drive_command(action))
 
     def target_geometry(self) -> tuple[float, float]:
@@ -195,26 +218,37 @@ class NavigationTask:
         d, bearing = self.target_geometry()
         collided = bool(self.simulator.robots[self.robot_def].collided)
         prev = d if self.episode_steps == 0 else self._distance
-        near = proximity(ir) if self.clearance else 0.0  # only the clearance term reads it
+        near = self.proximity(ir) if self.clearance else 0.0  # only the clearance term reads it
         self._state = StepState(d, prev, collided, d < self.threshold, near)
         self._distance = d
         frame = np.concatenate([self.ir_obs(ir), [min(d / self.diagonal, 1.0),
                                                   bearing / math.pi]]).astype(np.float32)
-        if self.history == 1:
-            return frame
         if self.episode_steps == 0:
-            self._frames = [frame] * self.history
-        else:
-            self._frames = [frame, *self._frames[:-1]]
-        return np.concatenate(self._frames)
+            self._action = self._previous_action = np.zeros(2, np.float32)
+        if self.history > 1:
+            self._frames = ([frame] * self.history if self.episode_steps == 0
+                            else [frame, *self._frames[:-1]])
+            frame = np.concatenate(self._frames)
+        return np.concatenate([frame, self._action]) if self.smooth else frame
+
+    def proximity(self, ir: list[float]) -> float:
+        """The clearance term's depth into the safety margin, in [0, 1] (see the module)."""
+        if self.clearance_from == "ir":
+            return proximity(ir)
+        robot = self.simulator.robots[self.robot_def]
+        return min(1.0, max(0.0, 1.0 - self.simulator.clearance(robot, BODY_MARGIN)
+                            / BODY_MARGIN))
 
     def get_reward(self, action) -> float:
         """The reward preset's value, minus ``clearance * proximity`` (the clearance
-        term: a cost per step for running inside the safety margin of an obstacle)."""
+        term: a cost per step for running inside the safety margin of an obstacle) and the
+        smoothness term."""
         s = self._state
         r = self.reward_fn(s)
         if self.clearance and not s.collided:
             r -= self.clearance * s.proximity
+        if self.smooth:
+            r -= self.smooth * 0.5 * float(np.abs(self._action - self._previous_action).sum())
         return float(r)
 
     def is_terminated(self) -> bool:
