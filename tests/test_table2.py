@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from zenbots.table2 import RECIPES, WORLDS, main
 
 
@@ -12,7 +14,7 @@ def test_table2_tiny(tmp_path, capsys):
     assert main(args) == 0
     data = json.loads((tmp_path / "res" / "table2.json").read_text())
     (row,) = data["rows"]
-    assert row["steps"] == 200 and row["episodes"] == 2
+    assert row["steps"] == 200 and row["episodes"] == 2 and row["eval_set"] == "test"
     assert row["success_rate"] + row["collision_rate"] + row["timeout_rate"] == 1.0
     assert {g["eval_world"] for g in data["generalisation"]} == {"nav_unseen_more",
                                                                  "nav_unseen_large"}
@@ -40,6 +42,21 @@ def test_table2_merge(tmp_path):
     md = (tmp_path / "m" / "table2.md").read_text()
     assert "| nav_all_random (5) | ✗ | seed | 2 | 50 % (50 % / 50 %) | 50 % |" in md
     assert "Ablation" not in md
+    part["rows"][0]["eval_set"] = "test"  # a and b were evaluated on "validation" (no key)
+    b.write_text(json.dumps(part))
+    with pytest.raises(SystemExit, match="different episode sets"):
+        main(["--merge", str(a), str(b), "--results", str(tmp_path / "m")])
+
+
+def test_validation_and_test_episodes_never_meet_nor_meet_training():
+    from agents.evaluate import eval_seed, train_seed
+    from zenbots.table2 import EVAL_SETS
+
+    sets = {name: {eval_seed(base, i) for i in range(10_000)} for name, base in
+            EVAL_SETS.items()}
+    assert not sets["validation"] & sets["test"]
+    training = {train_seed(s, i) for s in range(5) for i in range(10_000)}
+    assert not (sets["validation"] | sets["test"]) & training
 
 
 def test_ablations_get_their_own_table_beside_tuned(tmp_path):

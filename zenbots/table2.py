@@ -30,6 +30,9 @@ WORLDS = ("nav_fixed_empty", "nav_random_empty", "nav_fixed_obstacles", "nav_ran
 REPORT = {"nav_fixed_empty": "✓", "nav_random_empty": "✓", "nav_fixed_obstacles": "✓",
           "nav_random_obstacles": "✗", "nav_all_random": "✗"}
 UNSEEN = ("nav_unseen_more", "nav_unseen_large")  # layouts no training run ever sees
+# Evaluation episode sets (agents.evaluate.eval_seed bases; odd seeds, never training's):
+# recipes are compared and chosen on "validation", the committed table is on "test".
+EVAL_SETS = {"validation": 0, "test": 1}
 
 # A recipe: an agent preset (with overrides) and the task options, or an SB3 algorithm.
 # tuned's task options: progress reward with a time cost, forward-only drive, the clearance
@@ -165,11 +168,12 @@ def evaluate_nav(policy, env, episodes: int = 100, seed: int = 0) -> dict:
 
 
 def evaluate_one(recipe: str, world: str, run_dir: Path, eval_world: str | None = None,
-                 episodes: int = 100) -> dict:
+                 episodes: int = 100, eval_set: str = "test") -> dict:
     r = RECIPES[recipe]
     env = make_env(eval_world or world, "single-process", **r["env"])
     try:
-        return evaluate_nav(policy_of(recipe, run_dir, env), env, episodes, seed=0)
+        return evaluate_nav(policy_of(recipe, run_dir, env), env, episodes,
+                            seed=EVAL_SETS[eval_set])
     finally:
         env.close()
 
@@ -242,6 +246,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--episodes", type=int, default=100)
     ap.add_argument("--out", default="runs/table2")
     ap.add_argument("--results", default="docs/results")
+    ap.add_argument("--eval-set", choices=list(EVAL_SETS), default="test",
+                    help="the evaluation episodes: 'validation' to compare recipes, 'test' "
+                         "(held out from that choice) for the table (default)")
     ap.add_argument("--generalise", action="store_true",
                     help="also evaluate the rows 4 and 5 policies on unseen layouts")
     ap.add_argument("--merge", nargs="+", metavar="JSON",
@@ -257,6 +264,10 @@ def main(argv: list[str] | None = None) -> int:
             part = json.loads(Path(path).read_text())
             for k in merged:
                 merged[k] += part.get(k, [])
+        sets = {r.get("eval_set", "validation") for k in merged for r in merged[k]}
+        if len(sets) > 1:
+            raise SystemExit(f"table2 --merge: the parts were evaluated on different episode "
+                             f"sets ({', '.join(sorted(sets))}); re-evaluate them on one")
         store.write_text(json.dumps(merged, indent=2) + "\n")
         (results / "table2.md").write_text(markdown(merged["rows"], merged["generalisation"]))
         print((results / "table2.md").read_text())
@@ -268,20 +279,22 @@ def main(argv: list[str] | None = None) -> int:
                 run_dir = Path(args.out) / recipe / world / f"seed{seed}"
                 print(f"table2: {recipe} {world} seed {seed}", file=sys.stderr, flush=True)
                 trained = train_one(recipe, world, seed, args.steps, run_dir)
-                ev = evaluate_one(recipe, world, run_dir, episodes=args.episodes)
+                ev = evaluate_one(recipe, world, run_dir, episodes=args.episodes,
+                                  eval_set=args.eval_set)
                 row = {"recipe": recipe, "world": world, "seed": seed, **trained, **ev,
-                       "run": str(run_dir)}
+                       "eval_set": args.eval_set, "run": str(run_dir)}
                 data["rows"] = [r for r in data["rows"] if (r["recipe"], r["world"], r["seed"])
                                 != (recipe, world, seed)] + [row]
                 if args.generalise and world in ("nav_random_obstacles", "nav_all_random"):
                     for ew in UNSEEN:
-                        g = evaluate_one(recipe, world, run_dir, ew, args.episodes)
+                        g = evaluate_one(recipe, world, run_dir, ew, args.episodes,
+                                         args.eval_set)
                         data["generalisation"] = [
                             r for r in data["generalisation"]
                             if (r["recipe"], r["world"], r["seed"], r["eval_world"])
                             != (recipe, world, seed, ew)] + [
                             {"recipe": recipe, "world": world, "seed": seed, "eval_world": ew,
-                             **g}]
+                             **g, "eval_set": args.eval_set}]
                 store.write_text(json.dumps(data, indent=2) + "\n")
                 (results / "table2.md").write_text(markdown(data["rows"],
                                                             data["generalisation"]))
