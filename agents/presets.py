@@ -68,12 +68,14 @@ PRESETS: dict[str, DDPGConfig] = {
     # [0, 1] / [-1, 1], and z-scores clipped at 5 saturate the sparse IR channels (std
     # ~0.01 on the raw scale: every reading nearer than ~3 cm looked the same). LayerNorm
     # in the critics: without it a critic on the narrow data of a fixed world diverged late
-    # (critic loss 0.1 -> 6 between 30k and 90k steps, then the policy collapsed).
+    # (critic loss 0.1 -> 6 between 30k and 90k steps, then the policy collapsed). 3-step
+    # returns carry a collision's cost back three control steps (~0.1 s) per update.
     "tuned": DDPGConfig(actor_hidden=(256, 256), critic_hidden=(256,), critic_head=(256,),
                         actor_output="tanh", actor_lr=1e-3, critic_lr=1e-3, batch_size=128,
                         tau=0.005, exploration="gaussian", gaussian_sigma=0.2,
                         twin_critics=True, target_noise=0.2, target_noise_clip=0.5,
-                        policy_delay=2, warmup_steps=5_000, critic_layer_norm=True),
+                        policy_delay=2, warmup_steps=5_000, critic_layer_norm=True,
+                        n_step=3),
 }
 
 

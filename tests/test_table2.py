@@ -92,9 +92,10 @@ def test_each_ablation_changes_one_ingredient_of_tuned():
                       if settings(name).get(k) != tuned.get(k)}
                for name in RECIPES if name.startswith("tuned") and name != "tuned"}
     assert changed == {
-        "tuned-clearance": {"clearance"}, "tuned-linear_ir": {"ir_obs"},
-        "tuned-forward_only": {"reverse"}, "tuned-progress": {"reward"},
+        "tuned-history": {"history"}, "tuned-n_step": {"agent.n_step"},
+        "tuned-body_clearance": {"clearance_from"}, "tuned-clearance": {"clearance"},
         "tuned-td3": {"agent.twin_critics", "agent.target_noise", "agent.policy_delay"},
-        "tuned+obs_norm": {"agent.obs_norm"}, "tuned-layer_norm": {"agent.critic_layer_norm"},
-        "tuned+history": {"history"}, "tuned+n_step": {"agent.n_step"}}
+        "tuned-layer_norm": {"agent.critic_layer_norm"}, "tuned-forward_only": {"reverse"},
+        "tuned-linear_ir": {"ir_obs"}, "tuned-progress": {"reward"},
+        "tuned+obs_norm": {"agent.obs_norm"}, "tuned+smooth": {"smooth"}}
     assert RECIPES["sb3_td3"]["env"] == RECIPES["tuned"]["env"]  # the anchor's very env

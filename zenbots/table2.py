@@ -35,35 +35,31 @@ UNSEEN = ("nav_unseen_more", "nav_unseen_large")  # layouts no training run ever
 EVAL_SETS = {"validation": 0, "test": 1}
 
 # A recipe: an agent preset (with overrides) and the task options, or an SB3 algorithm.
-# tuned's task options: progress reward with a time cost, forward-only drive, the clearance
-# term (weight 0.2) and IR values linearised in distance (supervisor_env.tasks.navigation);
-# the "tuned" preset has TD3's fixes and LayerNorm critics (agents/presets.py).
-TUNED_ENV = {"reward": "progress_time", "reverse": False, "clearance": 0.2,
-             "ir_obs": "linear"}
+# tuned's task options (supervisor_env.tasks.navigation): progress reward with a time cost,
+# forward-only drive, the clearance term (weight 0.4) on the body's true gap to the nearest
+# obstacle (privileged, as the supervisor's reward may be), IR values linearised in
+# distance, and the last 3 observation frames; the "tuned" preset has TD3's fixes,
+# LayerNorm critics and 3-step returns (agents/presets.py).
+TUNED_ENV = {"reward": "progress_time", "reverse": False, "clearance": 0.4,
+             "clearance_from": "body", "ir_obs": "linear", "history": 3}
 NO_TD3 = {"twin_critics": False, "target_noise": 0.0, "policy_delay": 1}
 RECIPES: dict[str, dict] = {
     "seed": {"preset": "seed", "env": {}},
     "tuned": {"preset": "tuned", "env": TUNED_ENV},
     "sb3_td3": {"sb3": "TD3", "env": TUNED_ENV},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
+    "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
+    "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},
+    "tuned-body_clearance": {"preset": "tuned", "env": {**TUNED_ENV, "clearance_from": "ir"}},
     "tuned-clearance": {"preset": "tuned", "env": {**TUNED_ENV, "clearance": 0.0}},
-    "tuned-linear_ir": {"preset": "tuned", "env": {**TUNED_ENV, "ir_obs": "raw"}},
-    "tuned-forward_only": {"preset": "tuned", "env": {**TUNED_ENV, "reverse": True}},
-    "tuned-progress": {"preset": "tuned", "env": {**TUNED_ENV, "reward": "seed"}},
     "tuned-td3": {"preset": "tuned", "env": TUNED_ENV, "overrides": NO_TD3},
-    "tuned+obs_norm": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"obs_norm": True}},
     "tuned-layer_norm": {"preset": "tuned", "env": TUNED_ENV,
                          "overrides": {"critic_layer_norm": False}},
-    "tuned+history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3}},
-    "tuned+n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 3}},
-    "tuned+history+n_step": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3},
-                             "overrides": {"n_step": 3}},
-    "exp-hnb2": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3, "clearance_from": "body"},
-                 "overrides": {"n_step": 3}},
-    "exp-hnb4": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3, "clearance_from": "body",
-                                            "clearance": 0.4}, "overrides": {"n_step": 3}},
-    "exp-hns": {"preset": "tuned", "env": {**TUNED_ENV, "history": 3, "smooth": 0.1},
-                "overrides": {"n_step": 3}},
+    "tuned-forward_only": {"preset": "tuned", "env": {**TUNED_ENV, "reverse": True}},
+    "tuned-linear_ir": {"preset": "tuned", "env": {**TUNED_ENV, "ir_obs": "raw"}},
+    "tuned-progress": {"preset": "tuned", "env": {**TUNED_ENV, "reward": "seed"}},
+    "tuned+obs_norm": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"obs_norm": True}},
+    "tuned+smooth": {"preset": "tuned", "env": {**TUNED_ENV, "smooth": 0.1}},
 }
 
 
