@@ -13,8 +13,8 @@ Observation (10 float32 values), normalised:
 
 With ``history=k > 1`` the observation is the last ``k`` such frames, newest first
 (``10 k`` values; at reset the first frame fills the older slots). One frame is memoryless,
-and an obstacle corner can slip between two IR rays (45 degrees apart at the front-right
-and front-left) in the step before contact; the older frames still show it.
+and an obstacle corner can slip between two IR rays (ps1 and ps2, ps5 and ps6 are 44
+degrees apart) in the steps before contact; the older frames still show it.
 
 Action: ``[gas, wheel]`` in [-1, 1]: left wheel ``gas - wheel``, right wheel
 ``gas + wheel``, each clipped to [-1, 1] and scaled to the motor's max velocity (so
@@ -218,7 +218,7 @@ class NavigationTask:
         d, bearing = self.target_geometry()
         collided = bool(self.simulator.robots[self.robot_def].collided)
         prev = d if self.episode_steps == 0 else self._distance
-        near = self.proximity(ir) if self.clearance else 0.0  # only the clearance term reads it
+        near = self.clearance_depth(ir) if self.clearance else 0.0  # only its term reads it
         self._state = StepState(d, prev, collided, d < self.threshold, near)
         self._distance = d
         frame = np.concatenate([self.ir_obs(ir), [min(d / self.diagonal, 1.0),
@@ -231,7 +231,7 @@ class NavigationTask:
             frame = np.concatenate(self._frames)
         return np.concatenate([frame, self._action]) if self.smooth else frame
 
-    def proximity(self, ir: list[float]) -> float:
+    def clearance_depth(self, ir: list[float]) -> float:
         """The clearance term's depth into the safety margin, in [0, 1] (see the module)."""
         if self.clearance_from == "ir":
             return proximity(ir)
