@@ -42,6 +42,10 @@ def test_table2_merge(tmp_path):
     md = (tmp_path / "m" / "table2.md").read_text()
     assert "| nav_all_random (5) | ✗ | seed | 2 | 50 % (50 % / 50 %) | 50 % |" in md
     assert "Ablation" not in md
+    part["rows"][0]["collision_rate"] = 0.49  # means of two seeds show their half percent
+    b.write_text(json.dumps(part))
+    assert main(["--merge", str(a), str(b), "--results", str(tmp_path / "m")]) == 0
+    assert "| 50 % (50 % / 50 %) | 49.5 % |" in (tmp_path / "m" / "table2.md").read_text()
     part["rows"][0]["eval_set"] = "test"  # a and b were evaluated on "validation" (no key)
     b.write_text(json.dumps(part))
     with pytest.raises(SystemExit, match="different episode sets"):

@@ -179,8 +179,8 @@ def is_ablation(recipe: str) -> bool:
 
 
 def markdown(rows: list[dict], gen: list[dict]) -> str:
-    def pct(v):
-        return "–" if v is None else f"{100 * v:.0f} %"
+    def pct(v):  # a mean over 2 seeds of 100 episodes is a multiple of 0.5 %: show it
+        return "–" if v is None else f"{100 * v:.1f}".removesuffix(".0") + " %"
 
     def num(v, f="{:.0f}"):
         return "–" if v is None else f.format(v)
