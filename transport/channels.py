@@ -18,10 +18,10 @@ from __future__ import annotations
 import collections
 import logging
 import threading
-import time
 
 from transport.codec import Packet, decode_packet, encode_packet
-from transport.errors import MalformedMessageError, PeerTimeoutError
+from transport.errors import MalformedMessageError
+from transport.waiting import wait_until
 
 log = logging.getLogger("zenbots.transport")
 
@@ -139,18 +139,25 @@ class Receiver:
         :class:`PeerDiedError` as soon as ``peer`` (a :class:`transport.liveliness.Peer`)
         is seen to die.
         """
-        deadline = time.monotonic() + timeout
-        while True:
+        def head() -> Packet | None:
             with self._cond:
-                if self.queue:
-                    return self.queue[0]
-            if peer is not None:
-                peer.check()
-            left = deadline - time.monotonic()
-            if left <= 0:
-                raise PeerTimeoutError(f"receiver {self.name!r}: no packet on {self.key} "
-                                       f"within {timeout:g} s")
-            self.bus.wait(min(left, 0.05))
+                return self.queue[0] if self.queue else None
+
+        return wait_until(self.bus, head, timeout, peer,
+                          lambda t: f"receiver {self.name!r}: no packet on {self.key} "
+                                    f"within {t:g} s")
+
+    def take(self, accept) -> tuple[Packet | None, int]:
+        """Pop queued packets until ``accept(packet)`` is true: ``(that packet or None,
+        how many were dropped before it)``. Never blocks; :meth:`wait` for that."""
+        dropped = 0
+        with self._cond:
+            while self.queue:
+                p = self.queue.popleft()
+                if accept(p):
+                    return p, dropped
+                dropped += 1
+        return None, dropped
 
     def _on_frame(self, data: bytes, key: str) -> None:
         try:

@@ -29,13 +29,12 @@ from __future__ import annotations
 
 import collections
 import json
-import math
 import threading
-import time
 from collections.abc import Callable
 
 from transport.codec import MAX_PAYLOAD
-from transport.errors import MalformedMessageError, PeerTimeoutError
+from transport.errors import MalformedMessageError
+from transport.waiting import wait_until
 
 Advance = Callable[[dict[str, dict], int], dict[str, dict]]  # (commands by robot, ms) -> obs
 
@@ -116,23 +115,17 @@ class _Inbox:
 
         ``timeout=None`` waits as long as ``peer`` lives (its death still ends the wait).
         """
-        if timeout is None and peer is None:
-            raise ValueError("an unbounded wait needs a peer to watch")
-        deadline = math.inf if timeout is None else time.monotonic() + timeout
-        while True:
+        def first() -> dict | None:
             with self.cond:
                 while self.items:
                     msg = self.items.popleft()
                     if accept(msg):
                         return msg
-            if peer is not None:
-                peer.check()
-            left = deadline - time.monotonic()
-            if left <= 0:
-                hint = hint or f"peer {getattr(peer, 'name', '?')!r} hung or stopped?"
-                raise PeerTimeoutError(f"no {what} on {self.key} within {timeout:g} s "
-                                       f"({hint})")
-            self.bus.wait(min(left, 0.05))
+            return None
+
+        hint = hint or f"peer {getattr(peer, 'name', '?')!r} hung or stopped?"
+        return wait_until(self.bus, first, timeout, peer,
+                          lambda t: f"no {what} on {self.key} within {t:g} s ({hint})")
 
 
 class ZenohStepClient:
@@ -250,11 +243,16 @@ class ZenohStepServer:
             self._send(robot, {"kind": kind, "e": self.episode, "s": step, "k": k,
                                "t": time_s, "obs": obs})
 
-    def serve(self, advance: Advance) -> bool:
-        """One lockstep round; returns False once a controller has been told the end."""
+    def serve(self, advance: Advance, ms: int | None = None, kind: str = "step",
+              clock: Callable[[], tuple[int, float]] | None = None) -> bool:
+        """One lockstep round: every robot's next command, ``advance`` by ``ms`` (default:
+        the longest step asked for; 0 is a ``reset`` round that only senses), one reply
+        each, stamped with ``clock()`` (sim step, time). Returns False once a controller
+        has been told the end (``advance`` gave it no readings)."""
         msgs = self.wait_commands()
-        ms = max(m["ms"] for m in msgs.values())
+        ms = max(m["ms"] for m in msgs.values()) if ms is None else ms
         obs = advance({r: m["cmd"] for r, m in msgs.items()}, ms)
+        k, t = clock() if clock is not None else (0, 0.0)
         for r, m in msgs.items():
-            self.reply(r, m["s"], obs.get(r, {}), end=obs.get(r) is None)
+            self.reply(r, m["s"], obs.get(r, {}), t, end=obs.get(r) is None, kind=kind, k=k)
         return all(obs.get(r) is not None for r in msgs)
