@@ -10,7 +10,7 @@ from __future__ import annotations
 import abc
 import logging
 
-from robot_controller.robot import Robot
+from robot_controller.robot import Robot, hosted
 from transport import Emitter, MalformedMessageError, Receiver, format_csv, parse_csv
 
 log = logging.getLogger("zenbots.robot")
@@ -21,7 +21,7 @@ class RobotEmitterReceiver(abc.ABC):
 
     def __init__(self, emitter_name: str = "emitter", receiver_name: str = "receiver",
                  timestep: int | None = None, robot: Robot | None = None):
-        self.robot = robot if robot is not None else Robot()
+        self.robot = robot or hosted() or Robot()
         self.timestep = int(timestep or self.robot.getBasicTimeStep())
         self.emitter, self.receiver = self.initialize_comms(emitter_name, receiver_name)
 

@@ -1,11 +1,25 @@
-"""Start a controller class in this process, the way a supervisor or ``zenbots robot`` does."""
+"""Start a robot controller as its own program, as Webots runs a controller file.
+
+``python -m robot_controller.launch REF`` runs the controller ``REF``: a class
+``"package.module:Class"`` (built and ``run()``) or a script ``path/to/file.py`` (run as
+``__main__``). It joins its supervisor through the ``ZENBOTS_*`` variables of
+:func:`controller_environment`. A supervisor starts its controllers this way, as fresh
+interpreters, so a user's script is never re-imported: it needs no main guard.
+"""
 
 from __future__ import annotations
 
+import argparse
+import contextlib
 import importlib
 import os
+import runpy
 import signal
+import subprocess
+import sys
+from pathlib import Path
 
+from robot_controller import robot as _robot
 from transport import TransportConfig
 
 
@@ -24,6 +38,29 @@ def import_ref(ref: str, what: str = "class"):
         raise ValueError(f"{ref!r}: module {module!r} has no {attr!r}") from None
 
 
+def is_script(ref: str) -> bool:
+    """A controller given as a file to run, rather than a ``module:Class``."""
+    return ref.endswith(".py")
+
+
+def load_controller_class(ref: str) -> type:
+    """The controller class of ``ref``: ``module:Class``, or the one controller class a
+    ``.py`` script defines (the script is loaded as a module, so its main-guarded
+    ``run()`` does not run)."""
+    if not is_script(ref):
+        return import_ref(ref, "controller class")
+    from robot_controller.emitter_receiver import RobotEmitterReceiver
+
+    name = f"zenbots_controller_{Path(ref).stem}"
+    found = runpy.run_path(ref, run_name=name)
+    classes = [v for v in found.values() if isinstance(v, type)
+               and issubclass(v, RobotEmitterReceiver) and v.__module__ == name]
+    if len(classes) != 1:
+        raise ValueError(f"{ref}: expected one RobotEmitterReceiver subclass defined in the "
+                         f"script, found {len(classes)}; name it as 'module:Class'")
+    return classes[0]
+
+
 def controller_environment(robot: str, config: TransportConfig) -> dict[str, str]:
     """The variables a controller process reads to join its supervisor."""
     return {"ZENBOTS_ROBOT": robot, "ZENBOTS_RUN_ID": config.run_id,
@@ -32,20 +69,84 @@ def controller_environment(robot: str, config: TransportConfig) -> dict[str, str
             "ZENBOTS_TIMEOUT": repr(config.timeout_s)}
 
 
-def run_controller(ref: str, robot: str, config: TransportConfig,
-                   ignore_sigint: bool = False) -> None:
-    """Process entry point: build the controller class named by ``ref`` and run it.
+def child_environment(extra: dict[str, str]) -> dict[str, str]:
+    """This process's environment plus ``extra``, with its import path, so the child finds
+    the same modules (the user's, beside their script, included)."""
+    path = [os.getcwd() if p == "" else p for p in sys.path]
+    old = os.environ.get("PYTHONPATH")
+    return {**os.environ, **extra,
+            "PYTHONPATH": os.pathsep.join([*path, *([old] if old else [])])}
 
-    The session is closed however the controller ends. A controller started by its
+
+class ControllerProcess:
+    """A controller running as its own interpreter (``subprocess.Popen``)."""
+
+    def __init__(self, ref: str, robot: str, config: TransportConfig):
+        self.ref, self.robot = ref, robot
+        self.popen = subprocess.Popen(
+            [sys.executable, "-m", "robot_controller.launch", "--ignore-sigint", ref],
+            env=child_environment(controller_environment(robot, config)))
+
+    @property
+    def pid(self) -> int:
+        return self.popen.pid
+
+    @property
+    def exitcode(self) -> int | None:
+        """None while it runs, else its exit code (negative: killed by that signal)."""
+        return self.popen.poll()
+
+    def is_alive(self) -> bool:
+        return self.exitcode is None
+
+    def join(self, timeout: float) -> None:
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            self.popen.wait(timeout)
+
+    def kill(self) -> None:
+        if self.is_alive():
+            self.popen.kill()
+        self.join(5)
+
+
+def run_controller(ref: str, robot: str | None = None, config: TransportConfig | None = None,
+                   ignore_sigint: bool = False) -> None:
+    """Run the controller ``ref`` in this process until the simulation ends.
+
+    ``robot`` and ``config`` set its ``ZENBOTS_*`` environment (a launched process has
+    it already). A module that runs its controller at import (Webots' top-level
+    ``MyController().run()``) is not run a second time. A controller started by its
     supervisor ignores Ctrl-C (``ignore_sigint``): the terminal's SIGINT reaches the whole
     process group, and the supervisor, not the signal, ends the controller.
     """
     if ignore_sigint:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
-    os.environ.update(controller_environment(robot, config))
+    if robot is not None and config is not None:
+        os.environ.update(controller_environment(robot, config))
+    if is_script(ref):
+        sys.argv = [ref]
+        runpy.run_path(ref, run_name="__main__")
+        return
+    made = _robot.created
     cls = import_ref(ref, "controller class")
+    if _robot.created > made:  # the module built (and ran) its controller when imported
+        return
     controller = cls()
     try:
         controller.run()
     finally:
         controller.robot.close()
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m robot_controller.launch",
+                                description="run a robot controller (module:Class or .py)")
+    p.add_argument("ref", help="controller 'package.module:Class' or a .py file")
+    p.add_argument("--ignore-sigint", action="store_true", help="leave Ctrl-C to the parent")
+    args = p.parse_args(argv)
+    run_controller(args.ref, ignore_sigint=args.ignore_sigint)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

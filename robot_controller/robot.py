@@ -13,16 +13,36 @@ file, optional) and ``ZENBOTS_TIMEOUT`` (seconds). The single-process
 
 from __future__ import annotations
 
-import math
+import contextlib
 import os
-import time
+from collections.abc import Iterator
 
 from robot_controller.devices import KINDS, Device
-from transport import Emitter, PeerTimeoutError, Receiver, TransportConfig, ZenohBus
+from transport import Emitter, Receiver, TransportConfig, ZenohBus
 from transport.liveliness import Peer, alive_key
 from transport.steplink import ZenohStepClient
+from transport.waiting import wait_until
 
 SUPERVISOR = "supervisor"  # the node name of the supervisor process
+_hosted: list[Robot] = []  # the robot a single-process env lends to the controller it builds
+created = 0  # Robots made in this process: a controller module that ran at import made one
+
+
+def hosted() -> Robot | None:
+    """The robot of the single-process env now building its controller, if any."""
+    return _hosted[-1] if _hosted else None
+
+
+@contextlib.contextmanager
+def hosting(robot: Robot) -> Iterator[Robot]:
+    """While a single-process env builds a controller,
+    ``hosted()`` is ``robot``, so a controller written for its own process
+    (``super().__init__()``) runs unchanged."""
+    _hosted.append(robot)
+    try:
+        yield robot
+    finally:
+        _hosted.pop()
 
 
 class DeviceNotFoundError(KeyError):
@@ -51,6 +71,8 @@ class Robot:
 
     def __init__(self, name: str | None = None, config: TransportConfig | None = None, *,
                  link=None, bus=None, info: dict | None = None):
+        global created
+        created += 1
         self._bus, self._owns_bus, self._peer = bus, False, None
         if link is None:  # a controller process: join the supervisor over zenoh
             env_name, env_cfg = config_from_environment() if config is None or name is None \
@@ -138,21 +160,18 @@ class Robot:
         new episode or ends the simulation (False). Without ``timeout`` it waits as long as
         the supervisor lives. Raises :class:`~transport.PeerDiedError` or
         :class:`~transport.PeerTimeoutError`."""
-        deadline = math.inf if timeout is None else time.monotonic() + timeout
-        while True:
+        def arrived() -> bool | None:
             if receiver.getQueueLength():  # delivers what has arrived, notices too
                 return True
-            if self._link.has_notice():
-                return False
-            if self._peer is None:  # local link: nothing can arrive while we wait
-                return False
-            self._peer.check()
-            left = deadline - time.monotonic()
-            if left <= 0:
-                raise PeerTimeoutError(f"robot {self._name!r}: no packet on "
-                                       f"{receiver.key} and no notice from the supervisor "
-                                       f"within {timeout:g} s")
-            self._bus.wait(min(left, 0.05))
+            if self._link.has_notice() or self._peer is None:
+                return False  # a new episode or the end; on the local link nothing comes
+            return None
+
+        if timeout is None and self._peer is None:
+            return bool(arrived())
+        return wait_until(self._bus, arrived, timeout, self._peer,
+                          lambda t: f"robot {self._name!r}: no packet on {receiver.key} and "
+                                    f"no notice from the supervisor within {t:g} s")
 
     def close(self) -> None:
         for r in self._receivers:
@@ -171,4 +190,5 @@ class Robot:
         return f"Robot({self._name!r}, t={self.getTime():.3f} s)"
 
 
-__all__ = ["SUPERVISOR", "DeviceNotFoundError", "Robot", "config_from_environment"]
+__all__ = ["SUPERVISOR", "DeviceNotFoundError", "Robot", "config_from_environment", "hosted",
+           "hosting"]

@@ -1,12 +1,22 @@
 """The simulator side of zenbots: world files, the PyBullet world, robot models and devices.
 
-It knows nothing of the transport.
+It knows nothing of the transport. Names are imported on first use: reading a world file
+(``load_world``) does not load PyBullet; ``Simulator`` does.
 """
 
-from worlds.layout import Layout, LayoutError, sample_layout
-from worlds.loader import bundled_worlds, load_world, parse_world
-from worlds.simulator import Simulator
-from worlds.spec import World, WorldError
+import importlib
 
-__all__ = ["Layout", "LayoutError", "Simulator", "World", "WorldError", "bundled_worlds",
-           "load_world", "parse_world", "sample_layout"]
+_NAMES = {
+    "Layout": "worlds.layout", "LayoutError": "worlds.layout", "sample_layout": "worlds.layout",
+    "bundled_worlds": "worlds.loader", "load_world": "worlds.loader",
+    "parse_world": "worlds.loader", "Simulator": "worlds.simulator", "World": "worlds.spec",
+    "WorldError": "worlds.spec",
+}
+
+__all__ = sorted(_NAMES)
+
+
+def __getattr__(name: str):
+    if name in _NAMES:
+        return getattr(importlib.import_module(_NAMES[name]), name)
+    raise AttributeError(f"module 'worlds' has no attribute {name!r}")
