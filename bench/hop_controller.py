@@ -6,7 +6,7 @@ import json
 import os
 import time
 
-from examples.epuck_navigation.controller import EpuckNavigationController
+from robot_controller.controllers.epuck_navigation import EpuckNavigationController
 
 
 class Ctrl(EpuckNavigationController):

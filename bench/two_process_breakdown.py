@@ -17,7 +17,8 @@ import time
 
 import numpy as np
 
-from examples.epuck_navigation.supervisor import EpuckNavigationSupervisor
+from supervisor_env.registration import make
+from supervisor_env.tasks import NavigationTask
 
 STAGES = (
     ("supervisor emits a -> robot awake with it", "s0", "r1"),
@@ -39,9 +40,8 @@ def main() -> None:
     n = ap.parse_args().steps
     out = os.path.join(tempfile.mkdtemp(), "robot.json")
     os.environ["ZENBOTS_HOP_OUT"] = out
-    env = EpuckNavigationSupervisor("nav_all_random", max_episode_steps=10**9,
-                                    terminate_on_collision=False,
-                                    controllers={"EPUCK": "hop_controller:Ctrl"})
+    env = make(NavigationTask, "nav_all_random", "two-process", max_episode_steps=10**9,
+               terminate_on_collision=False, controllers={"EPUCK": "hop_controller:Ctrl"})
     s: dict[str, list[int]] = {k: [] for k in ("s0", "s2", "s3", "s4", "s6", "s7")}
     ns = time.monotonic_ns
 

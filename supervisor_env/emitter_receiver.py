@@ -18,19 +18,17 @@ episode is ever read after a reset.
 from __future__ import annotations
 
 import abc
-import multiprocessing as mp
+import os
 import sys
-import time
 from pathlib import Path
 
-from robot_controller.launch import run_controller
+from robot_controller.launch import ControllerProcess
 from robot_controller.robot import SUPERVISOR
 from supervisor_env.env import SupervisorEnv
 from supervisor_env.world_host import WorldHost
 from transport import (
     Emitter,
     PeerDiedError,
-    PeerTimeoutError,
     Receiver,
     TransportConfig,
     TransportError,
@@ -41,21 +39,34 @@ from transport import (
 from transport.config import EXTERNAL_ENDPOINT, EXTERNAL_RUN_ID
 from transport.liveliness import Peer, alive_key
 from transport.steplink import ZenohStepServer
-from worlds import World
+from transport.waiting import wait_until
+from worlds.spec import World
 
-SPAWN = mp.get_context("spawn")
+LISTEN_VARIABLE = "ZENBOTS_LISTEN"  # set by ``zenbots run``: it started the controllers
+
+
+def launched_transport() -> TransportConfig | None:
+    """The transport ``zenbots run`` gave this supervisor process, if it started it. The
+    first env takes it: a second env of the process starts controllers of its own."""
+    listen = os.environ.pop(LISTEN_VARIABLE, None)
+    if not listen:
+        return None
+    return TransportConfig(os.environ.get("ZENBOTS_RUN_ID") or EXTERNAL_RUN_ID,
+                           listen=tuple(listen.split(",")))
 
 
 class SupervisorEmitterReceiver(SupervisorEnv):
     """A supervisor with an emitter and a receiver; robot controllers run elsewhere.
 
-    The world file names each robot's controller class (``controller = "module:Class"``)
-    and this env starts it in a spawned process, unless the robot is ``external`` (or
+    The world file names each robot's controller (``controller = "module:Class"`` or a
+    ``.py`` script) and this env starts it as its own interpreter (never re-importing the
+    caller's ``__main__``, so no main guard is needed), unless the robot is ``external`` (or
     ``external=True``): then it waits for ``zenbots robot`` to join, on this host or
     another. ``controllers`` overrides the world's controller references by DEF name.
+    Started by ``zenbots run``, it finds the controllers that command started.
     """
 
-    def __init__(self, world: str | Path | World, emitter_name: str = "emitter",
+    def __init__(self, world: str | Path | World | None = None, emitter_name: str = "emitter",
                  receiver_name: str = "receiver", timestep: int | None = None, *,
                  transport: TransportConfig | None = None,
                  controllers: dict[str, str] | None = None, external: bool | None = None,
@@ -64,8 +75,12 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                  max_episode_steps: int | None = None):
         super().__init__(world, timestep=timestep, seed=seed, render_mode=render_mode,
                          gui=gui, max_episode_steps=max_episode_steps)
-        self.processes: dict[str, mp.process.BaseProcess] = {}
+        self.processes: dict[str, ControllerProcess] = {}
         self.bus = None
+        launched = launched_transport() if transport is None else None
+        self._launched = launched is not None
+        if self._launched:
+            transport, external = launched, True
         refs = self._controller_refs(controllers or {}, external)
         if transport is None and None in refs.values():  # someone must find us: fixed address
             transport = TransportConfig(EXTERNAL_RUN_ID, listen=(EXTERNAL_ENDPOINT,))
@@ -110,28 +125,33 @@ class SupervisorEmitterReceiver(SupervisorEnv):
         """Start the controllers, wait until each is alive, send it its hello."""
         for name, ref in refs.items():
             if ref is None:
-                where = self.world.path or self.world.name
-                join = (f"--connect {','.join(self.transport.listen)}" if self.transport.listen
-                        else "--config <the robot's zenoh json5>")
-                print(f"zenbots: waiting for robot {name!r}: run\n  zenbots robot --world "
-                      f"{where} --robot {name} --run-id {self.transport.run_id} {join}",
-                      file=sys.stderr, flush=True)
+                if not self._launched:
+                    print(self._join_hint(name), file=sys.stderr, flush=True)
                 continue
-            p = SPAWN.Process(target=run_controller, name=f"controller-{name}", daemon=True,
-                              args=(ref, name, self.transport.connector(), True))
-            p.start()
-            self.processes[name] = p
+            self.processes[name] = ControllerProcess(ref, name, self.transport.connector())
         for name, ref in refs.items():
-            timeout = join_timeout or (30.0 if ref else 300.0)
-            deadline = time.monotonic() + timeout
-            while not self.peers[name].alive.wait(0.05):
-                p = self.processes.get(name)
+            timeout = join_timeout or (30.0 if ref or self._launched else 300.0)
+            p = self.processes.get(name)
+
+            def joined(name=name, ref=ref, p=p) -> bool | None:
+                if self.peers[name].alive.is_set():
+                    return True
                 if p is not None and p.exitcode is not None:
-                    raise PeerDiedError(f"controller {ref!r} of robot {name!r} exited with code "
-                                        f"{p.exitcode} before joining (see its traceback above)")
-                if time.monotonic() > deadline:
-                    raise PeerTimeoutError(f"robot {name!r} did not join within {timeout:g} s")
+                    raise PeerDiedError(f"controller {ref!r} of robot {name!r} exited with "
+                                        f"code {p.exitcode} before joining (see its "
+                                        "traceback above)")
+                return None
+
+            wait_until(self.bus, joined, timeout, None,
+                       lambda t, name=name: f"robot {name!r} did not join within {t:g} s")
             self.server.hello(name, self.host.info(name))
+
+    def _join_hint(self, robot: str) -> str:
+        where = self.world.path or self.world.name
+        join = (f"--connect {','.join(self.transport.listen)}" if self.transport.listen
+                else "--config <the robot's zenoh json5>")
+        return (f"zenbots: waiting for robot {robot!r}: run\n  zenbots robot --world {where} "
+                f"--robot {robot} --run-id {self.transport.run_id} {join}")
 
     # --- deepbots API ----------------------------------------------------------------
     def initialize_comms(self, emitter_name: str = "emitter",
@@ -164,25 +184,22 @@ class SupervisorEmitterReceiver(SupervisorEnv):
         self._round(None, "step")
 
     def _round(self, ms: int | None, kind: str) -> None:
-        msgs = self._guard(self.server.wait_commands)
-        ms = max(m["ms"] for m in msgs.values()) if ms is None else ms
-        obs = self.host.round({r: m["cmd"] for r, m in msgs.items()}, ms)
-        for r, m in msgs.items():
-            self.server.reply(r, m["s"], obs[r], self.simulator.time, kind=kind,
-                              k=self.simulator.steps)
+        self._guard(self.server.serve, self.host.round, ms, kind, self.host.clock)
 
     def wait_packet(self, timeout: float | None = None):
         """The robot's packet of this episode and step (older ones are dropped)."""
         timeout = self.transport.timeout_s if timeout is None else timeout
-        deadline = time.monotonic() + timeout
         peer = next(iter(self.peers.values()))
-        while True:
-            left = max(deadline - time.monotonic(), 0.0)
-            p = self._guard(self.receiver.wait, left, peer)
-            self.receiver.nextPacket()
-            if p.episode == self.episode and p.step == self.simulator.steps:
-                return p
-            self.stale += 1
+        now = (self.episode, self.simulator.steps)
+
+        def current():
+            p, dropped = self.receiver.take(lambda p: (p.episode, p.step) == now)
+            self.stale += dropped
+            return p
+
+        return self._guard(wait_until, self.bus, current, timeout, peer,
+                           lambda t: f"receiver {self.receiver.name!r}: no packet on "
+                                     f"{self.receiver.key} within {t:g} s")
 
     def _guard(self, fn, *args):
         """Run a wait; name the controller's exit code if its process died."""

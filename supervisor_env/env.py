@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import abc
 import math
+import os
+import sys
 from pathlib import Path
 
 import gymnasium as gym
@@ -23,18 +25,37 @@ import numpy as np
 from worlds import Simulator, World, load_world
 from worlds.node import Node
 
+WORLD_VARIABLE = "ZENBOTS_WORLD"  # set by ``zenbots run`` for the supervisor it starts
+
+
+def resolve_world(world: str | Path | World | None, default: str | None = None) -> World:
+    """The world to build: ``world``, else the one ``zenbots run`` started this process
+    in (``ZENBOTS_WORLD``), else ``default``. The world file's folder joins the end of
+    ``sys.path``, so the controllers and tasks it names beside it import (as Webots finds
+    a world's controllers)."""
+    if not isinstance(world, World):
+        if world is None:
+            world = os.environ.get(WORLD_VARIABLE) or default
+        if world is None:
+            raise ValueError("no world given: pass world= (a bundled world's name or a .toml "
+                             "path), or start this supervisor with 'zenbots run WORLD'")
+        world = load_world(world)
+    if world.path is not None and str(world.path.parent) not in sys.path:
+        sys.path.append(str(world.path.parent))
+    return world
+
 
 class SupervisorEnv(gym.Env, abc.ABC):
     """deepbots' ``SupervisorEnv`` as a real ``gymnasium.Env``."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
-    def __init__(self, world: str | Path | World, *, timestep: int | None = None,
+    def __init__(self, world: str | Path | World | None = None, *, timestep: int | None = None,
                  seed: int | None = None, render_mode: str | None = None, gui: bool = False,
                  max_episode_steps: int | None = None):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode={render_mode!r}: expected None or 'rgb_array'")
-        self.world = world if isinstance(world, World) else load_world(world)
+        self.world = resolve_world(world)
         self.render_mode = render_mode
         self.simulator = Simulator(self.world, gui=gui, seed=seed)
         self.supervisor = self.simulator  # deepbots 0.1 code reads self.supervisor

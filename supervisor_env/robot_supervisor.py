@@ -21,7 +21,7 @@ from worlds import World
 class RobotSupervisor(SupervisorEnv):
     """Write ``apply_action(action)`` with the device API, and the task methods."""
 
-    def __init__(self, world: str | Path | World, timestep: int | None = None, *,
+    def __init__(self, world: str | Path | World | None = None, timestep: int | None = None, *,
                  robot: str | None = None, seed: int | None = None,
                  render_mode: str | None = None, gui: bool = False,
                  max_episode_steps: int | None = None):

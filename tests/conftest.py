@@ -33,3 +33,27 @@ def empty_sim():
                                          "right wheel sensor"])
         sim.reset(seed=0)
         yield sim
+
+
+def nav_single(world="nav_random_empty", **kw):
+    """The e-puck navigation task in the single-process scheme (600 steps by default)."""
+    from supervisor_env.registration import make
+    from supervisor_env.tasks import NavigationTask
+
+    return make(NavigationTask, world, "single-process", **{"max_episode_steps": 600, **kw})
+
+
+def nav_two(world="nav_random_empty", **kw):
+    """The e-puck navigation task in the two-process scheme (600 steps by default)."""
+    from supervisor_env.registration import make
+    from supervisor_env.tasks import NavigationTask
+
+    return make(NavigationTask, world, "two-process", **{"max_episode_steps": 600, **kw})
+
+
+def cartpole(scheme="single-process", **kw):
+    """The CartPole task (200 steps by default)."""
+    from supervisor_env.registration import make
+    from supervisor_env.tasks import CartPoleTask
+
+    return make(CartPoleTask, "cartpole", scheme, **{"max_episode_steps": 200, **kw})

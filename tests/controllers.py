@@ -1,11 +1,11 @@
-"""Controller classes for the two-process tests (imported by spawned processes)."""
+"""Controller classes for the two-process tests (imported by the controller processes)."""
 
 from __future__ import annotations
 
 import os
 import time
 
-from examples.epuck_navigation.controller import EpuckNavigationController
+from robot_controller.controllers.epuck_navigation import EpuckNavigationController
 
 
 class GarbageController(EpuckNavigationController):
@@ -17,7 +17,7 @@ class GarbageController(EpuckNavigationController):
 
 class WrongCountController(EpuckNavigationController):
     def create_message(self):
-        return self.epuck.ir()[:5]
+        return self.ir()[:5]
 
 
 class CrashAtStartController(EpuckNavigationController):
@@ -39,4 +39,4 @@ class PidController(EpuckNavigationController):
     """Reports its process id in place of ps0, so a test can kill it."""
 
     def create_message(self):
-        return [float(os.getpid()), *self.epuck.ir()[1:]]
+        return [float(os.getpid()), *self.ir()[1:]]

@@ -16,6 +16,7 @@ from agents.metrics import read_metrics
 from agents.noise import OUNoise
 from agents.presets import DDPGConfig, preset
 from agents.train import TrainConfig, Trainer
+from conftest import nav_single
 
 OBS = spaces.Box(-1, 1, (3,), np.float32)
 ACT = spaces.Box(-1, 1, (2,), np.float32)
@@ -275,10 +276,9 @@ def test_td3_options_change_the_target():
                                           "exploration": "gaussian", "train_every": 2,
                                           "n_step": 3}])
 def test_resume_equals_an_uninterrupted_run(tmp_path, variant):
-    from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
 
     def env():
-        return EpuckNavigationRobotSupervisor("nav_random_empty", max_episode_steps=120)
+        return nav_single("nav_random_empty", max_episode_steps=120)
 
     cfg = SMALL.replace(warmup_steps=100, **variant)
 

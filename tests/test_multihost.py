@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from examples.epuck_navigation.supervisor import EpuckNavigationSupervisor
+from conftest import nav_two
 from transport import PeerTimeoutError, TransportConfig
 from transport.config import free_loopback_port
 
@@ -59,7 +59,7 @@ def join_and_drive(cfg: TransportConfig, robot_cfg: Path) -> None:
     """An external robot joins the supervisor with its config, drives, and ends cleanly."""
     robot = robot_cli(cfg.run_id, robot_cfg)
     try:  # a peer whose endpoint is not up yet keeps retrying, so the robot may start first
-        env = EpuckNavigationSupervisor("nav_fixed_empty", transport=cfg, external=True,
+        env = nav_two("nav_fixed_empty", transport=cfg, external=True,
                                         join_timeout=60)
         try:
             assert drive(env) < 0.69
@@ -84,7 +84,7 @@ def test_a_wrong_password_is_refused(tls):
     robot = robot_cli(cfg.run_id, bad, timeout=4)
     try:
         with pytest.raises(PeerTimeoutError, match="did not join within 4 s"):
-            EpuckNavigationSupervisor("nav_fixed_empty", transport=cfg, external=True,
+            nav_two("nav_fixed_empty", transport=cfg, external=True,
                                       join_timeout=4)
         _, err = robot.communicate(timeout=20)
     finally:

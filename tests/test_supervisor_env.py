@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from examples.cartpole.supervisor import CartPoleRobotSupervisor
-from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
+from conftest import cartpole, nav_single
+from robot_controller.controllers.epuck_navigation import wheel_velocities
 from supervisor_env import (
     CSVSupervisorEnv,
     DeepbotsSupervisorEnv,
@@ -19,7 +19,7 @@ from supervisor_env import (
     SupervisorEmitterReceiver,
     SupervisorEnv,
 )
-from supervisor_env.tasks.navigation import REWARDS, StepState, wheel_velocities
+from supervisor_env.tasks.navigation import REWARDS, StepState
 
 
 class Bare(SupervisorEnv):
@@ -65,7 +65,7 @@ def test_bad_arguments_are_named():
 
 @pytest.fixture
 def nav():
-    env = EpuckNavigationRobotSupervisor("nav_fixed_empty", render_mode="rgb_array")
+    env = nav_single("nav_fixed_empty", render_mode="rgb_array")
     yield env
     env.close()
 
@@ -90,12 +90,12 @@ def test_driving_straight_reaches_the_target_with_the_seed_reward(nav):
             break
     assert terminated and not truncated and info["success"]
     assert rewards[-1] == 500.0 and all(-1.0 < r < 0 for r in rewards[:-1])
-    assert info["distance"] < nav.threshold
+    assert info["distance"] < nav.task.threshold
     assert 200 < info["episode_steps"] < 320  # ~0.94 m at 0.128 m/s = 230 steps
 
 
 def test_collision_terminates_with_minus_ten():
-    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles")
+    env = nav_single("nav_fixed_obstacles")
     env.reset(seed=0)
     for _ in range(600):
         _, r, terminated, truncated, info = env.step(np.array([1.0, 0.0], np.float32))
@@ -106,7 +106,7 @@ def test_collision_terminates_with_minus_ten():
 
 
 def test_truncation_at_the_step_limit():
-    env = EpuckNavigationRobotSupervisor("nav_fixed_empty", max_episode_steps=5)
+    env = nav_single("nav_fixed_empty", max_episode_steps=5)
     env.reset(seed=0)
     flags = [env.step(np.zeros(2, np.float32))[2:4] for _ in range(5)]
     env.close()
@@ -114,7 +114,7 @@ def test_truncation_at_the_step_limit():
 
 
 def test_collision_need_not_terminate():
-    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", terminate_on_collision=False,
+    env = nav_single("nav_fixed_obstacles", terminate_on_collision=False,
                                          max_episode_steps=400)
     env.reset(seed=0)
     hits = 0
@@ -137,7 +137,7 @@ def test_action_mapping_and_reward_presets():
     assert seed(StepState(0.01, 0.02, False, True)) == 500.0
     assert seed(StepState(0.3, 0.31, False, False)) == -0.3
     with pytest.raises(ValueError, match="reward='nope'"):
-        EpuckNavigationRobotSupervisor("nav_fixed_empty", reward="nope")
+        nav_single("nav_fixed_empty", reward="nope")
 
 
 def test_action_shape_is_checked(nav):
@@ -162,7 +162,7 @@ def test_render_is_a_top_view_with_the_target(nav):
 
 def test_same_seed_same_episode():
     def run(seed):
-        env = EpuckNavigationRobotSupervisor("nav_all_random")
+        env = nav_single("nav_all_random")
         obs, _ = env.reset(seed=seed)
         rng = np.random.default_rng(1)
         out = [obs]
@@ -175,8 +175,8 @@ def test_same_seed_same_episode():
 
 
 @pytest.mark.parametrize("make", [
-    lambda: EpuckNavigationRobotSupervisor("nav_all_random"),
-    lambda: CartPoleRobotSupervisor(),
+    lambda: nav_single("nav_all_random"),
+    lambda: cartpole(),
 ])
 def test_check_env_single_process(make):
     env = make()
@@ -185,7 +185,7 @@ def test_check_env_single_process(make):
 
 
 def test_cartpole_task():
-    env = CartPoleRobotSupervisor()
+    env = cartpole()
     obs, info = env.reset(seed=0)
     assert obs.shape == (4,) and obs[1] == 0.0 and obs[3] == 0.0
     assert abs(info["pole_angle"]) <= 0.05 and info["pole_angle"] != 0.0
@@ -242,10 +242,10 @@ def test_a_seeded_episode_is_the_same_in_a_fresh_env_and_after_others():
             out.append(env.step(a)[0])
         return np.array(out)
 
-    fresh = EpuckNavigationRobotSupervisor("nav_random_obstacles")
+    fresh = nav_single("nav_random_obstacles")
     a = episode(fresh, 9)
     fresh.close()
-    used = EpuckNavigationRobotSupervisor("nav_random_obstacles")
+    used = nav_single("nav_random_obstacles")
     episode(used, 1)
     episode(used, 2)
     b = episode(used, 9)
@@ -254,9 +254,9 @@ def test_a_seeded_episode_is_the_same_in_a_fresh_env_and_after_others():
 
 
 def test_forward_only_drive_never_reverses():
-    env = EpuckNavigationRobotSupervisor("nav_fixed_empty", reverse=False)
-    assert env.drive_command(np.array([-1.0, 0.5], np.float32)) == [0.0, 0.5]
-    assert env.drive_command([1.0, 0.0]) == [1.0, 0.0]
+    env = nav_single("nav_fixed_empty", reverse=False)
+    assert env.task.command(np.array([-1.0, 0.5], np.float32)) == [0.0, 0.5]
+    assert env.task.command([1.0, 0.0]) == [1.0, 0.0]
     env.reset(seed=0)
     x0 = env.getFromDef("EPUCK").getPosition()[:2]
     for _ in range(20):
@@ -285,7 +285,7 @@ def test_clearance_term_costs_exactly_weight_times_proximity():
     that does not collide, and the robot does run into the margin."""
     from supervisor_env.tasks.navigation import proximity
 
-    envs = [EpuckNavigationRobotSupervisor("nav_fixed_obstacles", reward="progress_time",
+    envs = [nav_single("nav_fixed_obstacles", reward="progress_time",
                                            clearance=c, terminate_on_collision=False,
                                            max_episode_steps=300) for c in (0.0, 0.5)]
     for env in envs:
@@ -294,14 +294,14 @@ def test_clearance_term_costs_exactly_weight_times_proximity():
     for _ in range(300):
         (_, r0, *_, info), (_, r1, *_) = (env.step(np.array([1.0, 0.0], np.float32))
                                           for env in envs)
-        p = proximity(envs[0].ir_values())
+        p = proximity(envs[0].controller.ir())
         near += p > 0
         assert r0 - r1 == pytest.approx(0.0 if info["collision"] else 0.5 * p, abs=1e-9)
     for env in envs:
         env.close()
     assert near > 5
     with pytest.raises(ValueError, match="clearance=-1"):
-        EpuckNavigationRobotSupervisor("nav_fixed_empty", clearance=-1.0)
+        nav_single("nav_fixed_empty", clearance=-1.0)
 
 
 def test_linear_ir_observation_is_linear_in_distance():
@@ -312,18 +312,18 @@ def test_linear_ir_observation_is_linear_in_distance():
     np.testing.assert_allclose(IR_OBS["linear"](raws), [1 - d / 0.07 for d, _, _ in IR_LOOKUP],
                                atol=1e-12)
     assert IR_OBS["linear"]([0.0])[0] == 0.0 and IR_OBS["linear"]([5000.0])[0] == 1.0
-    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", ir_obs="linear")
+    env = nav_single("nav_fixed_obstacles", ir_obs="linear")
     obs, _ = env.reset(seed=0)
     assert env.observation_space.contains(obs)
-    np.testing.assert_allclose(obs[:8], IR_OBS["linear"](env.ir_values()), atol=1e-6)
+    np.testing.assert_allclose(obs[:8], IR_OBS["linear"](env.controller.ir()), atol=1e-6)
     env.close()
     with pytest.raises(ValueError, match="ir_obs='log'"):
-        EpuckNavigationRobotSupervisor("nav_fixed_empty", ir_obs="log")
+        nav_single("nav_fixed_empty", ir_obs="log")
 
 
-def test_history_stacks_the_last_frames_newest_first():
-    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", ir_obs="linear", history=3)
-    one = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", ir_obs="linear")
+def test_history_stacks_the_last_frames_with_gymnasiums_wrapper():
+    env = nav_single("nav_fixed_obstacles", ir_obs="linear", history=3)
+    one = nav_single("nav_fixed_obstacles", ir_obs="linear")
     assert env.observation_space.shape == (30,)
     obs, _ = env.reset(seed=2)
     ref, _ = one.reset(seed=2)
@@ -333,9 +333,9 @@ def test_history_stacks_the_last_frames_newest_first():
         a = np.array([1.0, 0.3 * (-1) ** t], np.float32)
         obs, *_ = env.step(a)
         ref, *_ = one.step(a)
-        frames.insert(0, ref)
+        frames.append(ref)  # oldest first, as FrameStackObservation stacks
         assert env.observation_space.contains(obs)
-        np.testing.assert_array_equal(obs, np.concatenate(frames[:3]))
+        np.testing.assert_array_equal(obs, np.concatenate(frames[-3:]))
     obs, _ = env.reset(seed=4)  # a new episode forgets the old one
     ref, _ = one.reset(seed=4)
     np.testing.assert_array_equal(obs, np.tile(ref, 3))
@@ -343,7 +343,7 @@ def test_history_stacks_the_last_frames_newest_first():
     one.close()
     for bad in (0, 1.5, True):
         with pytest.raises(ValueError, match="history="):
-            EpuckNavigationRobotSupervisor("nav_fixed_empty", history=bad)
+            nav_single("nav_fixed_empty", history=bad)
 
 
 def test_smoothness_term_costs_the_action_change_and_shows_the_last_action():
@@ -351,9 +351,9 @@ def test_smoothness_term_costs_the_action_change_and_shows_the_last_action():
     smooth * |a_t - a_t-1|_1 / 2 (zeros before the first), and the observation ends with
     the action just applied."""
     kw = {"reward": "progress_time", "ir_obs": "linear", "terminate_on_collision": False}
-    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", smooth=0.1, history=2, **kw)
-    ref = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", history=2, **kw)
-    assert env.observation_space.shape == (22,)
+    env = nav_single("nav_fixed_obstacles", smooth=0.1, **kw)
+    ref = nav_single("nav_fixed_obstacles", **kw)
+    assert env.observation_space.shape == (12,)
     obs, _ = env.reset(seed=5)
     o_ref, _ = ref.reset(seed=5)
     np.testing.assert_array_equal(obs, np.concatenate([o_ref, [0.0, 0.0]]))
@@ -369,16 +369,16 @@ def test_smoothness_term_costs_the_action_change_and_shows_the_last_action():
     env.close()
     ref.close()
     with pytest.raises(ValueError, match="smooth=-0.1"):
-        EpuckNavigationRobotSupervisor("nav_fixed_empty", smooth=-0.1)
+        nav_single("nav_fixed_empty", smooth=-0.1)
 
 
 def test_body_clearance_term_uses_the_true_gap():
     from supervisor_env.tasks.navigation import BODY_MARGIN
 
     kw = {"reward": "progress_time", "terminate_on_collision": False, "max_episode_steps": 300}
-    env = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", clearance=0.5,
+    env = nav_single("nav_fixed_obstacles", clearance=0.5,
                                          clearance_from="body", **kw)
-    ref = EpuckNavigationRobotSupervisor("nav_fixed_obstacles", **kw)
+    ref = nav_single("nav_fixed_obstacles", **kw)
     env.reset(seed=3)
     ref.reset(seed=3)
     near = 0
@@ -394,4 +394,4 @@ def test_body_clearance_term_uses_the_true_gap():
     env.close()
     ref.close()
     with pytest.raises(ValueError, match="clearance_from='lidar'"):
-        EpuckNavigationRobotSupervisor("nav_fixed_empty", clearance_from="lidar")
+        nav_single("nav_fixed_empty", clearance_from="lidar")

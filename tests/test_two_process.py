@@ -1,4 +1,4 @@
-"""The two-process scheme with real controller processes (spawned): equivalence with the
+"""The two-process scheme with real controller processes: equivalence with the
 single-process scheme, the timing contract, gymnasium's checker and peer failures."""
 
 import os
@@ -11,9 +11,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from examples.cartpole.supervisor import CartPoleRobotSupervisor, CartPoleSupervisor
-from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
-from examples.epuck_navigation.supervisor import EpuckNavigationSupervisor
+from conftest import cartpole, nav_single, nav_two
 from transport import MalformedMessageError, PeerDiedError, PeerTimeoutError, TransportConfig
 
 RESET = "reset"
@@ -50,10 +48,10 @@ def test_two_process_equals_single_process(world):
     actions = np.stack([rng.uniform(0.3, 1, 700), rng.uniform(-0.3, 0.3, 700)], 1)
     actions = actions.astype(np.float32)
     kw = dict(max_episode_steps=120)
-    single = EpuckNavigationRobotSupervisor(world, **kw)
+    single = nav_single(world, **kw)
     a = rollout(single, actions, seed=11, resets=(30, 31))
     single.close()
-    two = EpuckNavigationSupervisor(world, **kw)
+    two = nav_two(world, **kw)
     try:
         b = rollout(two, actions, seed=11, resets=(30, 31))
         stale = two.stale
@@ -67,10 +65,10 @@ def test_two_process_equals_single_process(world):
 
 def test_cartpole_two_process_equals_single_process():
     actions = np.random.default_rng(3).uniform(-1, 1, (300, 1)).astype(np.float32)
-    single = CartPoleRobotSupervisor()
+    single = cartpole()
     a = rollout(single, actions, seed=2)
     single.close()
-    two = CartPoleSupervisor()
+    two = cartpole("two-process")
     try:
         b = rollout(two, actions, seed=2)
     finally:
@@ -80,7 +78,7 @@ def test_cartpole_two_process_equals_single_process():
 
 def test_the_observation_answers_this_steps_action():
     """No delay: the first spinning step already turns the bearing to the target."""
-    env = EpuckNavigationSupervisor("nav_fixed_empty")
+    env = nav_two("nav_fixed_empty")
     try:
         env.reset(seed=0)
         bearings = [env.step(np.zeros(2, np.float32))[0][9] for _ in range(5)]
@@ -91,8 +89,8 @@ def test_the_observation_answers_this_steps_action():
     assert abs(turned - bearings[-1]) > 0.005 > still * 10
 
 
-@pytest.mark.parametrize("make", [lambda: EpuckNavigationSupervisor("nav_all_random"),
-                                  lambda: CartPoleSupervisor()])
+@pytest.mark.parametrize("make", [lambda: nav_two("nav_all_random"),
+                                  lambda: cartpole("two-process")])
 def test_check_env_two_process(make):
     env = make()
     try:
@@ -102,7 +100,7 @@ def test_check_env_two_process(make):
 
 
 def test_close_ends_the_controller_cleanly():
-    env = EpuckNavigationSupervisor("nav_fixed_empty")
+    env = nav_two("nav_fixed_empty")
     env.reset(seed=0)
     env.step(np.zeros(2, np.float32))
     proc = env.processes["EPUCK"]
@@ -111,7 +109,7 @@ def test_close_ends_the_controller_cleanly():
 
 
 def test_killed_robot_gives_a_named_error_within_two_seconds():
-    env = EpuckNavigationSupervisor("nav_fixed_empty")
+    env = nav_two("nav_fixed_empty")
     try:
         env.reset(seed=0)
         for _ in range(10):
@@ -127,7 +125,7 @@ def test_killed_robot_gives_a_named_error_within_two_seconds():
 
 
 def test_hung_robot_times_out():
-    env = EpuckNavigationSupervisor("nav_fixed_empty", transport=TransportConfig.listener(
+    env = nav_two("nav_fixed_empty", transport=TransportConfig.listener(
         timeout_s=1.0), controllers={"EPUCK": "controllers:HangController"})
     try:
         env.reset(seed=0)
@@ -143,7 +141,7 @@ def test_hung_robot_times_out():
 def test_controller_that_crashes_at_start_is_reported_at_once():
     t = time.monotonic()
     with pytest.raises(PeerDiedError, match="CrashAtStartController.*exited with code 1"):
-        EpuckNavigationSupervisor("nav_fixed_empty",
+        nav_two("nav_fixed_empty",
                                   controllers={"EPUCK": "controllers:CrashAtStartController"})
     assert time.monotonic() - t < 15.0
 
@@ -154,7 +152,7 @@ def test_controller_that_crashes_at_start_is_reported_at_once():
     ("controllers:WrongCountController", ValueError, "robot sent 5 values"),
 ])
 def test_malformed_observation_is_a_clear_error(ref, error, words):
-    env = EpuckNavigationSupervisor("nav_fixed_empty", controllers={"EPUCK": ref})
+    env = nav_two("nav_fixed_empty", controllers={"EPUCK": ref})
     try:
         with pytest.raises(error, match=words):
             env.reset(seed=0)
@@ -169,7 +167,7 @@ def test_external_controller_joins_with_zenbots_robot():
          cfg.run_id, "--connect", cfg.listen[0], "--timeout", "30"],
         stderr=subprocess.PIPE, text=True)
     try:  # a peer whose endpoint is not up yet keeps retrying, so the robot may start first
-        env = EpuckNavigationSupervisor("nav_fixed_empty", transport=cfg, external=True,
+        env = nav_two("nav_fixed_empty", transport=cfg, external=True,
                                         join_timeout=60)
         try:
             assert env.processes == {}  # nothing launched: the robot is external
@@ -189,7 +187,7 @@ def test_external_controller_joins_with_zenbots_robot():
 def test_sb3_trains_on_the_two_process_env():
     from stable_baselines3 import DDPG
 
-    env = EpuckNavigationSupervisor("nav_random_empty", max_episode_steps=200)
+    env = nav_two("nav_random_empty", max_episode_steps=200)
     try:
         model = DDPG("MlpPolicy", env, learning_starts=300, batch_size=64, seed=0,
                      policy_kwargs={"net_arch": [64, 64]}, verbose=0)
@@ -203,11 +201,12 @@ def test_sb3_trains_on_the_two_process_env():
 
 LEAKY = """
 import numpy as np
-from examples.epuck_navigation.supervisor import EpuckNavigationSupervisor
+import gymnasium as gym
+import zenbots
 from transport import TransportConfig, ZenohBus
 bus = ZenohBus(TransportConfig.listener())
 bus.subscribe(bus.prefix + "/x", lambda data, key: None)  # a callback subscriber, never closed
-env = EpuckNavigationSupervisor("nav_fixed_empty")
+env = gym.make("zenbots/EpuckNavigation-v0", world="nav_fixed_empty")
 env.reset(seed=0)
 env.step(np.zeros(2, np.float32))
 print("done", flush=True)

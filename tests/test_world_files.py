@@ -149,13 +149,19 @@ def test_lidar_section(tmp_path):
         load_world(write(tmp_path, bad))
 
 
-def test_bundled_worlds_name_importable_classes_of_both_schemes():
+def test_bundled_worlds_name_a_controller_a_registered_task_and_a_supervisor():
+    import importlib
+
+    import gymnasium as gym
+
+    import zenbots  # noqa: F401
     from robot_controller import RobotEmitterReceiver
     from robot_controller.launch import import_ref
-    from supervisor_env import RobotSupervisor, SupervisorEmitterReceiver
 
     for path in bundled_worlds():
         w = load_world(path)
         assert issubclass(import_ref(w.robots[0].controller), RobotEmitterReceiver), w.name
-        assert issubclass(import_ref(w.supervisor), SupervisorEmitterReceiver), w.name
-        assert issubclass(import_ref(w.robot_supervisor), RobotSupervisor), w.name
+        assert w.task in gym.registry, w.name
+        assert hasattr(importlib.import_module(w.supervisor_controller), "main"), w.name
+        assert not any(str(ref).startswith("examples") for ref in
+                       (w.robots[0].controller, w.task, w.supervisor_controller)), w.name

@@ -37,6 +37,9 @@ DATA_DIR = Path(__file__).parent / "data"
 MODELS = ("epuck", "cartpole")
 SHAPES = ("box", "cylinder")
 _REF = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
+_MODULE = re.compile(r"^[A-Za-z_][\w.]*$")
+_ENV_ID = r"([A-Za-z_][\w.]*:)?([\w.-]+/)?[\w.-]+-v\d+"
+_TASK = re.compile(rf"^({_ENV_ID}|{_REF.pattern[1:-1]})$")
 _DEF = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _MISSING = object()
 
@@ -145,24 +148,26 @@ def _simulation(t: _Table | None) -> Simulation:
     if t is None:
         return Simulation()
     t.check_keys(("basic_time_step_ms", "physics_step_ms", "gravity"))
-    basic = t.integer("basic_time_step_ms", 32, lo=1)
-    phys = t.integer("physics_step_ms", 4, lo=1)
+    d = Simulation()  # the defaults live in worlds.spec only
+    basic = t.integer("basic_time_step_ms", d.basic_time_step_ms, lo=1)
+    phys = t.integer("physics_step_ms", d.physics_step_ms, lo=1)
     if basic % phys:
         t.fail("physics_step_ms", f"{phys} does not divide basic_time_step_ms={basic}",
                "a divisor of basic_time_step_ms (e.g. 4 for 32)")
-    return Simulation(basic, phys, t.number("gravity", -9.81))
+    return Simulation(basic, phys, t.number("gravity", d.gravity))
 
 
 def _arena(t: _Table | None) -> Arena:
     if t is None:
         return Arena()
     t.check_keys(("size", "walls", "wall_height", "wall_thickness"))
-    sx, sy = t.vector("size", 2, [1.0, 1.0], lo=0.0, lo_open=True)
+    d = Arena()
+    sx, sy = t.vector("size", 2, list(d.size), lo=0.0, lo_open=True)
     return Arena(
         (sx, sy),
-        t.boolean("walls", True),
-        t.number("wall_height", 0.1, lo=0.0, lo_open=True),
-        t.number("wall_thickness", 0.01, lo=0.0, lo_open=True),
+        t.boolean("walls", d.walls),
+        t.number("wall_height", d.wall_height, lo=0.0, lo_open=True),
+        t.number("wall_thickness", d.wall_thickness, lo=0.0, lo_open=True),
     )
 
 
@@ -189,10 +194,11 @@ def _target(t: _Table | None) -> Target | None:
     if t is None:
         return None
     t.check_keys(("def", "position", "radius"))
+    d = Target()
     return Target(
-        t.string("def", "TARGET", pattern=_DEF, what="a DEF name (letters, digits, _)"),
+        t.string("def", d.def_name, pattern=_DEF, what="a DEF name (letters, digits, _)"),
         t.vector("position", 2),
-        t.number("radius", 0.025, lo=0.0, lo_open=True),
+        t.number("radius", d.radius, lo=0.0, lo_open=True),
     )
 
 
@@ -200,14 +206,15 @@ def _lidar(t: _Table | None) -> LidarSpec | None:
     if t is None:
         return None
     t.check_keys(("name", "beams", "fov_deg", "max_range", "min_range", "height", "noise"))
+    d = LidarSpec()
     spec = LidarSpec(
-        t.string("name", "lidar"),
-        t.integer("beams", 180, lo=1),
-        math.radians(t.number("fov_deg", 360.0, lo=0.0, lo_open=True, hi=360.0)),
-        t.number("max_range", 1.0, lo=0.0, lo_open=True),
-        t.number("min_range", 0.01, lo=0.0),
-        t.number("height", 0.05, lo=0.0),
-        t.number("noise", 0.0, lo=0.0),
+        t.string("name", d.name),
+        t.integer("beams", d.beams, lo=1),
+        math.radians(t.number("fov_deg", math.degrees(d.fov), lo=0.0, lo_open=True, hi=360.0)),
+        t.number("max_range", d.max_range, lo=0.0, lo_open=True),
+        t.number("min_range", d.min_range, lo=0.0),
+        t.number("height", d.height, lo=0.0),
+        t.number("noise", d.noise, lo=0.0),
     )
     if spec.min_range >= spec.max_range:
         t.fail("min_range", f"{spec.min_range:g} >= max_range {spec.max_range:g}",
@@ -215,15 +222,28 @@ def _lidar(t: _Table | None) -> LidarSpec | None:
     return spec
 
 
+def _script(t: _Table, k: str, pattern: re.Pattern, what: str) -> str | None:
+    """A controller reference: ``pattern``, or a .py file (relative to the world file),
+    which must exist."""
+    v = t.raw(k, None)
+    if isinstance(v, str) and v.endswith(".py"):
+        base = Path(t.source).parent if t.source.endswith(".toml") else Path.cwd()
+        path = (base / v).resolve()
+        if not path.is_file():
+            t.fail(k, f"{v!r}: no such file ({path})", "a controller script beside the world "
+                   "file, or " + what)
+        return str(path)
+    return t.string(k, None, pattern=pattern, what=what + " or a .py script")
+
+
 def _robot(t: _Table) -> RobotSpec:
     t.check_keys(("def", "model", "position", "yaw_deg", "controller", "external", "lidar"))
-    ref = "a class reference 'module:Class'"
     return RobotSpec(
         t.string("def", "ROBOT", pattern=_DEF, what="a DEF name (letters, digits, _)"),
         t.string("model", choices=MODELS),
         t.vector("position", 2),
         math.radians(t.number("yaw_deg", 0.0)),
-        t.string("controller", None, pattern=_REF, what=ref),
+        _script(t, "controller", _REF, "a class reference 'module:Class'"),
         t.boolean("external", False),
         _lidar(t.table("lidar", None)),
     )
@@ -256,21 +276,23 @@ def _obstacle_rand(t: _Table | None, arena: Arena) -> ObstacleRandomization | No
             t.fail("count", f"got {t.raw('count')!r}",
                    "an integer or [min, max] with 0 <= min <= max")
         count = (r[0], r[1])
-    shapes = t.raw("shapes", list(SHAPES))
+    d = ObstacleRandomization(Range(0, 0), Range(0, 0))
+    shapes = t.raw("shapes", list(d.shapes))
     if not isinstance(shapes, list) or not shapes or any(s not in SHAPES for s in shapes):
         t.fail("shapes", f"got {shapes!r}", "a non-empty list of 'box' and/or 'cylinder'")
-    size = t.range("size", [0.05, 0.15])
+    size = t.range("size", [d.size.lo, d.size.hi])
     if size.lo <= 0:
         t.fail("size", f"got [{size.lo:g}, {size.hi:g}]", "sizes > 0")
     return ObstacleRandomization(
         region_x=t.range("region_x", [-hx, hx]),
         region_y=t.range("region_y", [-hy, hy]),
-        clearance=t.number("clearance", 0.05, lo=0.0),
-        yaw=t.range("yaw_deg", [-180.0, 180.0], scale=math.pi / 180),
+        clearance=t.number("clearance", d.clearance, lo=0.0),
+        yaw=t.range("yaw_deg", [math.degrees(d.yaw.lo), math.degrees(d.yaw.hi)],
+                    scale=math.pi / 180),
         count=count,
         shapes=tuple(shapes),
         size=size,
-        height=t.number("height", 0.1, lo=0.0, lo_open=True),
+        height=t.number("height", d.height, lo=0.0, lo_open=True),
     )
 
 
@@ -278,12 +300,13 @@ def _randomization(t: _Table | None, arena: Arena) -> Randomization:
     if t is None:
         return Randomization()
     t.check_keys(("robot", "target", "obstacles", "min_robot_target_distance", "max_tries"))
+    d = Randomization()
     return Randomization(
         _pose_rand(t.table("robot", None), True),
         _pose_rand(t.table("target", None), False),
         _obstacle_rand(t.table("obstacles", None), arena),
-        t.number("min_robot_target_distance", 0.2, lo=0.0),
-        t.integer("max_tries", 1000, lo=1),
+        t.number("min_robot_target_distance", d.min_robot_target_distance, lo=0.0),
+        t.integer("max_tries", d.max_tries, lo=1),
     )
 
 
@@ -295,9 +318,13 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
     default_name = path.stem if path else "world"
     arena = _arena(top.table("arena", None))
     sup = top.table("supervisor", None)
-    env = robot_sup = None
+    env = robot_sup = task = controller = None
     if sup is not None:
-        sup.check_keys(("env", "robot_supervisor"))
+        sup.check_keys(("task", "controller", "env", "robot_supervisor"))
+        task = sup.string("task", None, pattern=_TASK,
+                          what="a gymnasium id such as 'zenbots/EpuckNavigation-v0', or a "
+                               "Task class 'module:Class'")
+        controller = _script(sup, "controller", _MODULE, "a module to run, 'package.module'")
         env = sup.string("env", None, pattern=_REF, what="a class reference 'module:Class'")
         robot_sup = sup.string("robot_supervisor", None, pattern=_REF,
                                what="a class reference 'module:Class'")
@@ -315,6 +342,8 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
         robots=robots,
         supervisor=env,
         robot_supervisor=robot_sup,
+        task=task,
+        supervisor_controller=controller,
         randomization=_randomization(top.table("randomize", None), arena),
     )
     _check_names(top, world)

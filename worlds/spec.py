@@ -91,7 +91,7 @@ class RobotSpec:
     model: str  # "epuck" | "cartpole"
     position: tuple[float, float]
     yaw: float = 0.0
-    controller: str | None = None  # "module:Class"
+    controller: str | None = None  # "module:Class", or a .py script (an absolute path)
     external: bool = False
     lidar: LidarSpec | None = None
 
@@ -149,8 +149,10 @@ class World:
     obstacles: tuple[Obstacle, ...] = ()
     target: Target | None = None
     robots: tuple[RobotSpec, ...] = ()
-    supervisor: str | None = None  # "module:Class" of the two-process env
-    robot_supervisor: str | None = None  # "module:Class" of the single-process env
+    supervisor: str | None = None  # "module:Class" of a deepbots-style two-process env
+    robot_supervisor: str | None = None  # "module:Class" of a single-process env
+    task: str | None = None  # the world's task: a gymnasium id, or a Task 'module:Class'
+    supervisor_controller: str | None = None  # what ``zenbots run`` starts: module or .py
     randomization: Randomization = field(default_factory=Randomization)
 
     def robot(self, def_name: str | None = None) -> RobotSpec:

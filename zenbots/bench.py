@@ -61,8 +61,8 @@ class Steps:
     def __init__(self, world: str = "nav_all_random"):
         import zenoh
 
-        from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
-        from examples.epuck_navigation.supervisor import EpuckNavigationSupervisor
+        from supervisor_env.registration import make
+        from supervisor_env.tasks import NavigationTask
         from transport import TransportConfig, ZenohBus
         from transport.liveliness import Peer
         from worlds import Simulator, load_world
@@ -73,8 +73,8 @@ class Steps:
         self.sim.reset(seed=0)
         self.robot = next(iter(self.sim.robots.values()))
         self.robot.enabled.update([n for n, *_ in IR_SENSORS] + ["touch"])
-        self.single = EpuckNavigationRobotSupervisor(world, **big)
-        self.two = EpuckNavigationSupervisor(world, **big)
+        self.single = make(NavigationTask, world, "single-process", **big)
+        self.two = make(NavigationTask, world, "two-process", **big)
         self.single.reset(seed=0)
         self.two.reset(seed=0)
         self.rng = np.random.default_rng(0)
@@ -170,12 +170,12 @@ class Learners:
 
         from agents.presets import preset
         from agents.train import TrainConfig, Trainer
-        from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
+        from zenbots.runs import make_env
 
         torch.set_num_threads(1)
         cfg = preset("seed").replace(warmup_steps=warmup)
         self.tmp = tempfile.TemporaryDirectory()
-        self.trainer = Trainer(lambda: EpuckNavigationRobotSupervisor(world), self.tmp.name, cfg,
+        self.trainer = Trainer(lambda: make_env(world, "single-process"), self.tmp.name, cfg,
                                TrainConfig(10**9, seed=0, eval_every=0, checkpoint_every=10**9),
                                progress=False)
         self.trainer._build()
@@ -183,7 +183,7 @@ class Learners:
         self.trainer._start_episode()
         for _ in range(warmup + 10):
             self.trainer._one_step()
-        self.sb3_env = EpuckNavigationRobotSupervisor(world)
+        self.sb3_env = make_env(world, "single-process")
         self.sb3 = _sb3_ddpg(self.sb3_env, warmup)
         self.sb3.learn(total_timesteps=warmup + 10)
         torch.set_num_threads(1)  # SB3 may change it
@@ -228,9 +228,9 @@ MEMORY_PROBE = """
 import resource, numpy as np
 from agents.presets import preset
 from agents.train import TrainConfig, Trainer
-from examples.epuck_navigation.robot_supervisor import EpuckNavigationRobotSupervisor
+from zenbots.runs import make_env
 import tempfile
-tr = Trainer(lambda: EpuckNavigationRobotSupervisor("nav_random_empty"), tempfile.mkdtemp(),
+tr = Trainer(lambda: make_env("nav_random_empty", "single-process"), tempfile.mkdtemp(),
              preset("seed").replace(warmup_steps=50), TrainConfig(10**9, eval_every=0,
              checkpoint_every=10**9), progress=False)
 tr._build()

@@ -1,4 +1,4 @@
-"""Task logic shared by both schemes: observation, reward, termination."""
+"""The tasks shipped with zenbots, each written once for both schemes."""
 
 from supervisor_env.tasks.cartpole import CartPoleTask
 from supervisor_env.tasks.navigation import REWARDS, NavigationTask

@@ -11,10 +11,11 @@ Observation (10 float32 values), normalised:
 - the bearing of the target in the robot frame divided by pi, in [-1, 1] (positive: the
   target is to the left).
 
-With ``history=k > 1`` the observation is the last ``k`` such frames, newest first
-(``10 k`` values; at reset the first frame fills the older slots). One frame is memoryless,
-and an obstacle corner can slip between two IR rays (ps1 and ps2, ps5 and ps6 are 44
-degrees apart) in the steps before contact; the older frames still show it.
+The registered env's ``history=k > 1`` stacks the last ``k`` observations with gymnasium's
+``FrameStackObservation`` (oldest first, ``10 k`` values; at reset the first one fills the
+older slots). One frame is memoryless, and an obstacle corner can slip between two IR rays
+(ps1 and ps2, ps5 and ps6 are 44 degrees apart) in the steps before contact; the older
+frames still show it.
 
 Action: ``[gas, wheel]`` in [-1, 1]: left wheel ``gas - wheel``, right wheel
 ``gas + wheel``, each clipped to [-1, 1] and scaled to the motor's max velocity (so
@@ -29,22 +30,23 @@ term, ``smooth * |a_t - a_{t-1}|_1 / 2`` per step (zigzag steering costs; the ep
 first action is compared with zeros). With ``smooth > 0`` the observation also ends with
 the action just applied (2 values), so the cost of the next one is known to the policy.
 
-Used as a mixin before a scheme class: the subclass provides :meth:`ir_values` (from the
-radio in the two-process scheme, from the devices in the single-process one).
+The robot's message is the 8 raw IR values of
+:class:`~robot_controller.controllers.epuck_navigation.EpuckNavigationController`; the
+task's command is ``[gas, wheel]``. One :class:`NavigationTask` runs in either scheme.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from gymnasium import spaces
 
+from supervisor_env.task import Task
 from worlds.epuck import IR_LOOKUP
 
-IR_NAMES = tuple(f"ps{i}" for i in range(8))
 IR_MAX = 4095.0
 CLEARANCE_MARGIN = 0.04  # m from a sensor: nearer than this, the clearance term bites
 # The lookup table inverted (raw value -> distance), ascending in raw value for np.interp.
@@ -74,11 +76,17 @@ IR_OBS = {"raw": lambda ir: np.clip(np.asarray(ir) / IR_MAX, 0.0, 1.0),
 
 @dataclass(frozen=True)
 class StepState:
+    """What one step of the task is: observed, then rewarded, ended and reported."""
+
     distance: float
     previous_distance: float
     collided: bool
     reached: bool
-    proximity: float = 0.0  # see proximity()
+    proximity: float = 0.0  # see clearance_depth()
+    action: np.ndarray = field(default_factory=lambda: np.zeros(2, np.float32))
+    previous_action: np.ndarray = field(default_factory=lambda: np.zeros(2, np.float32))
+    steps: int = 0  # of the episode
+    target: tuple[float, float] = (0.0, 0.0)  # read once per episode: it does not move
 
 
 def seed_reward(s: StepState) -> float:
@@ -118,144 +126,102 @@ REWARDS: dict[str, Callable[[StepState], float]] = {"seed": seed_reward,
                                                     "progress_time": progress_time_reward}
 
 
-def wheel_velocities(gas: float, wheel: float, max_velocity: float) -> tuple[float, float]:
-    """``[gas, wheel]`` in [-1, 1] to (left, right) wheel velocities within the limit."""
-    left = min(1.0, max(-1.0, float(gas) - float(wheel)))
-    right = min(1.0, max(-1.0, float(gas) + float(wheel)))
-    return left * max_velocity, right * max_velocity
+class NavigationTask(Task):
+    """Observation, reward and termination of the navigation task, for both schemes."""
 
-
-class NavigationTask:
-    """Observation, reward and termination of the navigation task (a mixin)."""
-
-    robot_def = "EPUCK"
+    controller = "robot_controller.controllers.epuck_navigation:EpuckNavigationController"
+    default_world = "nav_random_empty"
+    robot = "EPUCK"
     target_def = "TARGET"
 
-    def __init__(self, world="nav_random_empty", *, threshold: float = 0.05,
-                 reward: str = "seed", clearance: float = 0.0, ir_obs: str = "raw",
-                 clearance_from: str = "ir", history: int = 1, smooth: float = 0.0,
-                 terminate_on_collision: bool = True, reverse: bool = True,
-                 max_episode_steps: int = 600, **kw):
-        """Task options, then the scheme's own keyword arguments (``**kw``)."""
-        super().__init__(world, max_episode_steps=max_episode_steps, **kw)
-        self.setup_task(threshold=threshold, reward=reward, clearance=clearance,
-                        ir_obs=ir_obs, clearance_from=clearance_from, history=history,
-                        smooth=smooth, terminate_on_collision=terminate_on_collision,
-                        reverse=reverse)
-
-    def setup_task(self, *, threshold: float = 0.05, reward: str = "seed",
-                   clearance: float = 0.0, ir_obs: str = "raw", clearance_from: str = "ir",
-                   history: int = 1, smooth: float = 0.0,
-                   terminate_on_collision: bool = True, reverse: bool = True) -> None:
+    def __init__(self, *, threshold: float = 0.05, reward: str = "seed",
+                 clearance: float = 0.0, ir_obs: str = "raw", clearance_from: str = "ir",
+                 smooth: float = 0.0, terminate_on_collision: bool = True,
+                 reverse: bool = True):
         if reward not in REWARDS:
             raise ValueError(f"reward={reward!r}: expected one of {', '.join(REWARDS)}")
         if ir_obs not in IR_OBS:
             raise ValueError(f"ir_obs={ir_obs!r}: expected one of {', '.join(IR_OBS)}")
-        self.ir_obs = IR_OBS[ir_obs]
-        if not (isinstance(history, int) and not isinstance(history, bool) and history >= 1):
-            raise ValueError(f"history={history!r}: expected a number of frames >= 1")
-        self.history = history
-        self._frames: list[np.ndarray] = []
-        if threshold <= 0:
+        if not (isinstance(threshold, (int, float)) and threshold > 0):
             raise ValueError(f"threshold={threshold}: expected a distance > 0 (m)")
         if not (math.isfinite(clearance) and clearance >= 0):
             raise ValueError(f"clearance={clearance}: expected a weight >= 0 (0: off)")
-        self.threshold, self.reward_name = float(threshold), reward
-        self.clearance = float(clearance)
         if clearance_from not in CLEARANCE_FROM:
             raise ValueError(f"clearance_from={clearance_from!r}: expected one of "
                              f"{', '.join(CLEARANCE_FROM)}")
-        self.clearance_from = clearance_from
         if not (math.isfinite(smooth) and smooth >= 0):
             raise ValueError(f"smooth={smooth}: expected a weight >= 0 (0: off)")
+        self.threshold, self.reward_name = float(threshold), reward
+        self.reward_fn, self.ir_obs = REWARDS[reward], IR_OBS[ir_obs]
+        self.clearance, self.clearance_from = float(clearance), clearance_from
         self.smooth = float(smooth)
-        self._action = self._previous_action = np.zeros(2, np.float32)
-        self.reward_fn = REWARDS[reward]
-        self.terminate_on_collision = terminate_on_collision
-        self.reverse = reverse
-        w, h = self.world.arena.size
-        self.diagonal = math.hypot(w, h)
-        low = np.tile(np.array([0.0] * 8 + [0.0, -1.0], dtype=np.float32), history)
-        if self.smooth:
-            low = np.concatenate([low, [-1.0, -1.0]]).astype(np.float32)
+        self.terminate_on_collision, self.reverse = terminate_on_collision, reverse
+        low = np.array([0.0] * 8 + [0.0, -1.0] + ([-1.0, -1.0] if self.smooth else []),
+                       dtype=np.float32)
         self.observation_space = spaces.Box(low, np.ones(len(low), np.float32), dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
-        self._state: StepState | None = None
-        self._distance = 0.0
-        self._target = self._robot_node = None
+        self.diagonal = math.sqrt(2.0)
 
-    def ir_values(self) -> list[float]:
-        """The 8 raw IR values of this step."""
-        raise NotImplementedError
+    def setup(self, env) -> None:
+        w, h = env.world.arena.size
+        self.diagonal = math.hypot(w, h)
 
-    def drive_command(self, action) -> list[float]:
+    def command(self, action) -> list[float]:
         """The ``[gas, wheel]`` the robot applies for ``action``. With ``reverse=False``
         gas in [-1, 1] maps onto [0, 1]: the robot only drives forward (and turns)."""
         gas, wheel = float(action[0]), float(action[1])
         return [gas if self.reverse else (gas + 1.0) / 2.0, wheel]
 
-    def _act(self, action) -> None:
-        self._previous_action = self._action
-        self._action = np.clip(np.asarray(action, np.float32), -1.0, 1.0)
-        super()._act(self.drive_command(action))
-
-    def target_geometry(self) -> tuple[float, float]:
-        """(distance, bearing) of the target from the robot, by privileged access. The
-        target is read once per episode: it does not move."""
-        if self.episode_steps == 0 or self._target is None:
-            self._robot_node = self.getFromDef(self.robot_def)
-            self._target = self.getFromDef(self.target_def).getPosition()[:2]
-        x, y, yaw = self._robot_node.pose2d()
-        tx, ty = self._target
+    def target_geometry(self, env, target: tuple[float, float]) -> tuple[float, float]:
+        """(distance, bearing) of ``target`` from the robot, by privileged access."""
+        x, y, yaw = env.getFromDef(self.robot).pose2d()
+        tx, ty = target
         d = math.hypot(tx - x, ty - y)
         heading = math.atan2(ty - y, tx - x) - yaw
         return d, math.atan2(math.sin(heading), math.cos(heading))
 
-    def get_observations(self) -> np.ndarray:
-        ir = self.ir_values()
+    def observe(self, env, message, previous, action):
+        ir = message
         if len(ir) != 8:
-            raise ValueError(f"expected 8 IR values, got {len(ir)}")
-        d, bearing = self.target_geometry()
-        collided = bool(self.simulator.robots[self.robot_def].collided)
-        prev = d if self.episode_steps == 0 else self._distance
-        near = self.clearance_depth(ir) if self.clearance else 0.0  # only its term reads it
-        self._state = StepState(d, prev, collided, d < self.threshold, near)
-        self._distance = d
+            raise ValueError(f"robot sent {len(ir)} values, expected the 8 IR values")
+        first = previous is None
+        target = (tuple(env.getFromDef(self.target_def).getPosition()[:2]) if first
+                  else previous.target)
+        d, bearing = self.target_geometry(env, target)
+        collided = bool(env.simulator.robots[self.robot].collided)
+        near = self.clearance_depth(env, ir) if self.clearance else 0.0  # only its term reads it
+        zero = np.zeros(2, np.float32)
+        act = zero if first else np.clip(np.asarray(action, np.float32), -1.0, 1.0)
+        state = StepState(d, d if first else previous.distance, collided, d < self.threshold,
+                          near, act, zero if first else previous.action,
+                          0 if first else previous.steps + 1, target)
         frame = np.concatenate([self.ir_obs(ir), [min(d / self.diagonal, 1.0),
                                                   bearing / math.pi]]).astype(np.float32)
-        if self.episode_steps == 0:
-            self._action = self._previous_action = np.zeros(2, np.float32)
-        if self.history > 1:
-            self._frames = ([frame] * self.history if self.episode_steps == 0
-                            else [frame, *self._frames[:-1]])
-            frame = np.concatenate(self._frames)
-        return np.concatenate([frame, self._action]) if self.smooth else frame
+        obs = np.concatenate([frame, act]) if self.smooth else frame
+        return obs, state
 
-    def clearance_depth(self, ir: list[float]) -> float:
+    def clearance_depth(self, env, ir: list[float]) -> float:
         """The clearance term's depth into the safety margin, in [0, 1] (see the module)."""
         if self.clearance_from == "ir":
             return proximity(ir)
-        robot = self.simulator.robots[self.robot_def]
-        return min(1.0, max(0.0, 1.0 - self.simulator.clearance(robot, BODY_MARGIN)
+        robot = env.simulator.robots[self.robot]
+        return min(1.0, max(0.0, 1.0 - env.simulator.clearance(robot, BODY_MARGIN)
                             / BODY_MARGIN))
 
-    def get_reward(self, action) -> float:
+    def reward(self, s: StepState) -> float:
         """The reward preset's value, minus ``clearance * proximity`` (the clearance
         term: a cost per step for running inside the safety margin of an obstacle) and the
         smoothness term."""
-        s = self._state
         r = self.reward_fn(s)
         if self.clearance and not s.collided:
             r -= self.clearance * s.proximity
         if self.smooth:
-            r -= self.smooth * 0.5 * float(np.abs(self._action - self._previous_action).sum())
+            r -= self.smooth * 0.5 * float(np.abs(s.action - s.previous_action).sum())
         return float(r)
 
-    def is_terminated(self) -> bool:
-        s = self._state
+    def terminated(self, s: StepState) -> bool:
         return s.reached or (self.terminate_on_collision and s.collided)
 
-    def get_info(self) -> dict:
-        s = self._state
+    def info(self, s: StepState) -> dict:
         return {"distance": s.distance, "collision": s.collided, "success": s.reached,
-                "episode_steps": self.episode_steps}
+                "episode_steps": s.steps}

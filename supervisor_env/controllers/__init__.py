@@ -1,0 +1,1 @@
+"""Supervisor controllers of the bundled worlds: the programs ``zenbots run`` starts."""

@@ -1,0 +1,64 @@
+"""The bundled tasks as registered gymnasium environments, in the ``zenbots/`` namespace.
+
+    import gymnasium, zenbots  # importing zenbots registers them
+    env = gymnasium.make("zenbots/EpuckNavigation-v0", world="nav_all_random",
+                         scheme="two-process", reward="progress_time", history=3)
+
+Keyword arguments: ``world`` (a bundled world's name, a .toml path or a World; default: the
+world ``zenbots run`` started this process in, else the task's), ``scheme``
+(``"two-process"`` or ``"single-process"``), ``history`` (stack the last k observations
+with gymnasium's ``FrameStackObservation``), the scheme env's own options (:data:`ENV_KEYS`),
+and the rest to the task. ``max_episode_steps`` is gymnasium's ``TimeLimit``.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import gymnasium as gym
+from gymnasium.wrappers import FlattenObservation, FrameStackObservation
+
+from supervisor_env.task import Task
+from worlds.spec import World
+
+# Options of the scheme envs (SupervisorEnv, SupervisorEmitterReceiver, RobotSupervisor;
+# gymnasium.make takes max_episode_steps itself, for its TimeLimit);
+# every other keyword argument is the task's.
+ENV_KEYS = frozenset({"max_episode_steps", "timestep", "seed", "render_mode", "gui",
+                      "transport", "controllers", "external", "join_timeout", "emitter_name",
+                      "receiver_name"})
+
+# id -> (task class, max_episode_steps)
+TASKS = {
+    "zenbots/EpuckNavigation-v0": ("supervisor_env.tasks.navigation:NavigationTask", 600),
+    "zenbots/CartPole-v0": ("supervisor_env.tasks.cartpole:CartPoleTask", 200),
+}
+
+
+def make(task: str | type[Task], world: str | Path | World | None = None,
+         scheme: str = "two-process", history: int = 1, **kw) -> gym.Env:
+    """The env of ``task`` (a Task class or ``"module:Class"``) in ``scheme``."""
+    from robot_controller.launch import import_ref
+    from supervisor_env.env import WORLD_VARIABLE, resolve_world
+    from supervisor_env.task_env import make_task_env  # the simulator: only when built
+
+    given = world if world is not None else os.environ.get(WORLD_VARIABLE)
+    w = resolve_world(given) if given is not None else None  # its folder joins sys.path,
+    cls = import_ref(task, "task class") if isinstance(task, str) else task  # for the task
+    world = w or resolve_world(None, cls.default_world)
+    if not (isinstance(history, int) and not isinstance(history, bool) and history >= 1):
+        raise ValueError(f"history={history!r}: expected a number of frames >= 1")
+    env_kw = {k: kw.pop(k) for k in list(kw) if k in ENV_KEYS}
+    env = make_task_env(cls(**kw), world, scheme, **env_kw)
+    if history > 1:
+        env = FlattenObservation(FrameStackObservation(env, history, padding_type="reset"))
+    return env
+
+
+def register_envs() -> None:
+    """Register the bundled tasks (once; importing :mod:`zenbots` calls this)."""
+    for env_id, (task, steps) in TASKS.items():
+        if env_id not in gym.registry:
+            gym.register(env_id, entry_point="supervisor_env.registration:make",
+                         max_episode_steps=steps, kwargs={"task": task})

@@ -1,0 +1,121 @@
+"""A :class:`~supervisor_env.task.Task` in either scheme: the two deepbots faces over it.
+
+- ``"two-process"``: :class:`TaskSupervisor`, a :class:`~supervisor_env.SupervisorCSV`.
+  The robot's controller runs in its own process; the task's command goes to it by
+  radio and its message comes back as CSV.
+- ``"single-process"``: :class:`TaskRobotSupervisor`, a
+  :class:`~supervisor_env.RobotSupervisor`. The *same* controller class is built in this
+  process on the local step link, and its ``use_message_data`` / ``create_message`` are
+  called directly, with the message through the same CSV codec. The simulator therefore
+  executes identical device calls in both schemes, and the two are bit-identical.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from robot_controller.launch import load_controller_class
+from robot_controller.robot import hosting
+from supervisor_env.emitter_receiver import SupervisorCSV
+from supervisor_env.env import resolve_world
+from supervisor_env.robot_supervisor import RobotSupervisor
+from supervisor_env.task import Task
+from transport import format_csv, parse_csv
+from worlds.spec import World
+
+SCHEMES = ("two-process", "single-process")
+
+
+class _TaskFace:
+    """The deepbots methods of a scheme, answered by the task."""
+
+    task: Task
+
+    def _bind(self, task: Task) -> None:
+        self.task = task
+        task.setup(self)
+        self.observation_space, self.action_space = task.observation_space, task.action_space
+        self.state = None  # the task's state of the current step
+        self._action = None
+        self._observed: tuple | None = None  # ((episode, step), obs): one observe per step
+
+    def randomize_episode(self) -> None:
+        self.task.reset(self)
+
+    def get_observations(self):
+        key = (self.episode, self.episode_steps)
+        if self._observed is not None and self._observed[0] == key:
+            return self._observed[1]
+        first = self.episode_steps == 0
+        obs, self.state = self.task.observe(self, self.robot_message(),
+                                            None if first else self.state,
+                                            None if first else self._action)
+        self._observed = (key, obs)
+        return obs
+
+    def get_reward(self, action) -> float:
+        return self.task.reward(self.state)
+
+    def is_terminated(self) -> bool:
+        return bool(self.task.terminated(self.state))
+
+    def get_info(self) -> dict:
+        return self.task.info(self.state)
+
+
+def _controller_ref(task: Task, world: World) -> str:
+    spec = world.robot(task.robot)
+    ref = spec.controller or task.controller
+    if ref is None:
+        raise ValueError(f"world {world.name!r}: robot {spec.def_name!r} names no controller "
+                         f"and task {type(task).__name__} has none; set controller = "
+                         f"'module:Class' in its [[robot]] table")
+    return ref
+
+
+class TaskSupervisor(_TaskFace, SupervisorCSV):
+    """The two-process scheme of a task. Keyword arguments are SupervisorCSV's."""
+
+    def __init__(self, task: Task, world: str | Path | World | None = None, **kw):
+        w = resolve_world(world, task.default_world)
+        spec = w.robot(task.robot)
+        controllers = dict(kw.pop("controllers", None) or {})
+        if spec.controller is None and task.controller is not None:
+            controllers.setdefault(spec.def_name, task.controller)
+        super().__init__(w, controllers=controllers, **kw)
+        self._bind(task)
+
+    def _act(self, action) -> None:
+        self._action = action
+        super()._act(self.task.command(action))
+
+    def robot_message(self) -> list[float]:
+        return self.handle_receiver()
+
+
+class TaskRobotSupervisor(_TaskFace, RobotSupervisor):
+    """The single-process scheme of a task: its controller runs in this process."""
+
+    def __init__(self, task: Task, world: str | Path | World | None = None, **kw):
+        w = resolve_world(world, task.default_world)
+        super().__init__(w, robot=w.robot(task.robot).def_name, **kw)
+        cls = load_controller_class(_controller_ref(task, w))
+        with hosting(self.robot):
+            self.controller = cls()
+        self._bind(task)
+
+    def apply_action(self, action) -> None:
+        self._action = action
+        self.controller.use_message_data(parse_csv(format_csv(self.task.command(action))))
+
+    def robot_message(self) -> list[float]:
+        return parse_csv(format_csv(self.controller.create_message()))
+
+
+def make_task_env(task: Task, world: str | Path | World | None = None,
+                  scheme: str = "two-process", **kw):
+    """The env of ``task`` in ``scheme``; ``kw`` goes to the scheme's class."""
+    if scheme not in SCHEMES:
+        raise ValueError(f"scheme={scheme!r}: expected one of {', '.join(SCHEMES)}")
+    cls = TaskSupervisor if scheme == "two-process" else TaskRobotSupervisor
+    return cls(task, world, **kw)
