@@ -56,6 +56,15 @@ class DDPGConfig:
             raise ValueError(f"unknown DDPG settings: {', '.join(sorted(unknown))}")
         return dataclasses.replace(self, **changes)
 
+    @classmethod
+    def from_dict(cls, d: dict) -> DDPGConfig:
+        """From ``dataclasses.asdict`` output or its JSON (lists back to tuples)."""
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        unknown = set(d) - set(fields)
+        if unknown:
+            raise ValueError(f"unknown DDPG settings: {', '.join(sorted(unknown))}")
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in d.items()})
+
     def __post_init__(self) -> None:
         if not (isinstance(self.n_step, int) and self.n_step >= 1):
             raise ValueError(f"n_step={self.n_step!r}: expected an int >= 1")

@@ -32,7 +32,7 @@ from agents.presets import DDPGConfig
 
 @dataclass(frozen=True)
 class TrainConfig:
-    total_steps: int
+    total_steps: int = 100_000
     seed: int = 0
     eval_every: int = 10_000  # 0: no periodic evaluation
     eval_episodes: int = 10

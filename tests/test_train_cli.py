@@ -42,6 +42,7 @@ def test_train_writes_checkpoint_metrics_and_events(run):
     assert ck["step"] == 400 and ck["buffer"]["size"] == 400
     spec = json.loads((run / "run.json").read_text())
     assert spec["scheme"] == "two-process" and spec["env"] == {"max_episode_steps": 100}
+    assert spec["ddpg"]["warmup_steps"] == 150 and spec["train"]["total_steps"] == 400
     rows = read_metrics(run)
     kinds = {r["kind"] for r in rows}
     assert kinds == {"episode", "train", "eval"}
@@ -128,3 +129,33 @@ def test_ctrl_c_saves_stops_the_robot_and_resumes(tmp_path):
         pytest.fail("processes of the training run outlived it")
     assert main(["train", "--resume", str(out), "--steps", str(ck["step"] + 50), "--quiet"]) == 0
     assert load_checkpoint(latest_checkpoint(out))["step"] == ck["step"] + 50
+
+
+def test_resume_keeps_an_ablation_recipes_settings(tmp_path, capsys):
+    """run.json holds every setting: a resumed ablation (agent overrides, --warmup) goes on
+    with exactly them, and flags that would contradict the run are refused."""
+    out = tmp_path / "ablation"
+    args = ["train", "--world", "nav_random_empty", "--scheme", "single-process", "--steps",
+            "160", "--warmup", "60", "--eval-every", "0", "--checkpoint-every", "80",
+            "--max-episode-steps", "50", "--quiet"]
+    assert main([*args, "--recipe", "tuned-n_step", "--out", str(out)]) == 0
+    first = json.loads((out / "run.json").read_text())
+    assert first["recipe"] == "tuned-n_step" and first["ddpg"]["n_step"] == 1
+    assert first["ddpg"]["warmup_steps"] == 60 and first["ddpg"]["twin_critics"] is True
+    assert first["train"]["checkpoint_every"] == 80 and first["train"]["eval_every"] == 0
+    assert main(["train", "--resume", str(out), "--steps", "200", "--quiet"]) == 0
+    again = json.loads((out / "run.json").read_text())
+    assert again == {**first, "train": {**first["train"], "total_steps": 200}}
+    ck = load_checkpoint(latest_checkpoint(out))
+    assert ck["step"] == 200 and ck["ddpg"]["n_step"] == 1 and ck["ddpg"]["warmup_steps"] == 60
+    for flag in (["--warmup", "10"], ["--recipe", "tuned"], ["--eval-every", "5"],
+                 ["--max-episode-steps", "9"]):
+        assert main(["train", "--resume", str(out), *flag]) == 2
+        assert f"{flag[0]} is fixed by the run" in capsys.readouterr().err
+    obs_norm = tmp_path / "obs_norm"
+    assert main([*args, "--recipe", "tuned+obs_norm", "--out", str(obs_norm)]) == 0
+    assert main(["train", "--resume", str(obs_norm), "--steps", "200", "--quiet"]) == 0
+    ck = load_checkpoint(latest_checkpoint(obs_norm))
+    assert ck["ddpg"]["obs_norm"] is True and ck["step"] == 200
+    assert main(["eval", "--run", str(obs_norm), "--episodes", "1", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["episodes"] == 1

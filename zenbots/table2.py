@@ -75,16 +75,19 @@ def train_one(recipe: str, world: str, seed: int, steps: int, run_dir: Path) -> 
     if "sb3" in r:
         steps_done = _train_sb3(r, world, seed, steps, run_dir)
     else:
-        from agents.presets import preset
-        from agents.train import TrainConfig, Trainer
+        from agents.train import Trainer
 
-        cfg = preset(r["preset"]).replace(**r.get("overrides", {}))
-        spec = RunSpec(world=world, scheme="single-process", preset=r["preset"], seed=seed,
-                       steps=steps, eval_every=0, checkpoint_every=25_000, env=dict(r["env"]))
+        train = {"total_steps": steps, "seed": seed, "eval_every": 0,
+                 "checkpoint_every": 25_000}
+        spec = RunSpec.resolve(world, "single-process", r["preset"], r.get("overrides"), train,
+                               r["env"], recipe=recipe)
+        if (run_dir / "run.json").exists():  # resuming: the run's own record decides
+            spec = RunSpec.load(run_dir)
+            spec.train["total_steps"] = steps
         spec.save(run_dir)
         (run_dir / "recipe.json").write_text(json.dumps(r, indent=2) + "\n")
-        trainer = Trainer(lambda: make_env(world, "single-process", **spec.env), run_dir, cfg,
-                          TrainConfig(steps, seed, 0, 10, 25_000), progress=sys.stderr.isatty())
+        trainer = Trainer(spec.make_env, run_dir, spec.ddpg_config(), spec.train_config(),
+                          progress=sys.stderr.isatty())
         resume = (run_dir / "checkpoints" / "latest.json").exists()
         summary = trainer.run(resume=resume)
         if summary["interrupted"]:
@@ -124,19 +127,14 @@ def policy_of(recipe: str, run_dir: Path, env):
 
         model = TD3.load(run_dir / "sb3_td3.zip", device="cpu")
         return lambda obs: model.predict(obs, deterministic=True)[0]
-    from agents.checkpoint import latest_checkpoint, load_checkpoint
-    from agents.ddpg import DDPG
-    from agents.presets import DDPGConfig
+    from zenbots.runs import load_agent
 
-    ck = load_checkpoint(latest_checkpoint(run_dir))
-    agent = DDPG(env.observation_space, env.action_space, DDPGConfig(**ck["ddpg"]))
-    agent.load_state_dict(ck["agent"])
-    return agent.act
+    return load_agent(run_dir, env)[0].act
 
 
 def evaluate_nav(policy, env, episodes: int = 100, seed: int = 0) -> dict:
     """Outcome rates, mean steps to the target and path length over the straight line."""
-    node = env.unwrapped.getFromDef(env.unwrapped.robot_def)
+    node = env.unwrapped.getFromDef(env.unwrapped.task.robot)
     outcomes, to_target, ratios = {"success": 0, "collision": 0, "timeout": 0}, [], []
     for i in range(episodes):
         obs, info = env.reset(seed=eval_seed(seed, i))
@@ -151,7 +149,7 @@ def evaluate_nav(policy, env, episodes: int = 100, seed: int = 0) -> dict:
         if info["success"]:
             outcomes["success"] += 1
             to_target.append(n)
-            ratios.append(path / max(start - env.unwrapped.threshold, 1e-9))
+            ratios.append(path / max(start - env.unwrapped.task.threshold, 1e-9))
         elif info["collision"]:
             outcomes["collision"] += 1
         else:
@@ -166,7 +164,10 @@ def evaluate_nav(policy, env, episodes: int = 100, seed: int = 0) -> dict:
 def evaluate_one(recipe: str, world: str, run_dir: Path, eval_world: str | None = None,
                  episodes: int = 100, eval_set: str = "test") -> dict:
     r = RECIPES[recipe]
-    env = make_env(eval_world or world, "single-process", **r["env"])
+    if "sb3" in r:
+        env = make_env(eval_world or world, "single-process", **r["env"])
+    else:  # the run's own record of its task options
+        env = RunSpec.load(run_dir).make_env(eval_world or world, "single-process")
     try:
         return evaluate_nav(policy_of(recipe, run_dir, env), env, episodes,
                             seed=EVAL_SETS[eval_set])
