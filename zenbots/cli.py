@@ -67,46 +67,48 @@ def _cmd_robot(args: argparse.Namespace) -> int:
     return 0
 
 
-def _load_agent(run_dir: Path, checkpoint: str | None, env):
-    from agents.checkpoint import latest_checkpoint, load_checkpoint
-    from agents.ddpg import DDPG
-    from agents.presets import DDPGConfig
+def _cmd_run(args: argparse.Namespace) -> int:
+    from zenbots.run import run_world
 
-    path = Path(checkpoint) if checkpoint else latest_checkpoint(run_dir)
-    ck = load_checkpoint(path)
-    agent = DDPG(env.observation_space, env.action_space, DDPGConfig(**ck["ddpg"]))
-    agent.load_state_dict(ck["agent"])
-    return agent, path, ck["step"]
+    extra = args.args[1:] if args.args[:1] == ["--"] else args.args
+    return run_world(args.world, extra, args.timeout)
 
 
-def _recipe(name: str, preset_flag: str | None) -> tuple[dict, str]:
-    """The task options and preset of a zenbots table2 recipe (one without agent overrides,
-    which a run directory could not record)."""
+def _recipe(name: str, preset_flag: str | None) -> dict:
+    """A zenbots table2 recipe of DDPG (not an SB3 anchor)."""
     from zenbots.table2 import RECIPES
 
     if preset_flag is not None:
         raise ValueError(f"--recipe {name} sets the preset; drop --preset {preset_flag}")
+    usable = [k for k, v in RECIPES.items() if "sb3" not in v]
     r = RECIPES.get(name)
-    usable = [k for k, v in RECIPES.items() if "sb3" not in v and not v.get("overrides")]
-    if r is None or "sb3" in r or r.get("overrides"):
+    if r is None or "sb3" in r:
         raise ValueError(f"--recipe {name!r}: expected one of {', '.join(usable)}")
-    return dict(r["env"]), r["preset"]
+    return r
+
+
+# train's flags: the TrainConfig field each sets (None: not given; its default is TrainConfig's)
+TRAIN_FLAGS = {"steps": "total_steps", "seed": "seed", "eval_every": "eval_every",
+               "eval_episodes": "eval_episodes", "checkpoint_every": "checkpoint_every",
+               "log_every": "log_every"}
+FIXED_ON_RESUME = ("world", "scheme", "preset", "recipe", "seed", "out", "eval_every",
+                   "eval_episodes", "checkpoint_every", "log_every", "max_episode_steps",
+                   "reward", "warmup")
 
 
 def _cmd_train(args: argparse.Namespace) -> int:
-    from agents.presets import preset
-    from agents.train import TrainConfig, Trainer
-    from zenbots.runs import RunSpec, make_env
+    from agents.train import Trainer
+    from zenbots.runs import RunSpec
 
     if args.resume:
         run_dir = Path(args.resume)
         spec = RunSpec.load(run_dir)
-        for flag in ("world", "scheme", "preset", "recipe", "seed", "out"):
+        for flag in FIXED_ON_RESUME:
             if getattr(args, flag) is not None:
-                raise ValueError(f"--resume {run_dir}: --{flag} is fixed by the run; only "
-                                 "--steps may change")
+                raise ValueError(f"--resume {run_dir}: --{flag.replace('_', '-')} is fixed by "
+                                 f"the run ({run_dir / 'run.json'}); only --steps may change")
         if args.steps is not None:
-            spec.steps = args.steps
+            spec.train["total_steps"] = args.steps
     else:
         if args.world is None or args.out is None:
             raise ValueError("--world and --out are required (or --resume DIR)")
@@ -114,29 +116,26 @@ def _cmd_train(args: argparse.Namespace) -> int:
         if (run_dir / "run.json").exists():
             raise ValueError(f"--out {run_dir} already holds a run; continue it with "
                              f"--resume {run_dir}, or choose another --out")
-        env, preset_name = {}, args.preset or "seed"
-        if args.recipe:
-            env, preset_name = _recipe(args.recipe, args.preset)
-        spec = RunSpec(world=args.world, scheme=args.scheme or "two-process",
-                       preset=preset_name, seed=args.seed or 0,
-                       steps=args.steps or 100_000, eval_every=args.eval_every,
-                       eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every,
-                       log_every=args.log_every, env=env)
+        r = _recipe(args.recipe, args.preset) if args.recipe else {}
+        env = dict(r.get("env", {}))
         if args.max_episode_steps:
-            spec.env["max_episode_steps"] = args.max_episode_steps
+            env["max_episode_steps"] = args.max_episode_steps
         if args.reward:
-            spec.env["reward"] = args.reward
+            env["reward"] = args.reward
+        overrides = dict(r.get("overrides", {}))
+        if args.warmup is not None:
+            overrides["warmup_steps"] = args.warmup
+        train = {f: getattr(args, flag) for flag, f in TRAIN_FLAGS.items()
+                 if getattr(args, flag) is not None}
+        spec = RunSpec.resolve(args.world, args.scheme or "two-process",
+                               r.get("preset", args.preset or "seed"), overrides, train, env,
+                               recipe=args.recipe)
         load_world(spec.world)  # fail on a bad world before anything is written
-    cfg = preset(spec.preset)
-    if args.warmup is not None:
-        cfg = cfg.replace(warmup_steps=args.warmup)
     spec.save(run_dir)
-    tc = TrainConfig(spec.steps, spec.seed, spec.eval_every, spec.eval_episodes,
-                     spec.checkpoint_every, spec.log_every)
-    trainer = Trainer(lambda: make_env(spec.world, spec.scheme, **spec.env), run_dir, cfg, tc,
-                      progress=not args.quiet)
-    print(f"zenbots train: {spec.world} ({spec.scheme}), preset {spec.preset}, seed "
-          f"{spec.seed}, {spec.steps} steps -> {run_dir}", file=sys.stderr)
+    tc = spec.train_config()
+    trainer = Trainer(spec.make_env, run_dir, spec.ddpg_config(), tc, progress=not args.quiet)
+    print(f"zenbots train: {spec.world} ({spec.scheme}), {spec.recipe or spec.preset}, seed "
+          f"{tc.seed}, {tc.total_steps} steps -> {run_dir}", file=sys.stderr)
     summary = trainer.run(resume=bool(args.resume))
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     state = "interrupted, checkpoint saved" if summary["interrupted"] else "done"
@@ -148,12 +147,12 @@ def _cmd_train(args: argparse.Namespace) -> int:
 
 def _cmd_eval(args: argparse.Namespace) -> int:
     from agents.evaluate import evaluate
-    from zenbots.runs import RunSpec, make_env
+    from zenbots.runs import RunSpec, load_agent
 
     spec = RunSpec.load(Path(args.run))
-    env = make_env(args.world or spec.world, args.scheme or spec.scheme, **spec.env)
+    env = spec.make_env(args.world, args.scheme)
     try:
-        agent, path, step = _load_agent(Path(args.run), args.checkpoint, env)
+        agent, path, step = load_agent(Path(args.run), env, args.checkpoint)
         result = evaluate(agent.act, env, args.episodes, args.seed)
     finally:
         env.close()
@@ -170,13 +169,12 @@ def _cmd_eval(args: argparse.Namespace) -> int:
 
 def _cmd_render(args: argparse.Namespace) -> int:
     from zenbots.media import render_episode
-    from zenbots.runs import RunSpec, make_env
+    from zenbots.runs import RunSpec, load_agent
 
     spec = RunSpec.load(Path(args.run))
-    env = make_env(args.world or spec.world, "single-process", render_mode="rgb_array",
-                   **spec.env)
+    env = spec.make_env(args.world, "single-process", render_mode="rgb_array")
     try:
-        agent, _, step = _load_agent(Path(args.run), args.checkpoint, env)
+        agent, _, step = load_agent(Path(args.run), env, args.checkpoint)
         out = render_episode(agent.act, env, Path(args.out), args.seed)
     finally:
         env.close()
@@ -194,8 +192,8 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
     spec = RunSpec.load(Path(args.run))
     rows = read_metrics(Path(args.run))
-    plot_metrics(rows, Path(args.out), f"{spec.world} ({spec.scheme}), preset {spec.preset}, "
-                 f"seed {spec.seed}")
+    plot_metrics(rows, Path(args.out), f"{spec.world} ({spec.scheme}), "
+                 f"{spec.recipe or spec.preset}, seed {spec.train['seed']}")
     print(f"{args.out}: {sum(r['kind'] == 'episode' for r in rows)} episodes plotted")
     return 0
 
@@ -258,20 +256,28 @@ def build_parser() -> argparse.ArgumentParser:
                    help="seconds to wait for the supervisor to answer the join")
     r.set_defaults(func=_cmd_robot)
 
+    u = sub.add_parser("run", help="run a world as Webots does: every controller it names "
+                       "(the supervisor's too) as its own program")
+    u.add_argument("world", help="bundled world name or path")
+    u.add_argument("--timeout", type=_positive_float, help="stop the run after this many s")
+    u.add_argument("args", nargs=argparse.REMAINDER,
+                   help="after --: arguments of the supervisor's controller")
+    u.set_defaults(func=_cmd_run)
+
     t = sub.add_parser("train", help="train DDPG on a world (two-process by default)")
     t.add_argument("--world", help="bundled world name or path")
     t.add_argument("--scheme", choices=("two-process", "single-process"))
     t.add_argument("--preset", help="DDPG preset (default: seed)")
     t.add_argument("--recipe", help="a zenbots table2 recipe: its preset and task options "
                                     "(e.g. tuned)")
-    t.add_argument("--steps", type=_positive_int, help="total environment steps (100000)")
+    t.add_argument("--steps", type=_positive_int, help="total environment steps")
     t.add_argument("--seed", type=int)
     t.add_argument("--out", help="the run directory to create")
     t.add_argument("--resume", metavar="DIR", help="continue the run in DIR exactly")
-    t.add_argument("--eval-every", type=int, default=10_000, help="steps between evaluations")
-    t.add_argument("--eval-episodes", type=_positive_int, default=10)
-    t.add_argument("--checkpoint-every", type=_positive_int, default=10_000)
-    t.add_argument("--log-every", type=_positive_int, default=1_000,
+    t.add_argument("--eval-every", type=int, help="steps between evaluations (0: none)")
+    t.add_argument("--eval-episodes", type=_positive_int, help="episodes per evaluation")
+    t.add_argument("--checkpoint-every", type=_positive_int, help="steps between checkpoints")
+    t.add_argument("--log-every", type=_positive_int,
                    help="steps per logged mean of the losses")
     t.add_argument("--max-episode-steps", type=_positive_int, help="the env's step limit")
     t.add_argument("--reward", help="the task's reward preset (e.g. seed, progress)")

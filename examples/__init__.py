@@ -1,1 +1,0 @@
-"""Worked examples: each robot is one controller class, one supervisor class, one world."""

@@ -1,1 +1,0 @@
-"""The deepbots CartPole tutorial in both schemes, continuous action."""
