@@ -6,7 +6,8 @@
 - ``"single-process"``: :class:`TaskRobotSupervisor`, a
   :class:`~supervisor_env.RobotSupervisor`. The *same* controller class is built in this
   process on the local step link, and its ``use_message_data`` / ``create_message`` are
-  called directly, with the message through the same CSV codec. The simulator therefore
+  called directly, the messages converted exactly as the CSV codec would
+  (:func:`~transport.codec.as_values`). The simulator therefore
   executes identical device calls in both schemes, and the two are bit-identical.
 """
 
@@ -20,7 +21,7 @@ from supervisor_env.emitter_receiver import SupervisorCSV
 from supervisor_env.env import resolve_world
 from supervisor_env.robot_supervisor import RobotSupervisor
 from supervisor_env.task import Task
-from transport import format_csv, parse_csv
+from transport.codec import as_values
 from worlds.spec import World
 
 SCHEMES = ("two-process", "single-process")
@@ -106,10 +107,10 @@ class TaskRobotSupervisor(_TaskFace, RobotSupervisor):
 
     def apply_action(self, action) -> None:
         self._action = action
-        self.controller.use_message_data(parse_csv(format_csv(self.task.command(action))))
+        self.controller.use_message_data(as_values(self.task.command(action)))
 
     def robot_message(self) -> list[float]:
-        return parse_csv(format_csv(self.controller.create_message()))
+        return as_values(self.controller.create_message())
 
 
 def make_task_env(task: Task, world: str | Path | World | None = None,

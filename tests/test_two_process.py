@@ -218,3 +218,66 @@ def test_no_hang_at_exit_even_without_close():
     r = subprocess.run([sys.executable, "-c", LEAKY], capture_output=True, text=True,
                        timeout=60)
     assert r.returncode == 0 and r.stdout.strip() == "done", r.stderr
+
+
+class DeepbotsStyle:
+    """A deepbots-style supervisor written by hand against the bundled controller."""
+
+    def __init__(self, world="nav_fixed_empty", **kw):
+        from gymnasium import spaces
+
+        super().__init__(world, **kw)
+        self.observation_space = spaces.Box(0.0, 5000.0, (8,), dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
+
+    def get_reward(self, action):
+        return -float(np.hypot(*self.getFromDef("EPUCK").getPosition()[:2]))
+
+    def is_done(self):
+        return bool(self.simulator.robots["EPUCK"].collided)
+
+    def get_info(self):
+        return None
+
+
+def test_the_deepbots_style_still_works_in_both_schemes():
+    """Subclass SupervisorCSV (or RobotSupervisor) and write the methods: the task is then
+    the user's, the controller the world's."""
+    from robot_controller.controllers.epuck_navigation import IR_NAMES
+    from supervisor_env import RobotSupervisor, SupervisorCSV
+
+    class Two(DeepbotsStyle, SupervisorCSV):
+        def get_observations(self):
+            return np.array(self.handle_receiver(), np.float32)
+
+    class One(DeepbotsStyle, RobotSupervisor):
+        def __init__(self, *a, **kw):
+            super().__init__(*a, **kw)
+            self.ir = [self.getDevice(n) for n in IR_NAMES]
+            for s in self.ir:
+                s.enable(self.timestep)
+            self.wheels = [self.getDevice(f"{s} wheel motor") for s in ("left", "right")]
+            for m in self.wheels:
+                m.setPosition(float("inf"))
+
+        def get_observations(self):
+            return np.array([s.getValue() for s in self.ir], np.float32)
+
+        def apply_action(self, action):
+            left, right = (float(a) * 6.28 for a in (action[0] - action[1],
+                                                      action[0] + action[1]))
+            self.wheels[0].setVelocity(max(-6.28, min(6.28, left)))
+            self.wheels[1].setVelocity(max(-6.28, min(6.28, right)))
+
+    for cls in (Two, One):
+        env = cls(max_episode_steps=50)
+        try:
+            check_env(env, skip_render_check=True)
+            obs, info = env.reset(seed=0)
+            assert info == {} and obs.shape == (8,)
+            r0 = env.step(np.array([1.0, 0.0], np.float32))[1]
+            for _ in range(10):
+                _, r, *_ = env.step(np.array([1.0, 0.0], np.float32))
+            assert r != r0  # the robot moved
+        finally:
+            env.close()

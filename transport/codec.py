@@ -80,6 +80,17 @@ def format_csv(values: Iterable | str) -> str:
     return ",".join(out)
 
 
+def as_values(values: Iterable | str) -> list[float]:
+    """What ``parse_csv(format_csv(values))`` returns, without the text round trip (an
+    in-process message: the single-process scheme hands it over directly)."""
+    if isinstance(values, (str, bytes)):
+        return parse_csv(values)
+    out = [float(v) for v in getattr(values, "tolist", lambda: values)()]
+    if not math.isfinite(sum(out)):  # a NaN or an inf anywhere makes the sum one
+        raise MalformedMessageError(f"cannot send non-finite values {out!r:.80}")
+    return out
+
+
 def parse_csv(text: str | bytes, expected: int | None = None, where: str = "") -> list[float]:
     """CSV of finite numbers to floats; raises :class:`MalformedMessageError` naming the problem."""
     ctx = f" on {where}" if where else ""

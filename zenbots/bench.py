@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import gc
 import math
-import multiprocessing as mp
 import os
 import platform
 import statistics
@@ -19,8 +18,6 @@ import time
 from collections.abc import Callable
 
 import numpy as np
-
-SPAWN = mp.get_context("spawn")
 
 
 def _med(xs: list[float]) -> dict:
@@ -33,14 +30,23 @@ def _block(fn: Callable[[], float], n: int) -> float:
 
 
 # --- peers in other processes -----------------------------------------------------------
-def _echo(cfg) -> None:
-    """The bare zenoh ping-pong peer: echo ping to pong, blocking recv, no zenbots layer."""
+ECHO = """
+import sys
+from zenbots.bench import _echo
+_echo(sys.argv[1], sys.argv[2])
+"""
+
+
+def _echo(run_id: str, endpoint: str) -> None:
+    """The bare zenoh ping-pong peer: echo ping to pong, blocking recv, no zenbots layer.
+    It runs as its own interpreter (``ECHO``), so the caller's ``__main__`` is never
+    re-imported."""
     import zenoh
 
-    from transport import ZenohBus
+    from transport import TransportConfig, ZenohBus
     from transport.liveliness import alive_key
 
-    with ZenohBus(cfg) as bus:
+    with ZenohBus(TransportConfig(run_id, connect=(endpoint,))) as bus:
         sub = bus.session.declare_subscriber(f"{bus.prefix}/ping", zenoh.handlers.FifoChannel(16))
         pub = bus._publisher(f"{bus.prefix}/pong")
         bus.token(alive_key(bus.prefix, "echo"))
@@ -61,6 +67,7 @@ class Steps:
     def __init__(self, world: str = "nav_all_random"):
         import zenoh
 
+        from robot_controller.launch import child_environment
         from supervisor_env.registration import make
         from supervisor_env.tasks import NavigationTask
         from transport import TransportConfig, ZenohBus
@@ -80,8 +87,8 @@ class Steps:
         self.rng = np.random.default_rng(0)
         cfg = TransportConfig.listener()
         self.bus = ZenohBus(cfg)
-        self.echo = SPAWN.Process(target=_echo, args=(cfg.connector(),), daemon=True)
-        self.echo.start()
+        self.echo = subprocess.Popen([sys.executable, "-c", ECHO, cfg.run_id, cfg.listen[0]],
+                                     env=child_environment({}))
         Peer(self.bus, "echo").wait_alive(30)
         self.pong = self.bus.session.declare_subscriber(f"{self.bus.prefix}/pong",
                                                         zenoh.handlers.FifoChannel(16))
@@ -133,9 +140,11 @@ class Steps:
 
     def close(self) -> None:
         self.ping.put(b"quit")
-        self.echo.join(5)
-        if self.echo.is_alive():
+        try:
+            self.echo.wait(5)
+        except subprocess.TimeoutExpired:
             self.echo.kill()
+            self.echo.wait(5)
         self.bus.close()
         self.two.close()
         self.single.close()

@@ -74,6 +74,10 @@ IR_OBS = {"raw": lambda ir: np.clip(np.asarray(ir) / IR_MAX, 0.0, 1.0),
           "linear": lambda ir: 1.0 - ir_distance(ir) / IR_RANGE}
 
 
+NO_ACTION = np.zeros(2, np.float32)  # before an episode's first action
+NO_ACTION.flags.writeable = False
+
+
 @dataclass(frozen=True)
 class StepState:
     """What one step of the task is: observed, then rewarded, ended and reported."""
@@ -83,8 +87,8 @@ class StepState:
     collided: bool
     reached: bool
     proximity: float = 0.0  # see clearance_depth()
-    action: np.ndarray = field(default_factory=lambda: np.zeros(2, np.float32))
-    previous_action: np.ndarray = field(default_factory=lambda: np.zeros(2, np.float32))
+    action: np.ndarray = field(default_factory=lambda: NO_ACTION)  # only with smoothness
+    previous_action: np.ndarray = field(default_factory=lambda: NO_ACTION)
     steps: int = 0  # of the episode
     target: tuple[float, float] = (0.0, 0.0)  # read once per episode: it does not move
 
@@ -190,10 +194,11 @@ class NavigationTask(Task):
         d, bearing = self.target_geometry(env, target)
         collided = bool(env.simulator.robots[self.robot].collided)
         near = self.clearance_depth(env, ir) if self.clearance else 0.0  # only its term reads it
-        zero = np.zeros(2, np.float32)
-        act = zero if first else np.clip(np.asarray(action, np.float32), -1.0, 1.0)
+        # the action matters only to the smoothness term (its cost and its observation)
+        act = (np.clip(np.asarray(action, np.float32), -1.0, 1.0)
+               if self.smooth and not first else NO_ACTION)
         state = StepState(d, d if first else previous.distance, collided, d < self.threshold,
-                          near, act, zero if first else previous.action,
+                          near, act, NO_ACTION if first else previous.action,
                           0 if first else previous.steps + 1, target)
         frame = np.concatenate([self.ir_obs(ir), [min(d / self.diagonal, 1.0),
                                                   bearing / math.pi]]).astype(np.float32)
