@@ -46,14 +46,16 @@ def main() -> None:
             for _ in range(args.steps):
                 pb.stepSimulation(physicsClientId=sim.client)
 
+        rays = robot._ray_groups[0]  # the eight IR rays: one batch
+
         def rays_only():
             for _ in range(args.steps):
-                robot.ir_distances()
+                robot._ray_distances(rays)
 
         def sensor_model_only():
-            d = robot.ir_distances()
+            d = robot._ray_distances(rays)
             for _ in range(args.steps):
-                robot.ir_lookup(d, sim.rng)
+                rays["table"](d, sim.rng)
 
         def contacts_only():
             for _ in range(args.steps):

@@ -2,8 +2,12 @@
 
 from robot_controller.devices import (
     GPS,
+    Accelerometer,
+    Camera,
     Compass,
     DistanceSensor,
+    Gyro,
+    InertialUnit,
     Lidar,
     Motor,
     PositionSensor,
@@ -17,6 +21,6 @@ from robot_controller.emitter_receiver import (
 )
 from robot_controller.robot import Robot
 
-__all__ = ["GPS", "CSVRobot", "Compass", "DistanceSensor", "EmitterReceiverRobot", "Lidar",
-           "Motor", "PositionSensor", "Robot", "RobotEmitterReceiver", "RobotEmitterReceiverCSV",
-           "TouchSensor"]
+__all__ = ["GPS", "Accelerometer", "CSVRobot", "Camera", "Compass", "DistanceSensor",
+           "EmitterReceiverRobot", "Gyro", "InertialUnit", "Lidar", "Motor", "PositionSensor",
+           "Robot", "RobotEmitterReceiver", "RobotEmitterReceiverCSV", "TouchSensor"]

@@ -3,6 +3,7 @@ actuator calls are collected and sent with the next ``Robot.step``."""
 
 from __future__ import annotations
 
+import base64
 import math
 from typing import TYPE_CHECKING
 
@@ -83,11 +84,72 @@ class _VectorSensor(_Sensor):
 
 
 class GPS(_VectorSensor):
-    pass
+    """The device's position in the world (m)."""
 
 
 class Compass(_VectorSensor):
-    pass
+    """World north (+y) in the device frame."""
+
+
+class Gyro(_VectorSensor):
+    """Angular velocity in the device frame (rad/s)."""
+
+
+class Accelerometer(_VectorSensor):
+    """Proper acceleration in the device frame (m/s²): +9.81 up at rest."""
+
+
+class InertialUnit(_Sensor):
+    def getRollPitchYaw(self) -> list[float]:
+        v = self._read()
+        return [math.nan] * 3 if v is None else list(v)
+
+    def getQuaternion(self) -> list[float]:
+        """(x, y, z, w) of the roll, pitch, yaw."""
+        r, p, y = (a / 2 for a in self.getRollPitchYaw())
+        cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
+                                  math.cos(y), math.sin(y))
+        return [sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+                cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy]
+
+
+class Camera(_Sensor):
+    """An RGB camera rendered by PyBullet's software renderer (costly: see the README)."""
+
+    def _rgb(self) -> bytes | None:
+        v = self._read()
+        return None if v is None else base64.b64decode(v)
+
+    def getImage(self) -> bytes | None:
+        """The frame as Webots gives it: BGRA bytes, row by row (None before a step)."""
+        rgb = self._rgb()
+        if rgb is None:
+            return None
+        out = bytearray(len(rgb) // 3 * 4)
+        out[0::4], out[1::4], out[2::4] = rgb[2::3], rgb[1::3], rgb[0::3]
+        out[3::4] = b"\xff" * (len(rgb) // 3)
+        return bytes(out)
+
+    def getImageArray(self) -> list[list[list[int]]] | None:
+        """``image[x][y] == [r, g, b]``, column by column as Webots' ``getImageArray``."""
+        rgb = self._rgb()
+        if rgb is None:
+            return None
+        w, h = self.getWidth(), self.getHeight()
+        return [[list(rgb[3 * (y * w + x):3 * (y * w + x) + 3]) for y in range(h)]
+                for x in range(w)]
+
+    def getWidth(self) -> int:
+        return self._info["width"]
+
+    def getHeight(self) -> int:
+        return self._info["height"]
+
+    def getFov(self) -> float:
+        return self._info["fov"]
+
+    def getNear(self) -> float:
+        return self._info["near"]
 
 
 class Lidar(_Sensor):
@@ -112,22 +174,40 @@ class Lidar(_Sensor):
 
 
 class Motor(Device):
-    """A rotational or linear motor. ``setPosition(inf)`` switches to velocity control."""
+    """A rotational or linear motor. ``setPosition(inf)`` switches to velocity control,
+    ``setTorque`` (``setForce`` for a linear one) to torque control until the next
+    ``setPosition`` or ``setVelocity``, as Webots does."""
 
     def __init__(self, robot: Robot, name: str, info: dict):
         super().__init__(robot, name, info)
-        self._position, self._velocity = math.inf, 0.0
+        self._position, self._velocity, self._torque = math.inf, 0.0, None
 
     def _send(self) -> None:
         pos = None if math.isinf(self._position) else self._position
-        self._robot._pending["motors"][self._name] = [pos, self._velocity]
+        self._robot._pending["motors"][self._name] = [pos, self._velocity, self._torque]
 
     def setPosition(self, position: float) -> None:
         position = float(position)
         if math.isnan(position):
             raise ValueError(f"{self._name}: setPosition(nan)")
-        self._position = position
+        self._position, self._torque = position, None
         self._send()
+
+    def setTorque(self, torque: float) -> None:
+        """Torque (N m; N for a linear motor), clamped to ``[-max, max]``."""
+        torque = float(torque)
+        if not math.isfinite(torque):
+            raise ValueError(f"{self._name}: setTorque({torque}) needs a finite value")
+        m = self.getMaxTorque()
+        self._torque = max(-m, min(m, torque))
+        self._send()
+
+    setForce = setTorque
+
+    def getMaxTorque(self) -> float:
+        return self._info.get("max_force", math.inf)
+
+    getMaxForce = getMaxTorque
 
     def setVelocity(self, velocity: float) -> None:
         """Target velocity, clamped to ``[-max, max]`` as Webots does."""
@@ -135,7 +215,7 @@ class Motor(Device):
         if not math.isfinite(velocity):
             raise ValueError(f"{self._name}: setVelocity({velocity}) needs a finite value")
         m = self.getMaxVelocity()
-        self._velocity = max(-m, min(m, velocity))
+        self._velocity, self._torque = max(-m, min(m, velocity)), None
         self._send()
 
     def getVelocity(self) -> float:
@@ -151,5 +231,7 @@ class Motor(Device):
 KINDS: dict[str, type[Device]] = {
     "DistanceSensor": DistanceSensor, "PositionSensor": PositionSensor,
     "TouchSensor": TouchSensor, "GPS": GPS, "Compass": Compass, "Lidar": Lidar,
-    "Motor": Motor,
+    "Motor": Motor, "RotationalMotor": Motor, "LinearMotor": Motor,
+    "InertialUnit": InertialUnit, "Gyro": Gyro, "Accelerometer": Accelerometer,
+    "Camera": Camera,
 }

@@ -1,6 +1,7 @@
 """The simulator as the step link sees it: device tables, actuator commands, sensor readings.
 
-A controller's commands are ``{"motors": {name: [position | None, velocity | None]},
+A controller's commands are ``{"motors": {name: [position | None, velocity | None,
+torque | None]},
 "enable": {name: period_ms}}`` (``None`` position means velocity control, Webots' inf;
 period 0 disables). Readings are ``{name: float | [float, ...]}`` for the enabled
 devices: the cache a controller's ``getValue`` reads. Both the local and the zenoh link
@@ -23,7 +24,7 @@ class WorldHost:
     def info(self, robot: str) -> dict:
         """What a controller learns at hello: its devices and the basic time step."""
         r = self.sim.robots[robot]
-        return {"robot": robot, "model": r.model,
+        return {"robot": robot, "model": r.model_name,
                 "basic_time_step": self.sim.getBasicTimeStep(),
                 "devices": {d.name: {"kind": d.kind, **d.params} for d in r.devices.values()}}
 
@@ -41,10 +42,14 @@ class WorldHost:
             else:
                 r.enabled.discard(name)
                 r.readings.pop(name, None)
-        for name, (position, velocity) in commands.get("motors", {}).items():
+        for name, command in commands.get("motors", {}).items():
             if name not in r.motors:
                 raise KeyError(f"robot {robot!r} has no motor {name!r}")
-            r.set_motor(name, math.inf if position is None else position, velocity)
+            position, velocity, *torque = command
+            if torque and torque[0] is not None:  # torque (force) control
+                r.set_motor(name, torque=torque[0])
+            else:
+                r.set_motor(name, math.inf if position is None else position, velocity)
 
     def readings(self, robot: str) -> dict:
         """A copy of the robot's sensor cache (tuples travel as JSON arrays)."""

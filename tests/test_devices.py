@@ -51,7 +51,7 @@ def test_ir_rays_against_the_arena_wall(gap):
     x = 0.5 - EPUCK.body_radius - gap
     with Simulator(bare_world(position=(x, 0.0))) as sim:
         sim.reset(seed=0)
-        got = sim.robots["EPUCK"].ir_distances()
+        got = np.array(list(sim.robots["EPUCK"].ray_distances().values()))
     assert np.allclose(got, _expected_wall_distance(x), atol=2e-4), got
 
 
@@ -65,7 +65,7 @@ def test_ir_rays_against_an_obstacle_at_known_distance(shape):
         ob = Obstacle("C", "cylinder", (0.1, 0.1, 0.1), (0.0, EPUCK.body_radius + gap + 0.05))
     with Simulator(dataclasses.replace(w, obstacles=(ob,))) as sim:
         sim.reset(seed=0)
-        d = sim.robots["EPUCK"].ir_distances()
+        d = np.array(list(sim.robots["EPUCK"].ray_distances().values()))
     if shape == "box":  # ps0/ps7 face the box face at x = 0.037 + gap
         expect = _expected_wall_distance(0.0, wall_x=EPUCK.body_radius + gap)
         assert np.allclose(d, expect, atol=2e-4), d
@@ -92,7 +92,8 @@ def test_gps_compass_and_encoders(empty_sim):
     drive(empty_sim, -3.0, 3.0, steps=20)  # spin left
     yaw = r.pose2d()[2]
     assert yaw > 0.5
-    assert heading_from_compass(r.readings["compass"]) == pytest.approx(yaw, abs=1e-9)
+    # the compass is 3-D (north in the body frame): the body's sub-milliradian tilt shows
+    assert heading_from_compass(r.readings["compass"]) == pytest.approx(yaw, abs=1e-5)
     assert r.readings["left wheel sensor"] < -1.5 and r.readings["right wheel sensor"] > 1.5
     assert compass_north(math.pi / 2) == pytest.approx((1.0, 0.0, 0.0), abs=1e-12)
 

@@ -84,3 +84,37 @@ def lidar_directions(beams: int, fov: float) -> np.ndarray:
 def clamp(v: float, limit: float) -> float:
     """Clamp to ``[-limit, limit]``."""
     return max(-limit, min(limit, v))
+
+
+# --- the simulated devices ------------------------------------------------------------
+# Webots node types of the devices a world can declare, with the world file's short names.
+ROTATIONAL_MOTOR = "RotationalMotor"
+LINEAR_MOTOR = "LinearMotor"
+INERTIAL_UNIT = "InertialUnit"
+GYRO = "Gyro"
+ACCELEROMETER = "Accelerometer"
+CAMERA = "Camera"
+KIND_NAMES = {
+    "motor": None,  # rotational or linear, from the joint's type
+    "rotational_motor": ROTATIONAL_MOTOR, "linear_motor": LINEAR_MOTOR,
+    "position_sensor": POSITION_SENSOR, "distance_sensor": DISTANCE_SENSOR, "lidar": LIDAR,
+    "gps": GPS, "compass": COMPASS, "inertial_unit": INERTIAL_UNIT, "gyro": GYRO,
+    "accelerometer": ACCELEROMETER, "touch_sensor": TOUCH_SENSOR, "camera": CAMERA,
+}
+JOINT_KINDS = (ROTATIONAL_MOTOR, LINEAR_MOTOR, POSITION_SENSOR)
+MOTOR_KINDS = (ROTATIONAL_MOTOR, LINEAR_MOTOR, MOTOR)
+
+
+def rotation(rpy) -> np.ndarray:
+    """The rotation matrix of roll, pitch, yaw (URDF order: Rz(yaw) Ry(pitch) Rx(roll))."""
+    r, p, y = rpy
+    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
+                              math.cos(y), math.sin(y))
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def camera_image_size(width: int, height: int) -> int:
+    """Bytes of one RGB frame."""
+    return width * height * 3

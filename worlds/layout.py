@@ -13,7 +13,6 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from worlds.epuck import EPUCK
 from worlds.spec import Obstacle, World
 
 GRID = 0.01  # metres per cell of the reachability grid
@@ -65,8 +64,10 @@ def _inside_arena(world: World, ob: Obstacle) -> bool:
 
 
 def reachable(world: World, layout: Layout, start: tuple[float, float],
-              goal: tuple[float, float], radius: float = EPUCK.body_radius) -> bool:
-    """Whether a disc of ``radius`` can travel from ``start`` to ``goal`` (4-connected grid)."""
+              goal: tuple[float, float], radius: float | None = None) -> bool:
+    """Whether a disc of ``radius`` (default: the first robot's footprint) can travel from
+    ``start`` to ``goal`` (4-connected grid)."""
+    radius = world.robots[0].footprint if radius is None else radius
     hx, hy = world.arena.half
     xs = np.arange(-hx + GRID / 2, hx, GRID)
     ys = np.arange(-hy + GRID / 2, hy, GRID)
@@ -100,8 +101,8 @@ def reachable(world: World, layout: Layout, start: tuple[float, float],
 
 
 def check_feasible(layout: Layout, world: World, clearance: float = 0.0) -> None:
-    """Raise :class:`LayoutError` unless the layout is one a robot can start in and solve."""
-    r = EPUCK.body_radius
+    """Raise :class:`LayoutError` unless the layout is one a robot can start in and solve.
+    Each robot is a disc of its ``footprint``; a fixed-base robot need not travel."""
     hx, hy = world.arena.half
     for i, ob in enumerate(layout.obstacles):
         if not _inside_arena(world, ob):
@@ -109,6 +110,7 @@ def check_feasible(layout: Layout, world: World, clearance: float = 0.0) -> None
                               f"obstacle {ob.def_name} at {ob.position} is not "
                               "inside the arena", f"its footprint within ±{hx:g} x ±{hy:g}")
     for k, (x, y, _) in enumerate(layout.robots):
+        r = world.robots[k].footprint
         if abs(x) > hx - r or abs(y) > hy - r:
             raise LayoutError("robot.position", f"robot {k} at ({x:g}, {y:g}) overlaps the "
                               "arena walls", f"|x| <= {hx - r:g} and |y| <= {hy - r:g}")
@@ -119,8 +121,10 @@ def check_feasible(layout: Layout, world: World, clearance: float = 0.0) -> None
                                   f"obstacle {ob.def_name} is {d:.3f} m from robot "
                                   f"{k} at ({x:g}, {y:g})",
                                   f"at least {r + clearance:.3f} m (robot radius + clearance)")
-    if layout.target is None:
+    mobile = [k for k, spec in enumerate(world.robots) if not spec.fixed_base]
+    if layout.target is None or not mobile:
         return
+    r = max(world.robots[k].footprint for k in mobile)
     tx, ty = layout.target
     if abs(tx) > hx - r or abs(ty) > hy - r:
         raise LayoutError("target.position", f"target at ({tx:g}, {ty:g}) is closer to a "
@@ -131,8 +135,9 @@ def check_feasible(layout: Layout, world: World, clearance: float = 0.0) -> None
             raise LayoutError(f"obstacle[{i}].position",
                               f"obstacle {ob.def_name} is {d:.3f} m from the target",
                               f"at least {r + clearance:.3f} m so the robot can reach it")
-    for k, (x, y, _) in enumerate(layout.robots):
-        if not reachable(world, layout, (x, y), (tx, ty)):
+    for k in mobile:
+        x, y, _ = layout.robots[k]
+        if not reachable(world, layout, (x, y), (tx, ty), world.robots[k].footprint):
             raise LayoutError("obstacle", f"the target at ({tx:g}, {ty:g}) is not reachable "
                               f"from robot {k} at ({x:g}, {y:g})",
                               "obstacles that leave a path as wide as the robot")
@@ -197,7 +202,7 @@ def _draw_obstacles(world, robots, target, rng) -> tuple[Obstacle, ...] | None:
             templates.append(Obstacle(f"OBSTACLE_{i}", shape, size, (0.0, 0.0)))
     keep_clear = [p[:2] for p in robots] + ([target] if target is not None else [])
     placed: list[Obstacle] = []
-    r = EPUCK.body_radius
+    r = max((spec.footprint for spec in world.robots), default=0.0)
     for tpl in templates:
         for _ in range(100):
             ob = replace(tpl, position=(o.region_x.sample(rng), o.region_y.sample(rng)),

@@ -17,9 +17,12 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
+from worlds import devices as dv
 from worlds.layout import Layout, LayoutError, check_feasible
+from worlds.models import MODELS, model_class
 from worlds.spec import (
     Arena,
+    DeviceSpec,
     LidarSpec,
     Obstacle,
     ObstacleRandomization,
@@ -32,11 +35,12 @@ from worlds.spec import (
     World,
     WorldError,
 )
+from worlds.urdf import UrdfInfo, read_urdf, resolve_urdf
 
 DATA_DIR = Path(__file__).parent / "data"
-MODELS = ("epuck", "cartpole")
 SHAPES = ("box", "cylinder")
 _REF = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
+_MODEL = re.compile(r"^([A-Za-z_]\w*|[A-Za-z_][\w.]*:[A-Za-z_]\w*)$")
 _MODULE = re.compile(r"^[A-Za-z_][\w.]*$")
 _ENV_ID = r"([A-Za-z_][\w.]*:)?([\w.-]+/)?[\w.-]+-v\d+"
 _TASK = re.compile(rf"^({_ENV_ID}|{_REF.pattern[1:-1]})$")
@@ -237,16 +241,139 @@ def _script(t: _Table, k: str, pattern: re.Pattern, what: str) -> str | None:
 
 
 def _robot(t: _Table) -> RobotSpec:
-    t.check_keys(("def", "model", "position", "yaw_deg", "controller", "external", "lidar"))
+    t.check_keys(("def", "model", "urdf", "position", "yaw_deg", "controller", "external",
+                  "lidar", "device", "fixed_base", "footprint"))
+    has_urdf = "urdf" in t.data
+    models = ", ".join(repr(m) for m in MODELS) + " or a RobotModel class 'module:Class'"
+    model = t.string("model", "urdf" if has_urdf else _MISSING, pattern=_MODEL,
+                     what="one of " + models)
+    if ":" not in model and model not in MODELS:
+        t.fail("model", f"got {model!r}", "one of " + models)
+    try:
+        cls = model_class(model)
+    except ValueError as e:
+        t.fail("model", str(e).partition(": ")[2], "an importable RobotModel subclass")
+    urdf = info = None
+    if has_urdf:
+        ref = t.string("urdf", what="a URDF path (relative to the world file) or a "
+                                    "pybullet_data name")
+        base = Path(t.source).parent if t.source.endswith(".toml") else None
+        found = resolve_urdf(ref, base)
+        if found is None and _has_pybullet_data():
+            t.fail("urdf", f"{ref!r}: no such file beside the world file nor in pybullet_data",
+                   "a URDF path relative to the world file, or a pybullet_data name")
+        if found is not None:
+            try:
+                info = read_urdf(found)
+            except ValueError as e:
+                t.fail("urdf", str(e), "a valid URDF file")
+        urdf = str(found) if found is not None else ref
+    elif model == "urdf":
+        t.fail("urdf", "missing", "urdf = 'path/to/robot.urdf' for a URDF robot")
+    elif cls.urdf is not None and (found := resolve_urdf(cls.urdf, None)) is not None:
+        info = read_urdf(found)
+    fixed = t.boolean("fixed_base", cls.fixed_base)
+    devices = tuple(_device(d, info) for d in t.tables("device"))
+    footprint = t.number("footprint", None, lo=0.0) if "footprint" in t.data else (
+        cls.footprint if cls.footprint is not None else (info.footprint if info else None))
+    if footprint is None:
+        if not fixed and info is not None:
+            t.fail("footprint", "missing: the URDF has meshes, whose extent is not measured",
+                   "footprint = <the robot's radius in metres> for the layout checks")
+        footprint = 0.0
     return RobotSpec(
         t.string("def", "ROBOT", pattern=_DEF, what="a DEF name (letters, digits, _)"),
-        t.string("model", choices=MODELS),
+        model,
         t.vector("position", 2),
         math.radians(t.number("yaw_deg", 0.0)),
         _script(t, "controller", _REF, "a class reference 'module:Class'"),
         t.boolean("external", False),
         _lidar(t.table("lidar", None)),
+        urdf=urdf, devices=devices, fixed_base=fixed, footprint=float(footprint),
     )
+
+
+def _has_pybullet_data() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("pybullet_data") is not None
+
+
+# What each device type takes beyond name and type, with the defaults the simulator uses.
+_DEVICE_KEYS = {
+    "motor": ("joint", "max_velocity", "max_force"),
+    "position_sensor": ("joint",),
+    "distance_sensor": ("link", "pose", "lookup", "max_range"),
+    "lidar": ("link", "pose", "beams", "fov_deg", "max_range", "min_range", "noise"),
+    "camera": ("link", "pose", "width", "height", "fov_deg", "near", "far"),
+}
+for _k in ("gps", "compass", "inertial_unit", "gyro", "accelerometer", "touch_sensor"):
+    _DEVICE_KEYS[_k] = ("link", "pose")
+_DEVICE_KEYS["rotational_motor"] = _DEVICE_KEYS["linear_motor"] = _DEVICE_KEYS["motor"]
+
+
+def _device(t: _Table, info: UrdfInfo | None) -> DeviceSpec:
+    kind = t.string("type", choices=tuple(_DEVICE_KEYS))
+    t.check_keys(("name", "type", *_DEVICE_KEYS[kind]))
+    name = t.string("name", what="a device name")
+    params: dict = {}
+    if kind in ("motor", "rotational_motor", "linear_motor", "position_sensor"):
+        joint = t.string("joint", what="a joint name of the URDF")
+        if info is not None:
+            j = info.joint(joint)
+            if j is None or j.type not in ("revolute", "continuous", "prismatic"):
+                what = "no joint" if j is None else f"a {j.type} joint, not a moving one, is"
+                t.fail("joint", f"{what} {joint!r} in {info.path}",
+                       "one of its moving joints: " + ", ".join(info.moving_joints()))
+            if kind == "motor":
+                kind = "linear_motor" if j.type == "prismatic" else "rotational_motor"
+        elif kind == "motor":
+            kind = "rotational_motor"
+        if kind != "position_sensor":
+            for k in ("max_velocity", "max_force"):
+                if k in t.data:
+                    params[k] = t.number(k, lo=0.0, lo_open=True)
+        return DeviceSpec(name, dv.KIND_NAMES[kind], joint=joint, params=params)
+    link = t.string("link", "base", what="a link name of the URDF, or 'base'")
+    if info is not None and link != "base" and link not in info.links:
+        t.fail("link", f"no link {link!r} in {info.path}",
+               "'base' or one of its links: " + ", ".join(info.links))
+    pose = t.raw("pose", [0.0, 0.0, 0.0])
+    if not (isinstance(pose, list) and len(pose) in (3, 6)):
+        t.fail("pose", f"got {pose!r}", "[x, y, z] or [x, y, z, roll_deg, pitch_deg, yaw_deg]")
+    pose = t.vector("pose", len(pose), pose)
+    rpy = tuple(math.radians(a) for a in pose[3:]) if len(pose) == 6 else (0.0, 0.0, 0.0)
+    if kind == "distance_sensor":
+        if "lookup" in t.data:
+            rows = t.raw("lookup")
+            try:
+                dv.LookupTable(rows)
+            except (ValueError, TypeError) as e:
+                t.fail("lookup", f"got {rows!r} ({e})", "rows of [distance, value, noise]")
+            params["lookup"] = [[float(x) for x in row] for row in rows]
+        else:
+            params["max_range"] = t.number("max_range", 1.0, lo=0.0, lo_open=True)
+    elif kind == "lidar":
+        d = LidarSpec()
+        params = {"beams": t.integer("beams", d.beams, lo=1),
+                  "fov": math.radians(t.number("fov_deg", math.degrees(d.fov), lo=0.0,
+                                               lo_open=True, hi=360.0)),
+                  "max_range": t.number("max_range", d.max_range, lo=0.0, lo_open=True),
+                  "min_range": t.number("min_range", d.min_range, lo=0.0),
+                  "noise": t.number("noise", d.noise, lo=0.0)}
+        if params["min_range"] >= params["max_range"]:
+            t.fail("min_range", f"{params['min_range']:g} >= max_range "
+                   f"{params['max_range']:g}", "min_range < max_range")
+    elif kind == "camera":
+        params = {"width": t.integer("width", 64, lo=1), "height": t.integer("height", 64, lo=1),
+                  "fov": math.radians(t.number("fov_deg", 60.0, lo=0.0, lo_open=True,
+                                               hi=179.0)),
+                  "near": t.number("near", 0.01, lo=0.0, lo_open=True),
+                  "far": t.number("far", 10.0, lo=0.0, lo_open=True)}
+        if params["near"] >= params["far"]:
+            t.fail("near", f"{params['near']:g} >= far {params['far']:g}", "near < far")
+    return DeviceSpec(name, dv.KIND_NAMES[kind], link=link, position=tuple(pose[:3]), rpy=rpy,
+                      params=params)
 
 
 def _pose_rand(t: _Table | None, with_yaw: bool) -> PoseRandomization | None:
@@ -370,8 +497,6 @@ def _check_layout(top: _Table, world: World) -> None:
     if r.active and r.obstacles is not None and r.obstacles.count is None and not world.obstacles:
         top.fail("randomize.obstacles", "repositions declared obstacles but none are declared",
                  "[[obstacle]] tables, or randomize.obstacles.count to generate obstacles")
-    if world.robots[0].model != "epuck":
-        return
     try:
         check_feasible(Layout.declared(world), world)
     except LayoutError as e:

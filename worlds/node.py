@@ -35,20 +35,19 @@ class Field:
 
 
 class Node:
-    """A body in the simulator. Positions are of the node's origin (for a robot, the
-    ground point under its axle), not of its centre of mass."""
+    """A body in the simulator. Positions are of the node's origin (a robot's: its URDF
+    base frame, for the e-puck the ground point under its axle), not of its centre of
+    mass."""
 
     def __init__(self, sim: Simulator, def_name: str, body: int, type_name: str,
                  robot: SimRobot | None = None):
         self.sim, self.def_name, self.body, self.type_name = sim, def_name, body, type_name
         self.robot = robot
 
-    def _offset(self) -> float:
-        from worlds.epuck import EPUCK
-
-        return EPUCK.com_height if self.robot is not None and self.robot.model == "epuck" else 0.0
-
     def _pose(self):
+        """Position and orientation of the node's origin (a robot's: its URDF base frame)."""
+        if self.robot is not None:
+            return self.robot.origin()
         return pb.getBasePositionAndOrientation(self.body, physicsClientId=self.sim.client)
 
     def getDef(self) -> str:
@@ -58,8 +57,7 @@ class Node:
         return self.type_name
 
     def getPosition(self) -> list[float]:
-        (x, y, z), _ = self._pose()
-        return [x, y, z - self._offset()]
+        return list(self._pose()[0])
 
     def getOrientation(self) -> list[float]:
         """Rotation matrix, 9 values row-major (Webots ``getOrientation``)."""
@@ -76,15 +74,17 @@ class Node:
         pb.resetBaseVelocity(self.body, v[:3], v[3:6], physicsClientId=self.sim.client)
 
     def setPosition(self, xyz) -> None:
-        _, q = self._pose()
-        x, y, z = (float(v) for v in xyz)
-        pb.resetBasePositionAndOrientation(self.body, [x, y, z + self._offset()], q,
-                                           physicsClientId=self.sim.client)
+        self._set_pose([float(v) for v in xyz], self._pose()[1])
 
     def setOrientation(self, quaternion) -> None:
-        p, _ = self._pose()
-        pb.resetBasePositionAndOrientation(self.body, p, quaternion,
-                                           physicsClientId=self.sim.client)
+        self._set_pose(self._pose()[0], quaternion)
+
+    def _set_pose(self, pos, orn) -> None:
+        if self.robot is not None:  # the origin's pose, not the centre of mass's
+            self.robot.set_origin(pos, orn)
+        else:
+            pb.resetBasePositionAndOrientation(self.body, pos, orn,
+                                               physicsClientId=self.sim.client)
 
     def resetPhysics(self) -> None:
         """Zero the node's velocities (Webots ``Node.resetPhysics``)."""

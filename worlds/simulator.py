@@ -18,11 +18,11 @@ import numpy as np
 import pybullet as pb
 
 from worlds.layout import Layout, sample_layout
+from worlds.models import model_class
 from worlds.node import Node
-from worlds.robots import ALL_GROUPS, MODELS, STATIC_GROUP, SimRobot
+from worlds.robots import ALL_GROUPS, PENETRATION, STATIC_GROUP, SimRobot
 from worlds.spec import Obstacle, World
 
-PENETRATION = 0.0  # a contact counts as a collision only below this distance (m)
 SOLVER_ITERATIONS = 20  # pybullet's default 50 costs ~1.6x; 10 lets a pivot slip 4 mm
 
 
@@ -93,7 +93,8 @@ class Simulator:
             body = pb.createMultiBody(0, -1, vis, [*layout.target, 0.001], physicsClientId=c)
             self.nodes[w.target.def_name] = Node(self, w.target.def_name, body, "Solid")
         for i, spec in enumerate(w.robots):
-            robot = MODELS[spec.model](c, spec, i)
+            robot = SimRobot(c, spec, i, model_class(spec.model)(spec), self.ground,
+                             w.simulation.dt, w.simulation.gravity)
             self.robots[spec.def_name] = robot
             self.nodes[spec.def_name] = Node(self, spec.def_name, robot.body, "Robot",
                                              robot=robot)

@@ -86,14 +86,35 @@ class LidarSpec:
 
 
 @dataclass(frozen=True)
+class DeviceSpec:
+    """A device declared on a robot (``[[robot.device]]``). ``kind`` is the Webots node
+    type (``RotationalMotor``, ``DistanceSensor``, ...). A joint device names its
+    ``joint``; any other sits on ``link`` (``"base"``: the base link) at ``position``
+    (m) and ``rpy`` (rad) in that link's frame, pointing along its +x. ``params`` holds
+    the kind's own settings (lookup table, range, resolution, limits)."""
+
+    name: str
+    kind: str
+    joint: str | None = None
+    link: str = "base"
+    position: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    params: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     def_name: str
-    model: str  # "epuck" | "cartpole"
+    model: str  # "epuck", "cartpole", "urdf", or a RobotModel class "module:Class"
     position: tuple[float, float]
     yaw: float = 0.0
     controller: str | None = None  # "module:Class", or a .py script (an absolute path)
     external: bool = False
     lidar: LidarSpec | None = None
+    urdf: str | None = None  # an absolute path, or a pybullet_data name
+    devices: tuple[DeviceSpec, ...] = ()  # declared in the world file
+    fixed_base: bool = False
+    footprint: float = 0.037  # m: the radius of the disc the layout keeps clear
 
 
 @dataclass(frozen=True)

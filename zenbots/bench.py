@@ -101,14 +101,16 @@ class Steps:
         """Bare PyBullet: motors, 8 substeps, 8 IR rays, lookup + noise, contact check."""
         import pybullet as pb
 
-        r, sim = self.robot, self.sim
+        r, sim, rays = self.robot, self.sim, self.robot._ray_groups[0]
         left, right = self.rng.uniform(-6.28, 6.28, 2)
         t = time.perf_counter()
-        r.set_motor("left wheel motor", math.inf, left)
-        r.set_motor("right wheel motor", math.inf, right)
-        r.apply_motors()
+        for name, v in (("left wheel motor", left), ("right wheel motor", right)):
+            pb.setJointMotorControl2(r.body, r.motors[name].joint, pb.VELOCITY_CONTROL,
+                                     targetVelocity=v, force=0.1, physicsClientId=sim.client)
         pb.stepSimulation(physicsClientId=sim.client)
-        r.ir_lookup(r.ir_distances(), sim.rng)
+        hits = pb.rayTestBatch(rays["from"], rays["to"], parentObjectUniqueId=r.body,
+                               parentLinkIndex=-1, physicsClientId=sim.client)
+        rays["table"](np.array([h[2] * 0.07 for h in hits]), sim.rng)
         sim.in_collision(r)
         return time.perf_counter() - t
 

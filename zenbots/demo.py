@@ -23,9 +23,9 @@ def run_demo(world: World, steps: int, seed: int, gui: bool = False) -> dict:
     """Run ``steps`` control steps and return a summary of what happened."""
     with Simulator(world, gui=gui) as sim:
         robot = next(iter(sim.robots.values()))
-        if robot.model != "epuck":
+        if robot.model_name != "epuck":
             raise ValueError(f"the demo drives an e-puck; world {world.name!r} has a "
-                             f"{robot.model}")
+                             f"{robot.model_name}")
         robot.enabled.update([n for n, *_ in IR_SENSORS] + ["gps", "compass", "touch"])
         layout = sim.reset(seed=seed)
         target = layout.target

@@ -46,7 +46,7 @@ class CartPoleTask(Task):
 
     def reset(self, env) -> None:
         pole = float(env.np_random.uniform(-0.05, 0.05))
-        env.simulator.robots[self.robot].set_state(0.0, pole)
+        env.simulator.robots[self.robot].set_joint("cart_to_pole", pole)
 
     def observe(self, env, message, previous, action):
         if len(message) != 2:
