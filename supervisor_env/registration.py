@@ -33,6 +33,9 @@ ENV_KEYS = frozenset({"max_episode_steps", "timestep", "seed", "render_mode", "g
 TASKS = {
     "zenbots/EpuckNavigation-v0": ("supervisor_env.tasks.navigation:NavigationTask", 600),
     "zenbots/CartPole-v0": ("supervisor_env.tasks.cartpole:CartPoleTask", 200),
+    "zenbots/LidarNavigation-v0": ("supervisor_env.tasks.lidar_navigation:LidarNavigationTask",
+                                   600),
+    "zenbots/ArmReach-v0": ("supervisor_env.tasks.arm_reach:ArmReachTask", 150),
 }
 
 

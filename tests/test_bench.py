@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 KEYS = ("raw_step_us", "single_process_step_us", "two_process_step_us", "zenoh_rtt_us",
+        "epuck_step_us", "lidar_bot_step_us", "arm_step_us", "camera_frame_us",
         "ddpg_update_us", "sb3_ddpg_update_us", "train_steps_per_s", "sb3_train_steps_per_s")
 RATIOS = ("single_over_raw", "two_over_raw", "ddpg_speedup_vs_sb3", "train_speedup_vs_sb3")
 

@@ -23,7 +23,8 @@ print("checked")
 
 def readme_blocks() -> list[tuple[str, str]]:
     text = README.read_text()
-    section = text[text.index("## Write your own robot"):text.index("## The robot on another")]
+    start = text.index("## Write your own robot")
+    section = text[start:text.index("\n## ", start + 1)]
     return re.findall(r"```(\w+)\n(.*?)```", section, re.S)
 
 

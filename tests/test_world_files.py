@@ -39,7 +39,8 @@ def write(tmp_path, text, name="w.toml"):
 
 def test_bundled_worlds_load():
     names = sorted(p.stem for p in bundled_worlds())
-    assert names == sorted(NAV + ["cartpole", "nav_unseen_more", "nav_unseen_large"])
+    assert names == sorted(NAV + ["cartpole", "nav_unseen_more", "nav_unseen_large", "lidar_nav",
+                                  "arm_reach"])
     for n in names:
         w = load_world(n)
         assert w.name == n and w.description

@@ -168,6 +168,16 @@ class SimRobot:
         self.collided = False
         self._previous_velocity: dict[str, np.ndarray] = {}
 
+    def link_position(self, name: str) -> tuple[float, float, float]:
+        """World position of a link's URDF frame (privileged access: a fingertip, a tool)."""
+        if name not in self.links:
+            raise KeyError(f"robot {self.spec.def_name!r}: no link {name!r}; its links: "
+                           f"{', '.join(self.links)}")
+        link = self.links[name]
+        if link < 0:
+            return tuple(self.origin()[0])
+        return tuple(pb.getLinkState(self.body, link, physicsClientId=self.client)[4])
+
     def set_joint(self, name: str, position: float, velocity: float = 0.0) -> None:
         """Place a joint (privileged access, as Webots' ``Joint.setPosition`` on a field)."""
         pb.resetJointState(self.body, self._joint(name, "set_joint"), position, velocity,

@@ -4,7 +4,7 @@ The world-file loader uses it to check that declared devices name real joints an
 (listing the URDF's names when one does not), and to size a robot for the layout checks:
 the footprint radius and the lowest point of the collision shapes at zero joint angles,
 found by chaining the joint origins from the base link. Boxes, cylinders and spheres are
-measured exactly (as their bounding boxes); a mesh is not measured, so a robot made of
+measured (to 0.5 %); a mesh is not measured, so a robot made of
 meshes states its ``footprint`` in the world file.
 """
 
@@ -93,16 +93,27 @@ def _transform(origin: ET.Element | None) -> np.ndarray:
     return tf
 
 
-def _half_extents(geometry: ET.Element) -> np.ndarray | None:
+_RING = np.array([(math.cos(a), math.sin(a)) for a in np.linspace(0, 2 * math.pi, 32,
+                                                                   endpoint=False)])
+
+
+def _surface_points(geometry: ET.Element) -> np.ndarray | None:
+    """Points on a shape's surface in its own frame that bound it within 0.5 %: a box's
+    corners, rings round a cylinder's ends, rings round a sphere."""
     box, cyl, sph = geometry.find("box"), geometry.find("cylinder"), geometry.find("sphere")
     if box is not None:
-        return _floats(box.get("size"), 3) / 2
+        half = _floats(box.get("size"), 3) / 2
+        signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
+        return signs * half
     if cyl is not None:
         r, h = float(cyl.get("radius")), float(cyl.get("length"))
-        return np.array([r, r, h / 2])
+        return np.concatenate([np.column_stack([r * _RING, np.full(32, z)])
+                               for z in (-h / 2, h / 2)])
     if sph is not None:
         r = float(sph.get("radius"))
-        return np.array([r, r, r])
+        return np.concatenate([r * np.column_stack([_RING, np.zeros(32)]),
+                               r * np.column_stack([_RING[:, 0], np.zeros(32), _RING[:, 1]]),
+                               r * np.column_stack([np.zeros(32), _RING])])
     return None  # a mesh: not measured
 
 
@@ -150,17 +161,15 @@ def _extent(root: ET.Element, base: str, origins: dict) -> tuple[float | None, f
         return frames[link]
 
     corners, meshes = [], False
-    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
     for link in root.findall("link"):
         for col in link.findall("collision"):
             geometry = col.find("geometry")
-            half = _half_extents(geometry) if geometry is not None else None
-            if half is None:
+            local = _surface_points(geometry) if geometry is not None else None
+            if local is None:
                 meshes = True
                 continue
             tf = frame(link.get("name")) @ _transform(col.find("origin"))
-            pts = (signs * half) @ tf[:3, :3].T + tf[:3, 3]
-            corners.append(pts)
+            corners.append(local @ tf[:3, :3].T + tf[:3, 3])
     if meshes or not corners:  # part of the robot is unmeasured: do not guess
         return None, None
     pts = np.concatenate(corners)

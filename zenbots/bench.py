@@ -8,7 +8,6 @@ block, so the drift of a shared machine hits both alike; ratios come from those 
 from __future__ import annotations
 
 import gc
-import math
 import os
 import platform
 import statistics
@@ -151,6 +150,53 @@ class Steps:
         self.two.close()
         self.single.close()
         self.sim.close()
+
+
+class Robots:
+    """A single-process env step of each bundled robot, and one camera frame."""
+
+    WORLDS = {"epuck_step_us": "nav_all_random", "lidar_bot_step_us": "lidar_nav",
+              "arm_step_us": "arm_reach"}
+
+    def __init__(self):
+        import gymnasium as gym
+
+        import zenbots  # noqa: F401
+
+        self.envs = {k: gym.make(load_task(w), world=w, scheme="single-process",
+                                 max_episode_steps=10**9).unwrapped
+                     for k, w in self.WORLDS.items()}
+        self.rng = np.random.default_rng(0)
+        for env in self.envs.values():
+            env.reset(seed=0)
+        self.cam = self.envs["lidar_bot_step_us"].simulator.robots["BOT"]
+        self.cam_reader = next(fn for names, fn in self.cam._readers if names == ["camera"])
+
+    def step(self, key: str) -> float:
+        env = self.envs[key]
+        a = self.rng.uniform(-1, 1, env.action_space.shape).astype(np.float32)
+        t = time.perf_counter()
+        _, _, terminated, _, _ = env.step(a)
+        dt = time.perf_counter() - t
+        if terminated or env.episode_steps > 300:
+            env.reset(seed=env.episode)
+        return dt
+
+    def camera(self) -> float:
+        """One 64 x 48 RGB frame of the lidar robot's camera (PyBullet's tiny renderer)."""
+        t = time.perf_counter()
+        self.cam_reader(self.rng)
+        return time.perf_counter() - t
+
+    def close(self) -> None:
+        for env in self.envs.values():
+            env.close()
+
+
+def load_task(world: str) -> str:
+    from worlds.loader import load_world
+
+    return load_world(world).task
 
 
 def _sb3_ddpg(env, warmup: int, seed: int = 0):
@@ -322,6 +368,17 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
         s.close()
     out.update(raw_step_us=_med(raw), single_process_step_us=_med(single),
                two_process_step_us=_med(two), zenoh_rtt_us=_med(rtt))
+    log("robots: a single-process step of each bundled robot, one camera frame")
+    rb = Robots()
+    try:
+        per = {k: [] for k in (*Robots.WORLDS, "camera_frame_us")}
+        for _ in range(reps):
+            for k in Robots.WORLDS:
+                per[k].append(_block(lambda k=k: rb.step(k), n_step) * 1e6)
+            per["camera_frame_us"].append(_block(rb.camera, max(n_step // 10, 10)) * 1e6)
+    finally:
+        rb.close()
+    out.update({k: _med(v) for k, v in per.items()})
     log("learners: zenbots DDPG against Stable-Baselines3 DDPG (interleaved)")
     lr = Learners()
     try:

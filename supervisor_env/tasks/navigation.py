@@ -137,6 +137,7 @@ class NavigationTask(Task):
     default_world = "nav_random_empty"
     robot = "EPUCK"
     target_def = "TARGET"
+    sensors, sensor_name = 8, "IR"  # the robot's message: this many values
 
     def __init__(self, *, threshold: float = 0.05, reward: str = "seed",
                  clearance: float = 0.0, ir_obs: str = "raw", clearance_from: str = "ir",
@@ -160,11 +161,16 @@ class NavigationTask(Task):
         self.clearance, self.clearance_from = float(clearance), clearance_from
         self.smooth = float(smooth)
         self.terminate_on_collision, self.reverse = terminate_on_collision, reverse
-        low = np.array([0.0] * 8 + [0.0, -1.0] + ([-1.0, -1.0] if self.smooth else []),
+        low = np.array([0.0] * self.sensors + [0.0, -1.0] + ([-1.0, -1.0] if self.smooth
+                                                             else []),
                        dtype=np.float32)
         self.observation_space = spaces.Box(low, np.ones(len(low), np.float32), dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         self.diagonal = math.sqrt(2.0)
+
+    def sensor_obs(self, message: list[float]) -> np.ndarray:
+        """The sensor part of the observation, in [0, 1] (1: touching)."""
+        return self.ir_obs(message)
 
     def setup(self, env) -> None:
         w, h = env.world.arena.size
@@ -186,8 +192,9 @@ class NavigationTask(Task):
 
     def observe(self, env, message, previous, action):
         ir = message
-        if len(ir) != 8:
-            raise ValueError(f"robot sent {len(ir)} values, expected the 8 IR values")
+        if len(ir) != self.sensors:
+            raise ValueError(f"robot sent {len(ir)} values, expected the {self.sensors} "
+                             f"{self.sensor_name} values")
         first = previous is None
         target = (tuple(env.getFromDef(self.target_def).getPosition()[:2]) if first
                   else previous.target)
@@ -200,7 +207,7 @@ class NavigationTask(Task):
         state = StepState(d, d if first else previous.distance, collided, d < self.threshold,
                           near, act, NO_ACTION if first else previous.action,
                           0 if first else previous.steps + 1, target)
-        frame = np.concatenate([self.ir_obs(ir), [min(d / self.diagonal, 1.0),
+        frame = np.concatenate([self.sensor_obs(ir), [min(d / self.diagonal, 1.0),
                                                   bearing / math.pi]]).astype(np.float32)
         obs = np.concatenate([frame, act]) if self.smooth else frame
         return obs, state
