@@ -242,7 +242,7 @@ def _script(t: _Table, k: str, pattern: re.Pattern, what: str) -> str | None:
 
 def _robot(t: _Table) -> RobotSpec:
     t.check_keys(("def", "model", "urdf", "position", "yaw_deg", "controller", "external",
-                  "lidar", "device", "fixed_base", "footprint"))
+                  "lidar", "device", "fixed_base", "footprint", "defs"))
     has_urdf = "urdf" in t.data
     models = ", ".join(repr(m) for m in MODELS) + " or a RobotModel class 'module:Class'"
     model = t.string("model", "urdf" if has_urdf else _MISSING, pattern=_MODEL,
@@ -274,6 +274,7 @@ def _robot(t: _Table) -> RobotSpec:
         info = read_urdf(found)
     fixed = t.boolean("fixed_base", cls.fixed_base)
     devices = tuple(_device(d, info) for d in t.tables("device"))
+    defs = _defs(t.table("defs", None), info)
     footprint = t.number("footprint", None, lo=0.0) if "footprint" in t.data else (
         cls.footprint if cls.footprint is not None else (info.footprint if info else None))
     if footprint is None:
@@ -289,8 +290,23 @@ def _robot(t: _Table) -> RobotSpec:
         _script(t, "controller", _REF, "a class reference 'module:Class'"),
         t.boolean("external", False),
         _lidar(t.table("lidar", None)),
-        urdf=urdf, devices=devices, fixed_base=fixed, footprint=float(footprint),
+        urdf=urdf, devices=devices, fixed_base=fixed, footprint=float(footprint), defs=defs,
     )
+
+
+def _defs(t: _Table | None, info: UrdfInfo | None) -> tuple[tuple[str, str], ...]:
+    """``defs = { DEF = "link" }``: links that ``getFromDef`` finds by a DEF name."""
+    if t is None:
+        return ()
+    out = []
+    for name, link in t.data.items():
+        if not _DEF.match(name):
+            t.fail(name, f"{name!r} is not a DEF name", "letters, digits and _")
+        if not isinstance(link, str) or (info is not None and link not in info.links):
+            names = ", ".join(info.links) if info is not None else "a link name"
+            t.fail(name, f"got {link!r}", f"one of the URDF's links: {names}")
+        out.append((name, link))
+    return tuple(out)
 
 
 def _has_pybullet_data() -> bool:
@@ -483,6 +499,7 @@ def _check_names(top: _Table, world: World) -> None:
     if world.target:
         named.append(("target.def", world.target.def_name))
     named += [(f"robot[{i}].def", r.def_name) for i, r in enumerate(world.robots)]
+    named += [(f"robot[{i}].defs.{d}", d) for i, r in enumerate(world.robots) for d, _ in r.defs]
     seen: dict[str, str] = {}
     for key, name in named:
         if name in seen:

@@ -40,15 +40,25 @@ class Node:
     mass."""
 
     def __init__(self, sim: Simulator, def_name: str, body: int, type_name: str,
-                 robot: SimRobot | None = None):
+                 robot: SimRobot | None = None, link: int | None = None):
         self.sim, self.def_name, self.body, self.type_name = sim, def_name, body, type_name
-        self.robot = robot
+        self.robot, self.link = robot, link  # link: a sub-body of a robot (a pole's end)
 
     def _pose(self):
-        """Position and orientation of the node's origin (a robot's: its URDF base frame)."""
+        """Position and orientation of the node's origin (a robot's: its URDF base frame;
+        a link's: its URDF frame)."""
+        if self.link is not None:
+            return pb.getLinkState(self.body, self.link, physicsClientId=self.sim.client)[4:6]
         if self.robot is not None:
             return self.robot.origin()
         return pb.getBasePositionAndOrientation(self.body, physicsClientId=self.sim.client)
+
+    def _whole(self, call: str) -> None:
+        if self.link is not None:
+            raise NotImplementedError(
+                f"{self.def_name}.{call}: a sub-body moves with its robot and cannot be moved "
+                f"on its own; move the robot (getFromDef({self.robot.spec.def_name!r}).{call}) "
+                "or set its joints")
 
     def getDef(self) -> str:
         return self.def_name
@@ -65,18 +75,25 @@ class Node:
         return list(pb.getMatrixFromQuaternion(q))
 
     def getVelocity(self) -> list[float]:
-        """Linear and angular velocity, 6 values."""
+        """Linear and angular velocity, 6 values (a sub-body's at its centre of mass)."""
+        if self.link is not None:
+            s = pb.getLinkState(self.body, self.link, computeLinkVelocity=1,
+                                physicsClientId=self.sim.client)
+            return [*s[6], *s[7]]
         lin, ang = pb.getBaseVelocity(self.body, physicsClientId=self.sim.client)
         return [*lin, *ang]
 
     def setVelocity(self, v) -> None:
+        self._whole("setVelocity")
         v = [float(x) for x in v]
         pb.resetBaseVelocity(self.body, v[:3], v[3:6], physicsClientId=self.sim.client)
 
     def setPosition(self, xyz) -> None:
+        self._whole("setPosition")
         self._set_pose([float(v) for v in xyz], self._pose()[1])
 
     def setOrientation(self, quaternion) -> None:
+        self._whole("setOrientation")
         self._set_pose(self._pose()[0], quaternion)
 
     def _set_pose(self, pos, orn) -> None:
@@ -87,8 +104,24 @@ class Node:
                                                physicsClientId=self.sim.client)
 
     def resetPhysics(self) -> None:
-        """Zero the node's velocities (Webots ``Node.resetPhysics``)."""
+        """Zero the node's velocities (Webots ``Node.resetPhysics``); a robot's joints
+        stop too."""
+        if self.link is not None:
+            self.robot_node().resetPhysics()
+            return
         self.setVelocity([0.0] * 6)
+        if self.robot is not None:
+            for j in self.robot.joint_types:
+                pos = pb.getJointState(self.body, j, physicsClientId=self.sim.client)[0]
+                pb.resetJointState(self.body, j, pos, 0.0, physicsClientId=self.sim.client)
+
+    def robot_node(self) -> Node:
+        return self.sim.nodes[self.robot.spec.def_name]
+
+    def remove(self) -> None:
+        """Take an obstacle out of the world (Webots ``Node.remove``); it is back at the
+        next reset, as the world file declares it."""
+        self.sim.remove_node(self.def_name)
 
     def getField(self, name: str) -> Field:
         if name not in ("translation", "rotation"):

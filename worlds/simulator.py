@@ -12,7 +12,10 @@
 from __future__ import annotations
 
 import contextlib
+import math
 import os
+import re
+from dataclasses import replace
 
 import numpy as np
 import pybullet as pb
@@ -98,6 +101,9 @@ class Simulator:
             self.robots[spec.def_name] = robot
             self.nodes[spec.def_name] = Node(self, spec.def_name, robot.body, "Robot",
                                              robot=robot)
+            for def_name, link in spec.defs:
+                self.nodes[def_name] = Node(self, def_name, robot.body, "Solid", robot=robot,
+                                            link=robot.links[link])
         self._place(layout)
 
     def _static_box(self, half, pos, yaw, rgba) -> int:
@@ -126,6 +132,34 @@ class Simulator:
                                            physicsClientId=c)
         self.obstacle_bodies[ob.def_name] = body
         self.nodes[ob.def_name] = Node(self, ob.def_name, body, "Solid")
+
+    # --- the scene tree, as far as the world model goes ---------------------------------
+    def add_obstacle(self, ob: Obstacle) -> Node:
+        """Add a static obstacle now (Webots ``importMFNode``); the next reset restores the
+        world file's obstacles."""
+        if ob.def_name in self.nodes:
+            raise ValueError(f"add_obstacle: DEF name {ob.def_name!r} is already used")
+        self._add_obstacle(ob)
+        self.layout = replace(self.layout, obstacles=(*self.layout.obstacles, ob))
+        self._rebuild = True
+        return self.nodes[ob.def_name]
+
+    def remove_node(self, def_name: str) -> None:
+        """Remove an obstacle now (Webots ``Node.remove``); the next reset restores it."""
+        if def_name not in self.obstacle_bodies:
+            kind = "robot" if def_name in self.robots else "target or sub-body"
+            raise NotImplementedError(
+                f"{def_name}.remove(): only obstacles can be removed, and {def_name} is a "
+                f"{kind}; leave it out of the world file instead")
+        pb.removeBody(self.obstacle_bodies.pop(def_name), physicsClientId=self.client)
+        del self.nodes[def_name]
+        self.layout = replace(self.layout, obstacles=tuple(
+            o for o in self.layout.obstacles if o.def_name != def_name))
+        self._rebuild = True
+
+    def getRoot(self) -> SceneRoot:
+        """Webots' root node: ``getRoot().getField("children").importMFNodeFromString``."""
+        return SceneRoot(self)
 
     def _place(self, layout: Layout) -> None:
         c = self.client
@@ -166,8 +200,10 @@ class Simulator:
         if seed is not None:
             self._seed(seed)
         layout = sample_layout(self.world, self.layout_rng)
-        if [(o.def_name, o.shape, o.size) for o in layout.obstacles] != \
+        if getattr(self, "_rebuild", False) or \
+                [(o.def_name, o.shape, o.size) for o in layout.obstacles] != \
                 [(o.def_name, o.shape, o.size) for o in self.layout.obstacles]:
+            self._rebuild = False
             for name, body in self.obstacle_bodies.items():
                 pb.removeBody(body, physicsClientId=self.client)
                 del self.nodes[name]
@@ -238,3 +274,61 @@ class Simulator:
     def getFromDef(self, name: str) -> Node | None:
         """The node with this DEF name (robot, target or obstacle), or None as in Webots."""
         return self.nodes.get(name)
+
+
+_SOLID = re.compile(r"^\s*DEF\s+(?P<def>[A-Za-z_]\w*)\s+Solid\s*\{(?P<body>.*)\}\s*$", re.S)
+_NUM = r"(-?[\d.]+(?:[eE][-+]?\d+)?)"
+
+
+class SceneRoot:
+    """The root node's ``children`` field, to the extent the world model allows: static
+    box and cylinder obstacles can be imported (and removed with ``Node.remove``)."""
+
+    def __init__(self, sim: Simulator):
+        self.sim = sim
+
+    def getField(self, name: str) -> SceneRoot:
+        if name != "children":
+            raise NotImplementedError(f"getRoot().getField({name!r}): only 'children' is "
+                                      "supported (to import obstacles)")
+        return self
+
+    def importMFNodeFromString(self, position: int, text: str) -> None:
+        """``DEF NAME Solid { translation x y z [rotation 0 0 1 a] children [ Shape {
+        geometry Box { size a b c } } ] }`` or the same with ``Cylinder { height h radius
+        r }``: a static obstacle standing on the floor."""
+        self.sim.add_obstacle(parse_solid(text))
+
+    def importMFNode(self, position: int, filename: str) -> None:
+        raise NotImplementedError("importMFNode(file): .wbo files are not read; use "
+                                  "getRoot().getField('children').importMFNodeFromString(-1, "
+                                  "'DEF NAME Solid { ... }') with a Box or Cylinder")
+
+
+def parse_solid(text: str) -> Obstacle:
+    """The obstacle a minimal Webots Solid string describes (see
+    :meth:`SceneRoot.importMFNodeFromString`); anything else is a clear error."""
+    supported = ("'DEF NAME Solid { translation x y z children [ Shape { geometry Box { size "
+                 "a b c } } ] }' (or Cylinder { height h radius r })")
+    m = _SOLID.match(text)
+    if m is None:
+        raise NotImplementedError(f"importMFNodeFromString: {text[:60]!r} is not a DEF'd "
+                                  f"Solid; supported: {supported}")
+    body = m["body"]
+    t = re.search(rf"translation\s+{_NUM}\s+{_NUM}\s+{_NUM}", body)
+    x, y = (float(t[1]), float(t[2])) if t else (0.0, 0.0)
+    r = re.search(rf"rotation\s+{_NUM}\s+{_NUM}\s+{_NUM}\s+{_NUM}", body)
+    yaw = float(r[4]) * math.copysign(1.0, float(r[3])) if r and abs(float(r[3])) > 0.99 else 0.0
+    box = re.search(rf"Box\s*\{{\s*size\s+{_NUM}\s+{_NUM}\s+{_NUM}", body)
+    cyl = re.search(r"Cylinder\s*\{([^}]*)\}", body)
+    if box:
+        return Obstacle(m["def"], "box", (float(box[1]), float(box[2]), float(box[3])), (x, y),
+                        yaw)
+    if cyl:
+        h = re.search(rf"height\s+{_NUM}", cyl[1])
+        rad = re.search(rf"radius\s+{_NUM}", cyl[1])
+        if h and rad:
+            d = 2 * float(rad[1])
+            return Obstacle(m["def"], "cylinder", (d, d, float(h[1])), (x, y))
+    raise NotImplementedError(f"importMFNodeFromString: no Box or Cylinder geometry in "
+                              f"{text[:60]!r}; supported: {supported}")

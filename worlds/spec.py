@@ -115,6 +115,7 @@ class RobotSpec:
     devices: tuple[DeviceSpec, ...] = ()  # declared in the world file
     fixed_base: bool = False
     footprint: float = 0.037  # m: the radius of the disc the layout keeps clear
+    defs: tuple[tuple[str, str], ...] = ()  # (DEF name, link): sub-bodies getFromDef finds
 
 
 @dataclass(frozen=True)

@@ -1,29 +1,31 @@
-"""The deepbots CartPole controller: sends [cart position, pole angle], applies the cart
-velocity (one value in [-1, 1], in units of :data:`CART_SPEED`)."""
+"""The deepbots CartPole tutorial's robot: sends the pole angle (``polePosSensor``), drives
+``wheel1``..``wheel4`` at one velocity (an action in [-1, 1] of the wheels' maximum,
+10 rad/s)."""
 
 from __future__ import annotations
 
 from robot_controller.emitter_receiver import RobotEmitterReceiverCSV
 
-CART_SPEED = 1.0  # m/s for action 1
+WHEELS = ("wheel1", "wheel2", "wheel3", "wheel4")
 
 
 class CartPoleController(RobotEmitterReceiverCSV):
     def __init__(self):
         super().__init__()
-        self.cart = self.robot.getDevice("cart sensor")
-        self.pole = self.robot.getDevice("pole sensor")
-        self.cart.enable(self.timestep)
+        self.pole = self.robot.getDevice("polePosSensor")
         self.pole.enable(self.timestep)
-        self.motor = self.robot.getDevice("cart motor")
-        self.motor.setPosition(float("inf"))
-        self.motor.setVelocity(0.0)
+        self.wheels = [self.robot.getDevice(n) for n in WHEELS]
+        for w in self.wheels:
+            w.setPosition(float("inf"))
+            w.setVelocity(0.0)
 
     def create_message(self) -> list[float]:
-        return [self.cart.getValue(), self.pole.getValue()]
+        return [self.pole.getValue()]
 
     def use_message_data(self, message: list[float]) -> None:
-        self.motor.setVelocity(max(-1.0, min(1.0, message[0])) * CART_SPEED)
+        a = max(-1.0, min(1.0, message[0]))
+        for w in self.wheels:
+            w.setVelocity(a * w.getMaxVelocity())
 
 
 if __name__ == "__main__":

@@ -1,16 +1,13 @@
-"""The deepbots CartPole tutorial task, continuous action.
+"""The deepbots CartPole tutorial task, continuous action, on the tutorial's robot.
 
-Observation (4 float32 values in [-1, 1], the tutorial's scaling, clipped): cart
-position / 0.4, cart velocity / 0.2 m/s, pole angle / 0.23 rad, pole angular velocity
-/ 1.5 rad/s. Velocities are finite differences of the position sensors over one control
-step (0 at reset). Action: one value in [-1, 1], the cart velocity in units of
-``CART_SPEED`` (the controller clamps and scales it). Reward +1 per step. Terminated when
-the pole leans more than 15 degrees or ``|x| > 0.39`` m; the registered env truncates at
-200 steps. Each episode starts with the pole tilted by a uniform draw in ±0.05 rad from
-``np_random``.
-
-The robot's message is ``[cart position, pole angle]`` of
-:class:`~robot_controller.controllers.cartpole.CartPoleController`.
+Observation (4 float32 values in [-1, 1], the tutorial's scaling, clipped): the cart's x
+over 0.4 m and its x velocity over 0.2 m/s (the ``ROBOT`` node, privileged), the pole angle
+over 0.23 rad (the robot's message: ``polePosSensor``), and the pole end's angular velocity
+about y over 1.5 rad/s (the ``POLE_ENDPOINT`` node). Action: one value in [-1, 1], the
+wheels' velocity in units of their maximum (10 rad/s: 0.4 m/s). Reward +1 per step.
+Terminated when the pole leans more than 15 degrees or ``|x| > 0.39`` m; the registered env
+truncates at 200 steps. Each episode starts with the pole tilted by a uniform draw in
+±0.05 rad from ``np_random``.
 """
 
 from __future__ import annotations
@@ -46,19 +43,15 @@ class CartPoleTask(Task):
 
     def reset(self, env) -> None:
         pole = float(env.np_random.uniform(-0.05, 0.05))
-        env.simulator.robots[self.robot].set_joint("cart_to_pole", pole)
+        env.simulator.robots[self.robot].set_joint("pole_hinge", pole)
 
     def observe(self, env, message, previous, action):
-        if len(message) != 2:
-            raise ValueError(f"robot sent {len(message)} values, expected [cart position, "
-                             "pole angle]")
-        x, theta = message
-        dt = env.timestep / 1000.0
-        if previous is None:
-            s = CartPoleState(x, 0.0, theta, 0.0)
-        else:
-            s = CartPoleState(x, (x - previous.x) / dt, theta, (theta - previous.theta) / dt,
-                              previous.steps + 1)
+        if len(message) != 1:
+            raise ValueError(f"robot sent {len(message)} values, expected the pole angle")
+        cart = env.getFromDef(self.robot)
+        x, v = cart.getPosition()[0], cart.getVelocity()[0]
+        w = env.getFromDef("POLE_ENDPOINT").getVelocity()[4]
+        s = CartPoleState(x, v, message[0], w, 0 if previous is None else previous.steps + 1)
         obs = np.clip(np.asarray((s.x, s.v, s.theta, s.w)) / SCALE, -1.0, 1.0)
         return obs.astype(np.float32), s
 
