@@ -49,7 +49,7 @@ class RobotEmitterReceiverCSV(RobotEmitterReceiver):
     """Observations out and actions in as CSV numbers that round-trip exactly.
 
     Write ``create_message()`` (a list, tuple, numpy array or str) and
-    ``use_message_data(message)`` (receives a list of floats).
+    ``use_message_data(message)`` (receives a list of floats, and of str for words).
     """
 
     def initialize_comms(self, emitter_name: str = "emitter",
@@ -77,7 +77,7 @@ class RobotEmitterReceiverCSV(RobotEmitterReceiver):
             self.receiver.nextPacket()
             try:
                 values = parse_csv(p.payload, where=f"{self.receiver.key} from "
-                                   f"{p.sender or 'an unnamed sender'!r}")
+                                   f"{p.sender or 'an unnamed sender'!r}", words=True)
             except MalformedMessageError as e:
                 self.receiver.rejected += 1
                 self.receiver.errors.append(str(e))

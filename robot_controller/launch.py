@@ -52,6 +52,9 @@ def load_controller_class(ref: str) -> type:
     from robot_controller.emitter_receiver import RobotEmitterReceiver
 
     name = f"zenbots_controller_{Path(ref).stem}"
+    folder = str(Path(ref).resolve().parent)
+    if folder not in sys.path:
+        sys.path.insert(0, folder)  # the modules beside it (zenbots' packages are bound)
     found = runpy.run_path(ref, run_name=name)
     classes = [v for v in found.values() if isinstance(v, type)
                and issubclass(v, RobotEmitterReceiver) and v.__module__ == name]
@@ -69,13 +72,34 @@ def controller_environment(robot: str, config: TransportConfig) -> dict[str, str
             "ZENBOTS_TIMEOUT": repr(config.timeout_s)}
 
 
+PATH_VARIABLE = "ZENBOTS_PATH"  # the parent's import path, for the child's launcher
+
+
 def child_environment(extra: dict[str, str]) -> dict[str, str]:
-    """This process's environment plus ``extra``, with its import path, so the child finds
-    the same modules (the user's, beside their script, included)."""
+    """This process's environment plus ``extra``, with its import path in ``ZENBOTS_PATH``:
+    the launcher puts it first on ``sys.path`` once zenbots' own packages are bound, so the
+    child finds the user's modules and a user file named like a zenbots package (deepbots'
+    tutorial has a ``robot_controller.py``) hides nothing."""
     path = [os.getcwd() if p == "" else p for p in sys.path]
-    old = os.environ.get("PYTHONPATH")
-    return {**os.environ, **extra,
-            "PYTHONPATH": os.pathsep.join([*path, *([old] if old else [])])}
+    return {**os.environ, **extra, PATH_VARIABLE: os.pathsep.join(path)}
+
+
+def launcher_command(*args: str) -> list[str]:
+    """``python`` running :func:`main` with ``args``, without the working directory on its
+    path (``python -m`` would put it first, and a ``robot_controller.py`` there would
+    shadow the package)."""
+    boot = ("import sys; del sys.path[0]; from robot_controller.launch import main; "
+            "sys.exit(main())")
+    return [sys.executable, "-c", boot, *args]
+
+
+def _bind_paths() -> None:
+    """zenbots' packages first, then the parent's import path in front of them."""
+    import robot_controller.emitter_receiver  # noqa: F401
+    import transport  # noqa: F401
+
+    extra = [p for p in os.environ.get(PATH_VARIABLE, "").split(os.pathsep) if p]
+    sys.path[:0] = [p for p in extra if p not in sys.path]
 
 
 class ControllerProcess:
@@ -83,9 +107,9 @@ class ControllerProcess:
 
     def __init__(self, ref: str, robot: str, config: TransportConfig):
         self.ref, self.robot = ref, robot
-        self.popen = subprocess.Popen(
-            [sys.executable, "-m", "robot_controller.launch", "--ignore-sigint", ref],
-            env=child_environment(controller_environment(robot, config)))
+        self.popen = subprocess.Popen(launcher_command("--ignore-sigint", ref),
+                                      env=child_environment(controller_environment(robot,
+                                                                                   config)))
 
     @property
     def pid(self) -> int:
@@ -109,6 +133,19 @@ class ControllerProcess:
         self.join(5)
 
 
+def run_script(path: str, args: list[str] | None = None) -> None:
+    """Run a controller file as Webots does: as ``__main__``, in its own folder, with that
+    folder first on ``sys.path`` (so the modules beside it import). zenbots' packages are
+    imported already, so a file beside it named like one of them (deepbots' tutorial has a
+    ``robot_controller.py``) does not hide them."""
+    _bind_paths()
+    folder = str(Path(path).resolve().parent)
+    sys.argv = [path, *(args or [])]
+    sys.path.insert(0, folder)
+    os.chdir(folder)
+    runpy.run_path(str(Path(path).resolve()), run_name="__main__")
+
+
 def run_controller(ref: str, robot: str | None = None, config: TransportConfig | None = None,
                    ignore_sigint: bool = False) -> None:
     """Run the controller ``ref`` in this process until the simulation ends.
@@ -124,8 +161,7 @@ def run_controller(ref: str, robot: str | None = None, config: TransportConfig |
     if robot is not None and config is not None:
         os.environ.update(controller_environment(robot, config))
     if is_script(ref):
-        sys.argv = [ref]
-        runpy.run_path(ref, run_name="__main__")
+        run_script(ref)
         return
     made = _robot.created
     cls = import_ref(ref, "controller class")
@@ -140,11 +176,23 @@ def run_controller(ref: str, robot: str | None = None, config: TransportConfig |
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m robot_controller.launch",
-                                description="run a robot controller (module:Class or .py)")
-    p.add_argument("ref", help="controller 'package.module:Class' or a .py file")
+                                description="run a controller (module:Class or .py)")
+    p.add_argument("ref", help="controller 'package.module:Class', a .py file, or with "
+                               "--module a module to run as __main__")
     p.add_argument("--ignore-sigint", action="store_true", help="leave Ctrl-C to the parent")
+    p.add_argument("--module", action="store_true", help="run the module REF as a program")
+    p.add_argument("args", nargs=argparse.REMAINDER, help="the program's arguments")
     args = p.parse_args(argv)
-    run_controller(args.ref, ignore_sigint=args.ignore_sigint)
+    if args.ignore_sigint:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _bind_paths()
+    if args.module:
+        sys.argv = [args.ref, *args.args]
+        runpy.run_module(args.ref, run_name="__main__", alter_sys=True)
+    elif is_script(args.ref):
+        run_script(args.ref, args.args)
+    else:
+        run_controller(args.ref)
     return 0
 
 

@@ -134,6 +134,14 @@ class Robot:
         self._devices[name] = dev
         return dev
 
+    # Webots' per-kind getters of old (R2020a and before), as deepbots 0.1 code calls them
+    def getEmitter(self, name: str):
+        return self.getDevice(name)
+
+    getReceiver = getMotor = getPositionSensor = getDistanceSensor = getEmitter
+    getGPS = getCompass = getLidar = getTouchSensor = getCamera = getEmitter
+    getInertialUnit = getGyro = getAccelerometer = getEmitter
+
     def step(self, duration: int | None = None) -> int:
         """Send the pending commands, advance ``duration`` ms; -1 when the simulation ends."""
         ms = int(self.getBasicTimeStep()) if duration is None else int(duration)

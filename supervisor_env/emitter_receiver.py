@@ -231,22 +231,28 @@ class SupervisorEmitterReceiver(SupervisorEnv):
 
 
 class SupervisorCSV(SupervisorEmitterReceiver):
-    """Actions out and observations in as CSV numbers; floats round-trip exactly."""
+    """Actions out and observations in as CSV values: numbers as floats that round-trip
+    exactly, words (which deepbots' string messages could carry) as str."""
 
     def handle_emitter(self, action) -> None:
         self.emitter.send(format_csv(action))
 
-    def handle_receiver(self) -> list[float]:
-        """The robot's numbers for this step. A second call in the same step returns the
+    def handle_receiver(self) -> list[float | str]:
+        """The robot's values for this step. A second call in the same step returns the
         same values; a malformed message raises :class:`~transport.MalformedMessageError`
         naming the key and the robot."""
+        return self.receive_values(words=True)
+
+    def receive_values(self, words: bool) -> list:
+        """This step's message as values; without ``words`` every field must be a number."""
         key = (self.episode, self.simulator.steps)
-        if self._received is not None and self._received[0] == key:
-            return self._received[1]
-        p = self.wait_packet()
+        if self._received is not None and self._received[:2] == (key, words):
+            return self._received[3]
+        p = self._received[2] if self._received is not None and self._received[0] == key \
+            else self.wait_packet()
         values = parse_csv(p.payload, where=f"{self.receiver.key} from {p.sender!r} "
-                           f"(episode {p.episode}, step {p.step})")
-        self._received = (key, values)
+                           f"(episode {p.episode}, step {p.step})", words=words)
+        self._received = (key, words, p, values)
         return values
 
 

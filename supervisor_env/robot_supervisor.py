@@ -8,6 +8,7 @@ own process, and the simulator executes identical calls in both schemes.
 from __future__ import annotations
 
 import abc
+import os
 from pathlib import Path
 
 from robot_controller.robot import Robot
@@ -27,16 +28,25 @@ class RobotSupervisor(SupervisorEnv):
                  max_episode_steps: int | None = None):
         super().__init__(world, timestep=timestep, seed=seed, render_mode=render_mode,
                          gui=gui, max_episode_steps=max_episode_steps)
-        name = robot or self.world.robots[0].def_name
+        name = robot or os.environ.get("ZENBOTS_ROBOT") or self.world.robots[0].def_name
         if name not in self.simulator.robots:
-            raise ValueError(f"robot={name!r}: world {self.world.name!r} has no such robot")
+            raise ValueError(f"robot={name!r}: world {self.world.name!r} has no such robot; "
+                             f"its robots: {', '.join(self.simulator.robots)}")
+        self.robot_name = name
         self.host = WorldHost(self.simulator)
         self._link = LocalStepLink(self.host.round, name, self.host.clock)
-        self.robot = Robot(name, link=self._link, bus=LocalBus(f"zenbots/local/{name}"),
-                           info=self.host.info(name))
+        # The env's own handle; ``self.robot`` is the same object and yours to rebind
+        # (deepbots code assigns ``self.robot = self.getSelf()``).
+        self._local_robot = self.robot = Robot(
+            name, link=self._link, bus=LocalBus(f"zenbots/local/{name}"),
+            info=self.host.info(name))
 
     def getDevice(self, name: str):
-        return self.robot.getDevice(name)
+        return self._local_robot.getDevice(name)
+
+    def getSelf(self):
+        """This robot's node (Webots ``Supervisor.getSelf``)."""
+        return self.getFromDef(self.robot_name)
 
     @abc.abstractmethod
     def apply_action(self, action) -> None:
@@ -44,13 +54,13 @@ class RobotSupervisor(SupervisorEnv):
 
     def _begin_episode(self) -> None:
         self._link.episode = self.episode
-        self.robot.step(0)  # the reset round: pending commands applied, nothing advanced
+        self._local_robot.step(0)  # the reset round: pending commands applied, no advance
 
     def _act(self, action) -> None:
         self.apply_action(action)
 
     def _advance(self) -> None:
-        self.robot.step(self.timestep)
+        self._local_robot.step(self.timestep)
 
 
 RobotSupervisorEnv = RobotSupervisor  # deepbots 1.0 name

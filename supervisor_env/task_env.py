@@ -91,7 +91,7 @@ class TaskSupervisor(_TaskFace, SupervisorCSV):
         super()._act(self.task.command(action))
 
     def robot_message(self) -> list[float]:
-        return self.handle_receiver()
+        return self.receive_values(words=False)  # a task's message is numbers
 
 
 class TaskRobotSupervisor(_TaskFace, RobotSupervisor):
@@ -101,7 +101,7 @@ class TaskRobotSupervisor(_TaskFace, RobotSupervisor):
         w = resolve_world(world, task.default_world)
         super().__init__(w, robot=w.robot(task.robot).def_name, **kw)
         cls = load_controller_class(_controller_ref(task, w))
-        with hosting(self.robot):
+        with hosting(self._local_robot):
             self.controller = cls()
         self._bind(task)
 

@@ -63,19 +63,29 @@ def decode_packet(data: bytes, where: str = "") -> Packet:
 
 
 def format_csv(values: Iterable | str) -> str:
-    """Numbers (list, tuple, numpy array) to CSV with exact floats; a str passes through."""
+    """Values (list, tuple, numpy array) to CSV: numbers as exact floats, words as
+    themselves (as deepbots' messages were strings); a str passes through."""
     if isinstance(values, str):
         return values
     out = []
-    for v in getattr(values, "tolist", lambda: values)():
+    for i, v in enumerate(getattr(values, "tolist", lambda: values)()):
         if isinstance(v, bool):
             out.append("1" if v else "0")
         elif isinstance(v, int):
             out.append(str(v))
+        elif isinstance(v, str):
+            if "," in v or "\n" in v:
+                raise MalformedMessageError(f"cannot send value {i} ({v[:40]!r}): a word in a "
+                                            "CSV message cannot hold a comma or a newline")
+            out.append(v)
         else:
-            f = float(v)
+            try:
+                f = float(v)
+            except (TypeError, ValueError):
+                raise MalformedMessageError(f"cannot send value {i} ({v!r:.40}): expected a "
+                                            "number or a str") from None
             if not math.isfinite(f):
-                raise MalformedMessageError(f"cannot send non-finite value {f!r}")
+                raise MalformedMessageError(f"cannot send value {i}: {f!r} is not finite")
             out.append(repr(f))
     return ",".join(out)
 
@@ -85,14 +95,20 @@ def as_values(values: Iterable | str) -> list[float]:
     in-process message: the single-process scheme hands it over directly)."""
     if isinstance(values, (str, bytes)):
         return parse_csv(values)
-    out = [float(v) for v in getattr(values, "tolist", lambda: values)()]
+    try:
+        out = [float(v) for v in getattr(values, "tolist", lambda: values)()]
+    except (TypeError, ValueError):
+        return parse_csv(format_csv(values))  # words, or a bad value: the codec names it
     if not math.isfinite(sum(out)):  # a NaN or an inf anywhere makes the sum one
         raise MalformedMessageError(f"cannot send non-finite values {out!r:.80}")
     return out
 
 
-def parse_csv(text: str | bytes, expected: int | None = None, where: str = "") -> list[float]:
-    """CSV of finite numbers to floats; raises :class:`MalformedMessageError` naming the problem."""
+def parse_csv(text: str | bytes, expected: int | None = None, where: str = "",
+              words: bool = False) -> list[float | str]:
+    """CSV to floats; with ``words`` a field that is not a number stays a str. Raises
+    :class:`MalformedMessageError` naming the problem (a non-number without ``words``, a
+    NaN or an infinity)."""
     ctx = f" on {where}" if where else ""
     if isinstance(text, bytes):
         try:
@@ -108,6 +124,9 @@ def parse_csv(text: str | bytes, expected: int | None = None, where: str = "") -
         try:
             v = float(f)
         except ValueError:
+            if words:
+                out.append(f)
+                continue
             raise MalformedMessageError(f"field {i} of message{ctx} is not a number: {f[:40]!r}") \
                 from None
         if not math.isfinite(v):

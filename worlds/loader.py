@@ -242,7 +242,7 @@ def _script(t: _Table, k: str, pattern: re.Pattern, what: str) -> str | None:
 
 def _robot(t: _Table) -> RobotSpec:
     t.check_keys(("def", "model", "urdf", "position", "yaw_deg", "controller", "external",
-                  "lidar", "device", "fixed_base", "footprint", "defs"))
+                  "lidar", "device", "fixed_base", "footprint", "defs", "supervisor"))
     has_urdf = "urdf" in t.data
     models = ", ".join(repr(m) for m in MODELS) + " or a RobotModel class 'module:Class'"
     model = t.string("model", "urdf" if has_urdf else _MISSING, pattern=_MODEL,
@@ -291,6 +291,7 @@ def _robot(t: _Table) -> RobotSpec:
         t.boolean("external", False),
         _lidar(t.table("lidar", None)),
         urdf=urdf, devices=devices, fixed_base=fixed, footprint=float(footprint), defs=defs,
+        supervisor=t.boolean("supervisor", False),
     )
 
 
@@ -490,6 +491,13 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
         randomization=_randomization(top.table("randomize", None), arena),
     )
     _check_names(top, world)
+    owners = [i for i, r in enumerate(world.robots) if r.supervisor]
+    if len(owners) > 1:
+        top.fail(f"robot[{owners[1]}].supervisor", "a second robot with supervisor = true",
+                 "one robot whose controller owns the physics")
+    if owners and world.robots[owners[0]].controller is None:
+        top.fail(f"robot[{owners[0]}].controller", "missing for the supervisor robot",
+                 "the robot-supervisor controller: a .py file or 'module:Class'")
     _check_layout(top, world)
     return world
 

@@ -116,6 +116,7 @@ class RobotSpec:
     fixed_base: bool = False
     footprint: float = 0.037  # m: the radius of the disc the layout keeps clear
     defs: tuple[tuple[str, str], ...] = ()  # (DEF name, link): sub-bodies getFromDef finds
+    supervisor: bool = False  # its controller owns the physics (the robot-supervisor scheme)
 
 
 @dataclass(frozen=True)

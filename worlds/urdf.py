@@ -46,12 +46,16 @@ class UrdfInfo:
         return [j.name for j in self.joints if j.type in MOVING]
 
 
+BUNDLED = Path(__file__).parent / "data"  # the bundled worlds' folder: "models/arm2.urdf"
+
+
 def resolve_urdf(ref: str, base_dir: Path | None) -> Path | None:
-    """The file ``ref`` names: relative to ``base_dir`` (the world file's folder), absolute,
-    or inside pybullet_data; None if none exists (pybullet_data may not be installed)."""
+    """The file ``ref`` names: absolute, relative to ``base_dir`` (the world file's folder),
+    to the working directory, to the bundled worlds' folder (``models/...``), or inside
+    pybullet_data; None if none exists (pybullet_data may not be installed)."""
     p = Path(ref)
     for candidate in ([p] if p.is_absolute() else [*(
-            [base_dir / p] if base_dir is not None else []), Path.cwd() / p]):
+            [base_dir / p] if base_dir is not None else []), Path.cwd() / p, BUNDLED / p]):
         if candidate.is_file():
             return candidate.resolve()
     try:

@@ -1,12 +1,17 @@
-"""``zenbots run WORLD``: Webots' process model. Every controller the world file names runs
-as its own program, the supervisor's included, and they meet over zenoh.
+"""``zenbots run WORLD``: Webots' process model, as pressing play does. Every controller the
+world file names runs as its own program, and they meet over zenoh.
 
-The supervisor's controller (``[supervisor] controller``, a module run with ``python -m``
-or a ``.py`` script) gets the world in ``ZENBOTS_WORLD`` and its listening endpoint in
-``ZENBOTS_LISTEN``, so an env it builds with no world argument is that world and finds the
-robot controllers already started. Each robot's controller (``[[robot]] controller``)
-joins it as ``zenbots robot`` would. The run ends with the supervisor; the robots are then
-told the end (or see it go), and any that lingers is killed.
+- The emitter-receiver scheme: the supervisor's controller (``[supervisor] controller``, a
+  module run with ``python -m`` or a ``.py`` file) owns the physics. It gets the world in
+  ``ZENBOTS_WORLD`` and its listening endpoint in ``ZENBOTS_LISTEN``, so an env it builds
+  with no world argument is that world and finds the robot controllers already started;
+  each robot's controller (``[[robot]] controller``) joins it as ``zenbots robot`` would.
+- The robot-supervisor scheme: a robot with ``supervisor = true`` owns the physics; its
+  controller runs alone (``ZENBOTS_WORLD``, and ``ZENBOTS_ROBOT`` naming it).
+
+A ``.py`` controller runs in its own folder, as Webots runs one. The run ends when the
+physics owner's program ends; the robots are then told the end (or see it go), and any that
+lingers is killed.
 """
 
 from __future__ import annotations
@@ -14,41 +19,56 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from robot_controller.launch import ControllerProcess, child_environment, is_script
+from robot_controller.launch import (
+    ControllerProcess,
+    child_environment,
+    is_script,
+    launcher_command,
+)
 from transport import TransportConfig
 from worlds.loader import load_world
 
 JOIN_S = 60.0  # a robot started beside its supervisor waits this long for the hello
 
 
-def supervisor_command(ref: str, args: list[str]) -> list[str]:
-    return [sys.executable, ref, *args] if is_script(ref) else [sys.executable, "-m", ref,
-                                                                 *args]
+def program_command(ref: str, args: list[str]) -> list[str]:
+    """How to run a supervisor's (or supervisor robot's) program: a ``.py`` file through
+    the launcher (its folder, zenbots' packages bound first), a module with ``-m``, a
+    ``module:Class`` controller through the launcher."""
+    if is_script(ref) or ":" in ref:
+        return launcher_command(ref, *args)
+    return launcher_command("--module", ref, *args)
 
 
 def run_world(world_ref: str, args: list[str], timeout: float | None = None) -> int:
-    """Run the world's supervisor and robot controllers to the end; the supervisor's exit
-    code (a robot that fails makes it 1 if the supervisor did not fail)."""
+    """Run the world's programs to the end; the physics owner's exit code (a robot that
+    fails makes it 1 if the owner did not fail; 124 after ``timeout``)."""
     world = load_world(world_ref)
-    if world.supervisor_controller is None:
-        raise ValueError(f"world {world.name!r} names no supervisor controller; set "
-                         f"[supervisor] controller = 'package.module' or 'file.py' in "
-                         f"{world.path}")
+    path = str(world.path.resolve())
+    owner = next((r for r in world.robots if r.supervisor), None)
     cfg = TransportConfig.listener()
-    variables = {"ZENBOTS_WORLD": str(world.path), "ZENBOTS_LISTEN": ",".join(cfg.listen),
-                 "ZENBOTS_RUN_ID": cfg.run_id}
-    sup = subprocess.Popen(supervisor_command(world.supervisor_controller, args),
-                           env=child_environment(variables))
+    if owner is not None:
+        main = program_command(owner.controller, args)
+        variables = {"ZENBOTS_WORLD": path, "ZENBOTS_ROBOT": owner.def_name}
+    elif world.supervisor_controller is not None:
+        main = program_command(world.supervisor_controller, args)
+        variables = {"ZENBOTS_WORLD": path, "ZENBOTS_LISTEN": ",".join(cfg.listen),
+                     "ZENBOTS_RUN_ID": cfg.run_id}
+    else:
+        raise ValueError(f"world {world.name!r} names no supervisor controller; set "
+                         f"[supervisor] controller = 'package.module' or 'file.py', or "
+                         f"supervisor = true on a robot, in {world.path}")
+    sup = subprocess.Popen(main, env=child_environment(variables))
     robots: dict[str, ControllerProcess] = {}
     connector = TransportConfig(cfg.run_id, connect=cfg.listen, timeout_s=JOIN_S)
     try:
         for r in world.robots:
-            if r.controller is not None and not r.external:
+            if owner is None and r.controller is not None and not r.external:
                 robots[r.def_name] = ControllerProcess(r.controller, r.def_name, connector)
         try:
             code = sup.wait(timeout)
         except subprocess.TimeoutExpired:
-            print(f"zenbots run: the supervisor did not end within {timeout:g} s; stopped",
+            print(f"zenbots run: the physics owner did not end within {timeout:g} s; stopped",
                   file=sys.stderr)
             code = 124
     finally:

@@ -1,0 +1,296 @@
+"""deepbots' classes with deepbots' semantics, as a layer over zenbots' gymnasium classes.
+
+A deepbots program ports by changing ``from deepbots...`` into ``from zenbots.deepbots...``
+and ``gym`` into ``gymnasium``. Inside this package:
+
+- ``step(action)`` returns deepbots' ``(observation, reward, done, info)``, ``reset()``
+  returns ``get_default_observation()`` (the real first observation when that is not
+  written), and ``info`` is what ``get_info`` returned (``None`` included);
+- spaces may be ints (``observation_space = 4``), as deepbots never checked them;
+- CSV messages are lists of str, as deepbots split them;
+- the 1.0 robots *are* Robots (``self.getDevice``, ``self.step``), the 0.1 ones hold
+  ``self.robot``; ``self.supervisor`` of the 0.1 supervisors answers Webots' supervisor
+  calls and ``step(ms)``;
+- ``timestep`` (1.0) and ``time_step=`` (0.1), ``get_timestep()``, ``getSelf()``,
+  ``simulationReset()``, ``simulationResetPhysics()`` and ``render(mode=)``.
+
+What zenbots does better stays: the observation ``step(a)`` returns reflects ``a`` (no
+delay), nothing stale is read after a reset, and the simulation ending returns instead of
+calling ``exit()``. The robot's loop emits after stepping and applies the action before the
+next step; deepbots' received first and emitted second, one step late.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Iterable
+
+from robot_controller.emitter_receiver import RobotEmitterReceiver as _NativeRobotER
+from supervisor_env.emitter_receiver import SupervisorEmitterReceiver as _NativeSupER
+from supervisor_env.env import SupervisorEnv as _NativeEnv
+from supervisor_env.robot_supervisor import RobotSupervisor as _NativeRobotSup
+from transport import MalformedMessageError
+
+
+def _deprecated_get_timestep(self) -> int:
+    warnings.warn("get_timestep is deprecated, use .timestep instead", DeprecationWarning,
+                  stacklevel=2)
+    return self.timestep
+
+
+def _csv(values, what: str) -> str:
+    """deepbots' CSV: ``",".join(map(str, values))``, or a str as it is."""
+    if isinstance(values, str):
+        return values
+    if not isinstance(values, Iterable):
+        raise TypeError(f"{what} must be a comma-separated str or an iterable of values, "
+                        f"got {type(values).__name__}")
+    parts = [str(v) for v in getattr(values, "tolist", lambda: values)()]
+    for i, p in enumerate(parts):
+        if "," in p:
+            raise MalformedMessageError(f"{what}: value {i} ({p[:40]!r}) holds a comma")
+    return ",".join(parts)
+
+
+class _Simulation:
+    """``self.supervisor`` of the 0.1 supervisors: Webots' supervisor calls on the env's
+    world, and ``step(ms)``, which advances it in lockstep with the controllers."""
+
+    def __init__(self, env):
+        self._env = env
+
+    def step(self, ms: int | None = None) -> int:
+        return self._env._simulation_step(ms)
+
+    def __getattr__(self, name: str):
+        env = self.__dict__["_env"]
+        for owner in (env, env.simulator):
+            if hasattr(owner, name):
+                return getattr(owner, name)
+        raise AttributeError(f"supervisor.{name}: zenbots has no such Webots supervisor call; "
+                             "see the migration guide (docs/deepbots.md) for what exists")
+
+
+class _DeepbotsFace:
+    """deepbots' step, reset and helper calls over a zenbots env."""
+
+    get_timestep = _deprecated_get_timestep
+
+    def _init_face(self) -> None:
+        self.supervisor = _Simulation(self)  # the 0.1 name of the supervisor
+
+    @property
+    def timestep(self) -> int:
+        return self._timestep
+
+    @timestep.setter
+    def timestep(self, value) -> None:
+        self._timestep = int(value)
+
+    # --- deepbots' gym-era API -------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """The world back to its initial state; deepbots returns
+        ``get_default_observation()``."""
+        import gymnasium as gym
+
+        gym.Env.reset(self, seed=seed)
+        self.simulator.reset(seed, sense=False)
+        self.randomize_episode()
+        self.episode += 1
+        self.episode_steps = 0
+        self._begin_episode()
+        default = getattr(self, "get_default_observation", None)
+        try:
+            return default()
+        except NotImplementedError:
+            return self.get_observations()
+
+    def get_default_observation(self):
+        raise NotImplementedError
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = _NativeEnv.step(self, action)
+        return obs, reward, terminated or truncated, info
+
+    def _info(self):
+        return self.get_info()  # deepbots hands back what get_info returns, None included
+
+    def is_done(self) -> bool:
+        raise NotImplementedError
+
+    def get_info(self):
+        raise NotImplementedError
+
+    def render(self, mode: str = "human"):
+        """``"rgb_array"``: a top view; ``"human"``: nothing (zenbots is headless; pass
+        ``gui=True`` to the env for a window)."""
+        if mode == "rgb_array":
+            return self.simulator.render()
+        if mode != "human":
+            raise ValueError(f"render(mode={mode!r}): expected 'human' or 'rgb_array'")
+        return None
+
+    # --- Webots supervisor calls -------------------------------------------------------
+    def simulationReset(self) -> None:
+        """Webots' ``simulationReset``: the world as the world file declares it, with the
+        controllers brought along (a new episode, as ``reset()`` starts)."""
+        self.reset()
+
+    def simulationResetPhysics(self) -> None:
+        """Webots' ``simulationResetPhysics``: every body and joint at rest."""
+        for name in self.simulator.robots:
+            self.simulator.getFromDef(name).resetPhysics()
+
+    def getRoot(self):
+        return self.simulator.getRoot()
+
+    def _simulation_step(self, ms: int | None) -> int:
+        ms = int(self.timestep if ms is None else ms)
+        saved, self._timestep = self._timestep, ms
+        try:
+            self._advance()
+        finally:
+            self._timestep = saved
+        return 0
+
+
+class DeepbotsSupervisorEnv(_DeepbotsFace, _NativeEnv):
+    """deepbots' base supervisor: write ``step`` (advance with ``self.supervisor.step``),
+    ``get_observations``, ``get_reward``, ``is_done``, ``get_info``."""
+
+    def __init__(self, timestep: int | None = None, *, time_step: int | None = None,
+                 world=None, **kw):
+        _NativeEnv.__init__(self, world, timestep=timestep or time_step, **kw)
+        self._init_face()
+
+    def step(self, action):
+        raise NotImplementedError("DeepbotsSupervisorEnv.step: write it (deepbots' base "
+                                  "class leaves it to you), or use CSVSupervisorEnv or "
+                                  "RobotSupervisorEnv")
+
+
+class EmitterReceiverSupervisorEnv(_DeepbotsFace, _NativeSupER):
+    """deepbots' emitter-receiver supervisor; write ``handle_emitter`` and
+    ``handle_receiver`` (or use :class:`CSVSupervisorEnv`)."""
+
+    def __init__(self, emitter_name: str = "emitter", receiver_name: str = "receiver",
+                 timestep: int | None = None, *, time_step: int | None = None, world=None,
+                 **kw):
+        _NativeSupER.__init__(self, world, emitter_name, receiver_name, timestep or time_step,
+                              **kw)
+        self._init_face()
+
+
+class CSVSupervisorEnv(EmitterReceiverSupervisorEnv):
+    """Actions out as ``",".join(map(str, action))``; the robot's message in as a list of
+    str (this step's, never an older one)."""
+
+    def handle_emitter(self, action) -> None:
+        self.emitter.send(_csv(action, "the action"))
+
+    def handle_receiver(self) -> list[str]:
+        key = (self.episode, self.simulator.steps)
+        if self._received is not None and self._received[0] == key:
+            return self._received[1]
+        p = self.wait_packet()
+        try:
+            text = p.payload.decode("utf-8")
+        except UnicodeDecodeError as e:
+            raise MalformedMessageError(f"message from {p.sender!r} (episode {p.episode}, "
+                                        f"step {p.step}) is not UTF-8: {e}") from None
+        self._received = (key, text.split(","))
+        return self._received[1]
+
+
+class RobotSupervisorEnv(_DeepbotsFace, _NativeRobotSup):
+    """deepbots' robot-supervisor: one program is the robot and the supervisor; write
+    ``apply_action`` and the task methods. ``self.robot`` is yours to rebind."""
+
+    def __init__(self, timestep: int | None = None, *, time_step: int | None = None,
+                 world=None, **kw):
+        _NativeRobotSup.__init__(self, world, timestep or time_step, **kw)
+        self._init_face()
+
+
+# --- the robots --------------------------------------------------------------------------
+class _RobotFace:
+    get_timestep = _deprecated_get_timestep
+
+    @property
+    def timestep(self) -> int:
+        return self._timestep
+
+    @timestep.setter
+    def timestep(self, value) -> None:
+        self._timestep = int(value)
+
+
+class EmitterReceiverRobot(_RobotFace, _NativeRobotER):
+    """deepbots 1.0's robot, which *is* a Webots Robot: ``self.getDevice``, ``self.step``
+    and every other Robot call are the robot's."""
+
+    def __init__(self, emitter_name: str = "emitter", receiver_name: str = "receiver",
+                 timestep: int | None = None):
+        _NativeRobotER.__init__(self, emitter_name, receiver_name, timestep)
+
+    def __getattr__(self, name: str):
+        robot = self.__dict__.get("robot")
+        if robot is None or name.startswith("__"):
+            raise AttributeError(name)
+        return getattr(robot, name)
+
+    def initialize_comms(self, emitter_name: str, receiver_name: str):
+        raise NotImplementedError
+
+    def handle_emitter(self) -> None:
+        raise NotImplementedError
+
+    def handle_receiver(self) -> None:
+        raise NotImplementedError
+
+
+class _CSVRobot:
+    def initialize_comms(self, emitter_name: str = "emitter", receiver_name: str = "receiver"):
+        emitter = self.robot.getDevice(emitter_name)
+        receiver = self.robot.getDevice(receiver_name)
+        receiver.enable(self.timestep)
+        return emitter, receiver
+
+    def handle_emitter(self) -> None:
+        self.emitter.send(_csv(self.create_message(), "create_message()"))
+
+    def handle_receiver(self) -> None:
+        """Every queued message, in order, as a list of str."""
+        while self.receiver.getQueueLength():
+            text = self.receiver.getString()
+            self.receiver.nextPacket()
+            self.use_message_data(text.split(","))
+
+    def create_message(self):
+        raise NotImplementedError
+
+    def use_message_data(self, message: list[str]) -> None:
+        raise NotImplementedError
+
+
+class CSVRobot(_CSVRobot, EmitterReceiverRobot):
+    """deepbots 1.0's CSV robot: ``create_message()`` returns a list (tuple, numpy array)
+    or a str; ``use_message_data`` receives a list of str."""
+
+
+class RobotEmitterReceiver(_RobotFace, _NativeRobotER):
+    """deepbots 0.1's robot controller, which holds its Webots Robot in ``self.robot``."""
+
+
+class RobotEmitterReceiverCSV(_CSVRobot, RobotEmitterReceiver):
+    """deepbots 0.1's CSV robot controller (messages are lists of str)."""
+
+
+# --- deepbots 0.1 names of the supervisors -----------------------------------------------
+class SupervisorEnv(DeepbotsSupervisorEnv):
+    """deepbots 0.1's base supervisor (``self.supervisor`` is the Webots supervisor)."""
+
+
+SupervisorEmitterReceiver = EmitterReceiverSupervisorEnv
+SupervisorCSV = CSVSupervisorEnv
+RobotSupervisor = RobotSupervisorEnv

@@ -1,0 +1,1 @@
+from zenbots.deepbots._classes import RobotEmitterReceiver  # noqa: F401

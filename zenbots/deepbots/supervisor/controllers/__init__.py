@@ -1,0 +1,1 @@
+"""deepbots.supervisor.controllers: 1.0 and 0.1 module paths."""

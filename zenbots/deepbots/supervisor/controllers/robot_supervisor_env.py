@@ -1,0 +1,1 @@
+from zenbots.deepbots._classes import RobotSupervisorEnv  # noqa: F401

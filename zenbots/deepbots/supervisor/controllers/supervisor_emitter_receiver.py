@@ -1,0 +1,1 @@
+from zenbots.deepbots._classes import SupervisorCSV, SupervisorEmitterReceiver  # noqa: F401

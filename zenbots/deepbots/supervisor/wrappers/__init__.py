@@ -1,0 +1,1 @@
+"""deepbots' wrappers: KeyboardPrinter, TensorboardLogger."""
