@@ -368,3 +368,17 @@ def test_devices_read_through_the_controller_api_in_one_process():
         assert env.getDevice("left wheel motor").getNodeType() == "RotationalMotor"
     finally:
         env.close()
+
+
+def test_a_world_file_renames_a_models_devices(tmp_path):
+    text = load_world("nav_fixed_empty").path.read_text().replace(
+        'model = "epuck"', 'model = "epuck"\nrename = { ps0 = "ds0", "left wheel motor" = "left"}')
+    p = tmp_path / "w.toml"
+    p.write_text(text)
+    with Simulator(load_world(p), seed=0) as s:
+        devices = s.robots["EPUCK"].devices
+        assert "ds0" in devices and "left" in devices and "ps0" not in devices
+        assert "left" in s.robots["EPUCK"].motors
+    p.write_text(text.replace('ps0 = "ds0"', 'ps9 = "x"'))
+    with pytest.raises(WorldError, match=r"robot\[0\]\.rename\.ps9: no such device.*ps0, ps1"):
+        load_world(p)

@@ -242,7 +242,8 @@ def _script(t: _Table, k: str, pattern: re.Pattern, what: str) -> str | None:
 
 def _robot(t: _Table) -> RobotSpec:
     t.check_keys(("def", "model", "urdf", "position", "yaw_deg", "controller", "external",
-                  "lidar", "device", "fixed_base", "footprint", "defs", "supervisor"))
+                  "lidar", "device", "fixed_base", "footprint", "defs", "supervisor",
+                  "rename"))
     has_urdf = "urdf" in t.data
     models = ", ".join(repr(m) for m in MODELS) + " or a RobotModel class 'module:Class'"
     model = t.string("model", "urdf" if has_urdf else _MISSING, pattern=_MODEL,
@@ -291,8 +292,30 @@ def _robot(t: _Table) -> RobotSpec:
         t.boolean("external", False),
         _lidar(t.table("lidar", None)),
         urdf=urdf, devices=devices, fixed_base=fixed, footprint=float(footprint), defs=defs,
-        supervisor=t.boolean("supervisor", False),
+        supervisor=t.boolean("supervisor", False), rename=_rename(t, cls, model, devices),
     )
+
+
+def _rename(t: _Table, cls, model: str, devices) -> tuple[tuple[str, str], ...]:
+    """``rename = { "ps0" = "ds0" }``: the world's names for a model's devices, so a Webots
+    robot's controller keeps its names."""
+    table = t.table("rename", None)
+    if table is None:
+        return ()
+    probe = RobotSpec("PROBE", model, (0.0, 0.0), devices=devices)
+    known = [d.name for d in cls(probe).devices()]
+    out = []
+    for old, new in table.data.items():
+        if old not in known:
+            table.fail(old, "no such device on the model", "one of " + ", ".join(known))
+        if not isinstance(new, str) or not new:
+            table.fail(old, f"got {new!r}", "the new name, a non-empty string")
+        out.append((old, new))
+    names = [dict(out).get(n, n) for n in known]
+    dup = {n for n in names if names.count(n) > 1}
+    if dup:
+        table.fail("", f"two devices would be named {', '.join(sorted(dup))}", "unique names")
+    return tuple(out)
 
 
 def _defs(t: _Table | None, info: UrdfInfo | None) -> tuple[tuple[str, str], ...]:

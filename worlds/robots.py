@@ -13,7 +13,7 @@ from __future__ import annotations
 import base64
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pybullet as pb
@@ -75,8 +75,9 @@ class SimRobot:
         self._touching = False
         self._load()
         self.model.configure(self)
+        names = dict(spec.rename)
         for d in model.devices():
-            self._add_device(d)
+            self._add_device(replace(d, name=names.get(d.name, d.name)))
 
     # --- the body --------------------------------------------------------------
     def _load(self) -> None:

@@ -117,6 +117,7 @@ class RobotSpec:
     footprint: float = 0.037  # m: the radius of the disc the layout keeps clear
     defs: tuple[tuple[str, str], ...] = ()  # (DEF name, link): sub-bodies getFromDef finds
     supervisor: bool = False  # its controller owns the physics (the robot-supervisor scheme)
+    rename: tuple[tuple[str, str], ...] = ()  # (model's device name, the world's name)
 
 
 @dataclass(frozen=True)
