@@ -105,14 +105,15 @@ def test_csv_robot_accepts_lists_tuples_arrays_and_str(local_robot, message, tex
 
 
 def test_csv_robot_drains_the_queue_parses_floats_and_skips_malformed(local_robot):
+    """Numbers arrive as floats and words as words; a non-finite value is skipped, named."""
     robot, _, bus, _ = local_robot
     ctrl = _Csv(robot, [0.0])
     tx = Emitter(bus, node="supervisor")
-    for text in ("0.25,-1", "1,two", "0.5,0.5"):
+    for text in ("0.25,-1", "1,two", "1,nan", "0.5,0.5"):
         tx.send(text)
     ctrl.emitter.send("own packet")  # a node never hears its own emitter
     ctrl.handle_receiver()
-    assert ctrl.got == [[0.25, -1.0], [0.5, 0.5]]
+    assert ctrl.got == [[0.25, -1.0], [1.0, "two"], [0.5, 0.5]]
     assert ctrl.receiver.getQueueLength() == 0 and ctrl.receiver.rejected == 1
     assert "field 1" in ctrl.receiver.errors[-1] and "'supervisor'" in ctrl.receiver.errors[-1]
 

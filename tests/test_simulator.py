@@ -101,16 +101,20 @@ def test_generated_obstacles_rebuild_on_reset():
 
 
 def test_cartpole_world():
+    """The tutorial's cart: 4 cm wheels at 5 rad/s roll it 0.2 m/s along -x (Webots' hinge
+    axes), and the pole lags it."""
     with Simulator(load_world("cartpole")) as sim:
         robot = sim.robots["ROBOT"]
-        robot.enabled.update(["cart sensor", "pole sensor"])
+        robot.enabled.add("polePosSensor")
         sim.reset(seed=0)
-        assert robot.readings == {"cart sensor": 0.0, "pole sensor": 0.0}
-        robot.set_motor("cart motor", math.inf, 1.0)
+        assert robot.readings == {"polePosSensor": 0.0}
+        for i in range(1, 5):
+            robot.set_motor(f"wheel{i}", math.inf, 5.0)
         for _ in range(10):
             sim.step()
-        assert robot.readings["cart sensor"] == pytest.approx(0.32, abs=0.02)
-        assert robot.readings["pole sensor"] < -1e-3  # the pole lags the cart
+        x = sim.getFromDef("ROBOT").getPosition()[0]
+        assert x == pytest.approx(-0.2 * 0.32, abs=0.01)
+        assert robot.readings["polePosSensor"] < -1e-3  # the pole lags the cart
 
 
 def test_gui_without_display_is_a_clear_error(monkeypatch):

@@ -85,7 +85,7 @@ def format_csv(values: Iterable | str) -> str:
                 raise MalformedMessageError(f"cannot send value {i} ({v!r:.40}): expected a "
                                             "number or a str") from None
             if not math.isfinite(f):
-                raise MalformedMessageError(f"cannot send value {i}: {f!r} is not finite")
+                raise MalformedMessageError(f"cannot send value {i}: {f!r} is non-finite")
             out.append(repr(f))
     return ",".join(out)
 
