@@ -15,12 +15,14 @@ $(STAMP): pyproject.toml
 
 DEMO := runs/demo
 
-# A short two-process DDPG training of nav_random_empty, then its evaluation, plot and GIF.
+# A short two-process training of nav_random_empty with Table 2's tuned recipe (8,000 steps,
+# about 80 s here; 100 % success on 20 fresh episodes for seeds 0, 1 and 2, docs/results/demo.md),
+# then its evaluation, plot and GIF.
 demo: $(STAMP)
 	rm -rf $(DEMO)
-	$(BIN)/zenbots train --world nav_random_empty --steps 6000 --seed 1 --out $(DEMO) \
-		--eval-every 3000 --eval-episodes 5 --max-episode-steps 300
-	$(BIN)/zenbots eval --run $(DEMO) --episodes 10
+	$(BIN)/zenbots train --world nav_random_empty --recipe tuned --steps 8000 --seed 1 \
+		--out $(DEMO) --eval-every 4000 --eval-episodes 5
+	$(BIN)/zenbots eval --run $(DEMO) --episodes 20
 	$(BIN)/zenbots plot --run $(DEMO) --out $(DEMO)/curves.png
 	$(BIN)/zenbots render --run $(DEMO) --out $(DEMO)/episode.gif
 	@echo "demo done: learning curves in $(DEMO)/curves.png, an episode in $(DEMO)/episode.gif,"
