@@ -20,28 +20,35 @@ def eval_seed(seed: int, episode: int) -> int:
 
 
 def evaluate(policy: Callable[[np.ndarray], np.ndarray], env, episodes: int, seed: int = 0,
-             on_step: Callable | None = None) -> dict:
+             meter=None) -> dict:
     """Run ``episodes`` episodes with the deterministic ``policy``; outcome rates and means.
 
     An episode is a success when its last info says ``success``, a collision when it says
-    ``collision``, and a timeout when it was truncated.
+    ``collision``, and a timeout when it was truncated. A ``meter`` measures more: its
+    ``reset(env, info)``, ``step(env, info)`` and ``end(info, steps)`` see every episode,
+    and its ``result()`` joins the returned dict.
     """
     returns, steps, success, collision, timeout = [], [], 0, 0, 0
     for i in range(episodes):
         obs, info = env.reset(seed=eval_seed(seed, i))
+        if meter is not None:
+            meter.reset(env, info)
         total, n = 0.0, 0
         while True:
             obs, r, terminated, truncated, info = env.step(policy(obs))
             total, n = total + r, n + 1
-            if on_step is not None:
-                on_step(env, info)
+            if meter is not None:
+                meter.step(env, info)
             if terminated or truncated:
                 break
+        if meter is not None:
+            meter.end(info, n)
         returns.append(total)
         steps.append(n)
         success += bool(info.get("success", False))
-        collision += bool(info.get("collision", False))
-        timeout += bool(truncated)
-    return {"episodes": episodes, "success_rate": success / episodes,
-            "collision_rate": collision / episodes, "timeout_rate": timeout / episodes,
-            "mean_return": float(np.mean(returns)), "mean_episode_steps": float(np.mean(steps))}
+        collision += bool(info.get("collision", False)) and not info.get("success", False)
+        timeout += bool(truncated) and not (info.get("success") or info.get("collision"))
+    out = {"episodes": episodes, "success_rate": success / episodes,
+           "collision_rate": collision / episodes, "timeout_rate": timeout / episodes,
+           "mean_return": float(np.mean(returns)), "mean_episode_steps": float(np.mean(steps))}
+    return {**out, **meter.result()} if meter is not None else out

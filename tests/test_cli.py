@@ -13,7 +13,9 @@ def test_worlds_json_lists_the_bundled_worlds(capsys):
     assert {r["name"] for r in rows} == {"nav_fixed_empty", "nav_random_empty",
                                          "nav_fixed_obstacles", "nav_random_obstacles",
                                          "nav_all_random", "cartpole", "nav_unseen_more",
-                                         "nav_unseen_large", "lidar_nav", "arm_reach"}
+                                         "nav_unseen_large", "lidar_nav", "arm_reach",
+                                         "nav_detour_wall", "nav_detour_utrap",
+                                         "nav_detour_packed"}
     for r in rows:
         assert set(r) == {"name", "description", "path"} and r["description"]
         assert r["path"].endswith(f"{r['name']}.toml")
@@ -22,7 +24,7 @@ def test_worlds_json_lists_the_bundled_worlds(capsys):
 def test_worlds_plain_listing(capsys):
     assert main(["worlds"]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
-    assert len(lines) == 10 and lines[0].split()[0] == "arm_reach"
+    assert len(lines) == 13 and lines[0].split()[0] == "arm_reach"
 
 
 def test_sim_reports_what_happened(capsys):
@@ -46,4 +48,4 @@ def test_bad_world_and_arguments_are_clear_errors(capsys):
 def test_console_entry_point_runs():
     out = subprocess.run([sys.executable, "-m", "zenbots", "worlds", "--json"],
                          capture_output=True, text=True, timeout=60, check=True).stdout
-    assert len(json.loads(out)) == 10
+    assert len(json.loads(out)) == 13

@@ -159,3 +159,12 @@ def test_resume_keeps_an_ablation_recipes_settings(tmp_path, capsys):
     assert ck["ddpg"]["obs_norm"] is True and ck["step"] == 200
     assert main(["eval", "--run", str(obs_norm), "--episodes", "1", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["episodes"] == 1
+
+
+def test_eval_reports_path_metrics_and_takes_a_step_limit(run, capsys):
+    assert main(["eval", "--run", str(run), "--episodes", "2", "--json",
+                 "--max-episode-steps", "5"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert "mean_steps_to_target" in out and "path_ratio" in out
+    assert out["mean_episode_steps"] <= 5 and out["timeout_rate"] + out["success_rate"] + \
+        out["collision_rate"] == pytest.approx(1.0)

@@ -146,14 +146,15 @@ def _cmd_train(args: argparse.Namespace) -> int:
 
 
 def _cmd_eval(args: argparse.Namespace) -> int:
-    from agents.evaluate import evaluate
+    from zenbots.evaluation import evaluate_policy
     from zenbots.runs import RunSpec, load_agent
 
     spec = RunSpec.load(Path(args.run))
-    env = spec.make_env(args.world, args.scheme)
+    extra = {"max_episode_steps": args.max_episode_steps} if args.max_episode_steps else {}
+    env = spec.make_env(args.world, args.scheme, **extra)
     try:
         agent, path, step = load_agent(Path(args.run), env, args.checkpoint)
-        result = evaluate(agent.act, env, args.episodes, args.seed)
+        result = evaluate_policy(agent.act, env, args.episodes, args.seed)
     finally:
         env.close()
     result.update(world=args.world or spec.world, checkpoint=str(path), trained_steps=step)
@@ -288,7 +289,10 @@ def build_parser() -> argparse.ArgumentParser:
     e = sub.add_parser("eval", help="evaluate a run's policy without noise on fresh seeds")
     e.add_argument("--run", required=True, help="a run directory")
     e.add_argument("--episodes", type=_positive_int, default=20)
-    e.add_argument("--seed", type=int, default=0, help="evaluation seed (never a training one)")
+    e.add_argument("--seed", type=int, default=0, help="evaluation seed (never a training "
+                   "one; 1 is Table 2's test set, 0 its validation set)")
+    e.add_argument("--max-episode-steps", type=_positive_int,
+                   help="the env's step limit (default: the run's)")
     e.add_argument("--world", help="evaluate in another world")
     e.add_argument("--scheme", choices=("two-process", "single-process"))
     e.add_argument("--checkpoint", help="a checkpoint file (default: the latest)")
@@ -315,6 +319,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.set_defaults(func=_cmd_bench)
     sub.add_parser("table2", help="train and evaluate the seed's Table 2 "
                    "(zenbots table2 --help)", add_help=False)
+    sub.add_parser("time-to-success", help="env steps and wall clock until a recipe's policy "
+                   "succeeds (zenbots time-to-success --help)", add_help=False)
     return p
 
 
@@ -324,6 +330,10 @@ def main(argv: list[str] | None = None) -> int:
         from zenbots.table2 import main as table2
 
         return table2(argv[1:])
+    if argv[:1] == ["time-to-success"]:
+        from zenbots.time_to_success import main as time_to_success
+
+        return time_to_success(argv[1:])
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

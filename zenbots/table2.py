@@ -15,14 +15,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from agents.evaluate import eval_seed
+from zenbots.evaluation import evaluate_policy
 from zenbots.runs import RunSpec, make_env
 
 WORLDS = ("nav_fixed_empty", "nav_random_empty", "nav_fixed_obstacles", "nav_random_obstacles",
@@ -134,31 +133,9 @@ def policy_of(recipe: str, run_dir: Path, env):
 
 def evaluate_nav(policy, env, episodes: int = 100, seed: int = 0) -> dict:
     """Outcome rates, mean steps to the target and path length over the straight line."""
-    node = env.unwrapped.getFromDef(env.unwrapped.task.robot)
-    outcomes, to_target, ratios = {"success": 0, "collision": 0, "timeout": 0}, [], []
-    for i in range(episodes):
-        obs, info = env.reset(seed=eval_seed(seed, i))
-        start, last = info["distance"], node.getPosition()[:2]
-        path, n = 0.0, 0
-        while True:
-            obs, _, terminated, truncated, info = env.step(policy(obs))
-            pos = node.getPosition()[:2]
-            path, last, n = path + math.dist(pos, last), pos, n + 1
-            if terminated or truncated:
-                break
-        if info["success"]:
-            outcomes["success"] += 1
-            to_target.append(n)
-            ratios.append(path / max(start - env.unwrapped.task.threshold, 1e-9))
-        elif info["collision"]:
-            outcomes["collision"] += 1
-        else:
-            outcomes["timeout"] += 1
-    def mean(v: list) -> float | None:
-        return float(np.mean(v)) if v else None
-
-    return {"episodes": episodes, **{f"{k}_rate": v / episodes for k, v in outcomes.items()},
-            "mean_steps_to_target": mean(to_target), "path_ratio": mean(ratios)}
+    r = evaluate_policy(policy, env, episodes, seed)
+    return {k: r[k] for k in ("episodes", "success_rate", "collision_rate", "timeout_rate",
+                              "mean_steps_to_target", "path_ratio")}
 
 
 def evaluate_one(recipe: str, world: str, run_dir: Path, eval_world: str | None = None,
