@@ -121,6 +121,12 @@ def test_gym_era_step_and_reset(which, request):
     assert env.render(mode="rgb_array").shape[2] == 3 and env.render(mode="human") is None
     env.simulationResetPhysics()
     assert np.allclose(env.getFromDef("ROBOT").getVelocity(), 0.0)
+    field = env.getFromDef("ROBOT").getField("translation")
+    field.setSFVec3f([0.1, 0.05, 0.04])
+    assert field.getSFVec3f() == pytest.approx([0.1, 0.05, 0.04], abs=1e-9)
+    rotation = env.getFromDef("ROBOT").getField("rotation")
+    rotation.setSFRotation([0, 0, 1, 0.5])
+    assert rotation.getSFRotation()[3] == pytest.approx(0.5, abs=1e-6)
     env.simulationReset()
     assert env.getFromDef("ROBOT").getPosition() == pytest.approx([0.0, 0.0, 0.04], abs=1e-6)
 

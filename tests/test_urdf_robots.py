@@ -382,3 +382,25 @@ def test_a_world_file_renames_a_models_devices(tmp_path):
     p.write_text(text.replace('ps0 = "ds0"', 'ps9 = "x"'))
     with pytest.raises(WorldError, match=r"robot\[0\]\.rename\.ps9: no such device.*ps0, ps1"):
         load_world(p)
+
+
+def test_a_linear_motor_drives_a_prismatic_joint(tmp_path):
+    """pybullet_data's cart-pole as a model with code (CartPoleModel): its rail's slider is
+    a LinearMotor (m/s), velocity then force control."""
+    w = tmp_path / "rail.toml"
+    w.write_text('[arena]\nwalls = false\nsize = [4.0, 4.0]\n[[robot]]\ndef = "CART"\n'
+                 'model = "cartpole"\nposition = [0, 0]\n')
+    with Simulator(load_world(w), seed=0) as s:
+        robot = s.robots["CART"]
+        assert robot.devices["cart motor"].kind == "LinearMotor"
+        assert robot.devices["cart motor"].params["linear"] is True
+        robot.enabled.add("cart sensor")
+        s.reset(seed=0)
+        robot.set_motor("cart motor", math.inf, 1.0)
+        for _ in range(10):
+            s.step()
+        assert robot.readings["cart sensor"] == pytest.approx(0.32, abs=0.02)  # 1 m/s
+        robot.set_motor("cart motor", torque=-10.0)  # force control: pushed back
+        for _ in range(10):
+            s.step()
+        assert robot.joint_state("slider_to_cart")[1] < 0.5
