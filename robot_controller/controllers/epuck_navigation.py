@@ -20,7 +20,26 @@ def wheel_velocities(gas: float, wheel: float, max_velocity: float) -> tuple[flo
     return left * max_velocity, right * max_velocity
 
 
-class EpuckNavigationController(RobotEmitterReceiverCSV):
+class DifferentialDriveController(RobotEmitterReceiverCSV):
+    """``[gas, wheel]`` in, on the ``left wheel motor`` and ``right wheel motor``; a
+    subclass writes ``create_message``."""
+
+    def __init__(self):
+        super().__init__()
+        self.left = self.robot.getDevice("left wheel motor")
+        self.right = self.robot.getDevice("right wheel motor")
+        for m in (self.left, self.right):
+            m.setPosition(float("inf"))
+            m.setVelocity(0.0)
+
+    def use_message_data(self, message: list[float]) -> None:
+        gas, wheel = message
+        left, right = wheel_velocities(gas, wheel, self.left.getMaxVelocity())
+        self.left.setVelocity(left)
+        self.right.setVelocity(right)
+
+
+class EpuckNavigationController(DifferentialDriveController):
     """8 IR values out, ``[gas, wheel]`` in."""
 
     def __init__(self):
@@ -28,23 +47,12 @@ class EpuckNavigationController(RobotEmitterReceiverCSV):
         self.sensors = [self.robot.getDevice(n) for n in IR_NAMES]
         for s in self.sensors:
             s.enable(self.timestep)
-        self.left = self.robot.getDevice("left wheel motor")
-        self.right = self.robot.getDevice("right wheel motor")
-        for m in (self.left, self.right):
-            m.setPosition(float("inf"))
-            m.setVelocity(0.0)
 
     def ir(self) -> list[float]:
         return [s.getValue() for s in self.sensors]
 
     def create_message(self) -> list[float]:
         return self.ir()
-
-    def use_message_data(self, message: list[float]) -> None:
-        gas, wheel = message
-        left, right = wheel_velocities(gas, wheel, self.left.getMaxVelocity())
-        self.left.setVelocity(left)
-        self.right.setVelocity(right)
 
 
 if __name__ == "__main__":

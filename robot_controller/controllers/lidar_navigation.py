@@ -3,8 +3,7 @@
 
 from __future__ import annotations
 
-from robot_controller.controllers.epuck_navigation import wheel_velocities
-from robot_controller.emitter_receiver import RobotEmitterReceiverCSV
+from robot_controller.controllers.epuck_navigation import DifferentialDriveController
 
 SECTORS = 16
 
@@ -20,25 +19,14 @@ def sector_minima(ranges: list[float], sectors: int, max_range: float) -> list[f
     return out
 
 
-class LidarNavigationController(RobotEmitterReceiverCSV):
+class LidarNavigationController(DifferentialDriveController):
     def __init__(self):
         super().__init__()
         self.lidar = self.robot.getDevice("lidar")
         self.lidar.enable(self.timestep)
-        self.left = self.robot.getDevice("left wheel motor")
-        self.right = self.robot.getDevice("right wheel motor")
-        for m in (self.left, self.right):
-            m.setPosition(float("inf"))
-            m.setVelocity(0.0)
 
     def create_message(self) -> list[float]:
         return sector_minima(self.lidar.getRangeImage(), SECTORS, self.lidar.getMaxRange())
-
-    def use_message_data(self, message: list[float]) -> None:
-        gas, wheel = message
-        left, right = wheel_velocities(gas, wheel, self.left.getMaxVelocity())
-        self.left.setVelocity(left)
-        self.right.setVelocity(right)
 
 
 if __name__ == "__main__":

@@ -32,10 +32,21 @@ from supervisor_env.robot_supervisor import RobotSupervisor as _NativeRobotSup
 from transport import MalformedMessageError
 
 
-def _deprecated_get_timestep(self) -> int:
-    warnings.warn("get_timestep is deprecated, use .timestep instead", DeprecationWarning,
-                  stacklevel=2)
-    return self.timestep
+class _Timestep:
+    """deepbots' ``timestep`` (an int property) and its deprecated getter."""
+
+    @property
+    def timestep(self) -> int:
+        return self._timestep
+
+    @timestep.setter
+    def timestep(self, value) -> None:
+        self._timestep = int(value)
+
+    def get_timestep(self) -> int:
+        warnings.warn("get_timestep is deprecated, use .timestep instead", DeprecationWarning,
+                      stacklevel=2)
+        return self.timestep
 
 
 def _csv(values, what: str) -> str:
@@ -71,21 +82,11 @@ class _Simulation:
                              "see the migration guide (docs/deepbots.md) for what exists")
 
 
-class _DeepbotsFace:
+class _DeepbotsFace(_Timestep):
     """deepbots' step, reset and helper calls over a zenbots env."""
-
-    get_timestep = _deprecated_get_timestep
 
     def _init_face(self) -> None:
         self.supervisor = _Simulation(self)  # the 0.1 name of the supervisor
-
-    @property
-    def timestep(self) -> int:
-        return self._timestep
-
-    @timestep.setter
-    def timestep(self, value) -> None:
-        self._timestep = int(value)
 
     # --- deepbots' gym-era API -------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -213,19 +214,7 @@ class RobotSupervisorEnv(_DeepbotsFace, _NativeRobotSup):
 
 
 # --- the robots --------------------------------------------------------------------------
-class _RobotFace:
-    get_timestep = _deprecated_get_timestep
-
-    @property
-    def timestep(self) -> int:
-        return self._timestep
-
-    @timestep.setter
-    def timestep(self, value) -> None:
-        self._timestep = int(value)
-
-
-class EmitterReceiverRobot(_RobotFace, _NativeRobotER):
+class EmitterReceiverRobot(_Timestep, _NativeRobotER):
     """deepbots 1.0's robot, which *is* a Webots Robot: ``self.getDevice``, ``self.step``
     and every other Robot call are the robot's."""
 
@@ -278,7 +267,7 @@ class CSVRobot(_CSVRobot, EmitterReceiverRobot):
     or a str; ``use_message_data`` receives a list of str."""
 
 
-class RobotEmitterReceiver(_RobotFace, _NativeRobotER):
+class RobotEmitterReceiver(_Timestep, _NativeRobotER):
     """deepbots 0.1's robot controller, which holds its Webots Robot in ``self.robot``."""
 
 
