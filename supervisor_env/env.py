@@ -105,9 +105,13 @@ class SupervisorEnv(gym.Env, abc.ABC):
         """Reset the world (its randomisation seeded by ``seed``) and return the real
         first observation and an info dict."""
         for attr in ("observation_space", "action_space"):
-            if not isinstance(getattr(self, attr, None), gym.Space):
-                raise TypeError(f"{type(self).__name__}.{attr} is not set: assign a "
-                                f"gymnasium.spaces object in __init__")
+            space = getattr(self, attr, None)
+            if not isinstance(space, gym.Space):
+                what = "is not set" if space is None else \
+                    f"is {space!r} ({type(space).__module__}.{type(space).__name__})"
+                raise TypeError(f"{type(self).__name__}.{attr} {what}: assign a "
+                                "gymnasium.spaces object in __init__ (zenbots.deepbots' "
+                                "classes take deepbots' ints)")
         super().reset(seed=seed)
         self.simulator.reset(seed, sense=False)
         self.randomize_episode()

@@ -47,6 +47,10 @@ def test_spaces_are_required_and_step_needs_reset():
         env.step(np.zeros(1))
     with pytest.raises(TypeError, match="observation_space is not set"):
         env.reset()
+    env.observation_space = 4  # deepbots' int: named, with where it is accepted
+    with pytest.raises(TypeError, match=r"observation_space is 4 \(builtins.int\).*"
+                                        "zenbots.deepbots"):
+        env.reset()
     env.observation_space = gym.spaces.Box(-1, 1, (1,))
     env.action_space = gym.spaces.Box(-1, 1, (2,))
     obs, info = env.reset(seed=0)
