@@ -56,8 +56,27 @@ def latest_checkpoint(run_dir: Path) -> Path:
     return path
 
 
+def _numpy_globals() -> list:
+    """What a checkpoint's numpy arrays (buffer, RNG states) unpickle through: array
+    reconstruction and dtypes, nothing that can run code."""
+    import importlib
+
+    import numpy as np
+
+    core = importlib.import_module("numpy._core.multiarray" if hasattr(np, "_core")
+                                   else "numpy.core.multiarray")
+    dtypes = {type(np.dtype(t)) for t in ("f2", "f4", "f8", "i1", "i2", "i4", "i8", "u1",
+                                           "u2", "u4", "u8", "?")}
+    return [core._reconstruct, np.ndarray, np.dtype, *dtypes, bytes]
+
+
 def load_checkpoint(path: Path) -> dict:
+    """A checkpoint's state, unpickled with ``weights_only=True`` and numpy's array types
+    allowed: a foreign run directory cannot run code when it is loaded."""
     try:
-        return torch.load(path, map_location="cpu", weights_only=False)
+        with torch.serialization.safe_globals(_numpy_globals()):
+            return torch.load(path, map_location="cpu", weights_only=True)
     except Exception as e:
-        raise ValueError(f"{path}: not a readable checkpoint ({e})") from None
+        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise ValueError(f"{path}: not a readable checkpoint, or one holding more than "
+                         f"tensors, arrays and plain values ({first[:200]})") from None

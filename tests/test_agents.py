@@ -298,3 +298,27 @@ def test_resume_equals_an_uninterrupted_run(tmp_path, variant):
     assert np.array_equal(a["buffer"]["obs"], b["buffer"]["obs"])
     assert np.array_equal(a["noise"]["x"], b["noise"]["x"])
     assert ma == mb  # the same episodes, losses and evaluations, row for row
+
+
+class _Payload:
+    """Unpickling it would run code."""
+
+    def __reduce__(self):
+        import os
+
+        return (os.system, ("echo pwned > /dev/null",))
+
+
+def test_a_checkpoint_that_would_run_code_is_refused(tmp_path):
+    import torch
+
+    from agents.checkpoint import load_checkpoint
+
+    good = tmp_path / "good.pt"
+    torch.save({"step": 3, "buffer": np.arange(4, dtype=np.float32),
+                "rng": np.random.default_rng(0).bit_generator.state}, good)
+    assert load_checkpoint(good)["step"] == 3
+    bad = tmp_path / "bad.pt"
+    torch.save({"step": 3, "evil": _Payload()}, bad)
+    with pytest.raises(ValueError, match="bad.pt: not a readable checkpoint"):
+        load_checkpoint(bad)
