@@ -100,7 +100,11 @@ class Trainer:
         self.obs = obs
 
     def save(self) -> None:
+        """A checkpoint of this step; the metrics rows up to it reach the disk first, so a
+        run killed after it resumes with every row an uninterrupted run has."""
         if self._saved_at != self.step:
+            if getattr(self, "metrics", None) is not None:
+                self.metrics.flush(sync=True)
             save_checkpoint(self.run_dir, self.step, self.state_dict())
             self._saved_at = self.step
 

@@ -322,3 +322,45 @@ def test_a_checkpoint_that_would_run_code_is_refused(tmp_path):
     torch.save({"step": 3, "evil": _Payload()}, bad)
     with pytest.raises(ValueError, match="bad.pt: not a readable checkpoint"):
         load_checkpoint(bad)
+
+
+KILLED = """
+import os, sys
+sys.path.insert(0, sys.argv[2])
+import agents.train as train
+from test_agents import Corridor, SMALL
+from agents.train import TrainConfig, Trainer
+
+real = train.save_checkpoint
+def save_then_die(run_dir, step, state, *a):
+    path = real(run_dir, step, state, *a)
+    if step == 200:
+        os._exit(9)  # as SIGKILL: no cleanup, no flush
+    return path
+train.save_checkpoint = save_then_die
+Trainer(Corridor, sys.argv[1], SMALL.replace(warmup_steps=400),
+        TrainConfig(300, seed=0, eval_every=100, eval_episodes=2, checkpoint_every=100),
+        progress=False).run()
+"""
+
+
+def test_a_run_killed_after_a_checkpoint_resumes_with_every_metrics_row(tmp_path):
+    """Killed right after its step-200 checkpoint (in warm-up: no loss rows, so nothing else
+    flushed the file), a run resumes to step 300 with metrics.jsonl equal to an
+    uninterrupted run's; a torn last line is dropped."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    tc = TrainConfig(300, seed=0, eval_every=100, eval_episodes=2, checkpoint_every=100)
+    cfg = SMALL.replace(warmup_steps=400)
+    Trainer(Corridor, tmp_path / "whole", cfg, tc, progress=False).run()
+    r = subprocess.run([sys.executable, "-c", KILLED, str(tmp_path / "cut"),
+                        str(Path(__file__).parent)], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 9, r.stderr
+    with open(tmp_path / "cut" / "metrics.jsonl", "a") as f:
+        f.write('{"kind": "episode", "st')  # torn by the kill
+    Trainer(Corridor, tmp_path / "cut", cfg, tc, progress=False).run(resume=True)
+    assert read_metrics(tmp_path / "cut") == read_metrics(tmp_path / "whole")
+    assert any(r["kind"] == "eval" and r["step"] == 200 for r in read_metrics(tmp_path / "cut"))
