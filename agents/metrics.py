@@ -43,6 +43,19 @@ class Metrics:
         self.tb.close()
 
 
+class NullMetrics:
+    """Metrics that go nowhere: for measuring the training loop without its logging."""
+
+    def log(self, *args, **values) -> None:
+        pass
+
+    def flush(self, sync: bool = False) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
 def _rows(path: Path) -> tuple[list[str], list[dict]]:
     """The lines and rows of ``metrics.jsonl``. A torn last line (a kill while writing) is
     dropped; any other bad line is an error naming the file and the line."""

@@ -146,18 +146,14 @@ def run_script(path: str, args: list[str] | None = None) -> None:
     runpy.run_path(str(Path(path).resolve()), run_name="__main__")
 
 
-def run_controller(ref: str, robot: str | None = None, config: TransportConfig | None = None,
-                   ignore_sigint: bool = False) -> None:
+def run_controller(ref: str, robot: str | None = None,
+                   config: TransportConfig | None = None) -> None:
     """Run the controller ``ref`` in this process until the simulation ends.
 
     ``robot`` and ``config`` set its ``ZENBOTS_*`` environment (a launched process has
     it already). A module that runs its controller at import (Webots' top-level
-    ``MyController().run()``) is not run a second time. A controller started by its
-    supervisor ignores Ctrl-C (``ignore_sigint``): the terminal's SIGINT reaches the whole
-    process group, and the supervisor, not the signal, ends the controller.
+    ``MyController().run()``) is not run a second time.
     """
-    if ignore_sigint:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
     if robot is not None and config is not None:
         os.environ.update(controller_environment(robot, config))
     if is_script(ref):
@@ -179,7 +175,9 @@ def main(argv: list[str] | None = None) -> int:
                                 description="run a controller (module:Class or .py)")
     p.add_argument("ref", help="controller 'package.module:Class', a .py file, or with "
                                "--module a module to run as __main__")
-    p.add_argument("--ignore-sigint", action="store_true", help="leave Ctrl-C to the parent")
+    p.add_argument("--ignore-sigint", action="store_true",
+                   help="leave Ctrl-C to the parent: the terminal's SIGINT reaches the whole "
+                        "process group, and the supervisor, not the signal, ends a controller")
     p.add_argument("--module", action="store_true", help="run the module REF as a program")
     p.add_argument("args", nargs=argparse.REMAINDER, help="the program's arguments")
     args = p.parse_args(argv)

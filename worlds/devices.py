@@ -101,20 +101,4 @@ KIND_NAMES = {
     "gps": GPS, "compass": COMPASS, "inertial_unit": INERTIAL_UNIT, "gyro": GYRO,
     "accelerometer": ACCELEROMETER, "touch_sensor": TOUCH_SENSOR, "camera": CAMERA,
 }
-JOINT_KINDS = (ROTATIONAL_MOTOR, LINEAR_MOTOR, POSITION_SENSOR)
-MOTOR_KINDS = (ROTATIONAL_MOTOR, LINEAR_MOTOR, MOTOR)
-
-
-def rotation(rpy) -> np.ndarray:
-    """The rotation matrix of roll, pitch, yaw (URDF order: Rz(yaw) Ry(pitch) Rx(roll))."""
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
-                              math.cos(y), math.sin(y))
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
-
-
-def camera_image_size(width: int, height: int) -> int:
-    """Bytes of one RGB frame."""
-    return width * height * 3
+JOINT_KINDS = (ROTATIONAL_MOTOR, LINEAR_MOTOR, POSITION_SENSOR, MOTOR)

@@ -237,7 +237,7 @@ class SimRobot:
         where = f"robot {self.spec.def_name!r} device {d.name!r}"
         if d.name in self.devices:
             raise ValueError(f"{where}: the name is used twice")
-        if d.kind in dv.JOINT_KINDS or d.kind == dv.MOTOR:
+        if d.kind in dv.JOINT_KINDS:
             j = self.joints.get(d.joint)
             if j is None:
                 raise ValueError(f"{where}: no joint {d.joint!r}; its joints: "

@@ -26,8 +26,6 @@ class UrdfJoint:
     type: str  # revolute, continuous, prismatic, fixed, ...
     parent: str
     child: str
-    effort: float | None = None  # the URDF limit, N m or N
-    velocity: float | None = None  # the URDF limit, rad/s or m/s
 
 
 @dataclass(frozen=True)
@@ -64,13 +62,6 @@ def resolve_urdf(ref: str, base_dir: Path | None) -> Path | None:
         return None
     candidate = Path(pybullet_data.getDataPath()) / p
     return candidate if candidate.is_file() else None
-
-
-def _number(text: str | None) -> float | None:
-    try:
-        return float(text) if text else None
-    except ValueError:  # e.g. an unexpanded xacro expression
-        return None
 
 
 def _floats(text: str | None, n: int, default: float = 0.0) -> np.ndarray:
@@ -133,12 +124,8 @@ def read_urdf(path: Path) -> UrdfInfo:
     joints, origins = [], {}
     try:
         for j in root.findall("joint"):
-            limit = j.find("limit")
-            eff = vel = None
-            if limit is not None:
-                eff, vel = _number(limit.get("effort")), _number(limit.get("velocity"))
             joint = UrdfJoint(j.get("name"), j.get("type"), j.find("parent").get("link"),
-                              j.find("child").get("link"), eff, vel)
+                              j.find("child").get("link"))
             joints.append(joint)
             origins[joint.child] = (joint.parent, j.find("origin"))
         children = {j.child for j in joints}

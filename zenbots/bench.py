@@ -159,12 +159,9 @@ class Robots:
               "arm_step_us": "arm_reach"}
 
     def __init__(self):
-        import gymnasium as gym
+        from zenbots.runs import make_env
 
-        import zenbots  # noqa: F401
-
-        self.envs = {k: gym.make(load_task(w), world=w, scheme="single-process",
-                                 max_episode_steps=10**9).unwrapped
+        self.envs = {k: make_env(w, "single-process", max_episode_steps=10**9).unwrapped
                      for k, w in self.WORLDS.items()}
         self.rng = np.random.default_rng(0)
         for env in self.envs.values():
@@ -193,12 +190,6 @@ class Robots:
             env.close()
 
 
-def load_task(world: str) -> str:
-    from worlds.loader import load_world
-
-    return load_world(world).task
-
-
 def _sb3_ddpg(env, warmup: int, seed: int = 0):
     from stable_baselines3 import DDPG as SB3DDPG
     from stable_baselines3.common.noise import OrnsteinUhlenbeckActionNoise
@@ -225,6 +216,7 @@ class Learners:
 
         import torch
 
+        from agents.metrics import NullMetrics
         from agents.presets import preset
         from agents.train import TrainConfig, Trainer
         from zenbots.runs import make_env
@@ -236,7 +228,7 @@ class Learners:
                                TrainConfig(10**9, seed=0, eval_every=0, checkpoint_every=10**9),
                                progress=False)
         self.trainer._build()
-        self.trainer.metrics = _NoMetrics()
+        self.trainer.metrics = NullMetrics()
         self.trainer._start_episode()
         for _ in range(warmup + 10):
             self.trainer._one_step()
@@ -273,14 +265,6 @@ class Learners:
         self.tmp.cleanup()
 
 
-class _NoMetrics:
-    def log(self, *a, **k) -> None:
-        pass
-
-    def flush(self) -> None:
-        pass
-
-
 MEMORY_PROBE = """
 import resource, numpy as np
 from agents.presets import preset
@@ -291,9 +275,8 @@ tr = Trainer(lambda: make_env("nav_random_empty", "single-process"), tempfile.mk
              preset("seed").replace(warmup_steps=50), TrainConfig(10**9, eval_every=0,
              checkpoint_every=10**9), progress=False)
 tr._build()
-class M:
-    def log(self, *a, **k): pass
-tr.metrics = M()
+from agents.metrics import NullMetrics
+tr.metrics = NullMetrics()
 tr._start_episode()
 for _ in range(100):
     tr._one_step()

@@ -25,21 +25,11 @@ from zenbots.evaluation import evaluate_policy
 VALIDATION = 0  # zenbots.table2.EVAL_SETS["validation"]
 
 
-class _NoMetrics:
-    def log(self, *a, **k) -> None:
-        pass
-
-    def flush(self) -> None:
-        pass
-
-    def close(self) -> None:
-        pass
-
-
 def _zenbots_learner(recipe: dict, make_env, seed: int):
     """(learn(n) -> seconds, policy, close) for a zenbots recipe."""
     import torch
 
+    from agents.metrics import NullMetrics
     from agents.presets import preset
     from agents.train import TrainConfig, Trainer
 
@@ -49,7 +39,7 @@ def _zenbots_learner(recipe: dict, make_env, seed: int):
     tr = Trainer(make_env, tmp.name, cfg, TrainConfig(10**9, seed, 0, 1, 10**9),
                  progress=False)
     tr._build()
-    tr.metrics = _NoMetrics()
+    tr.metrics = NullMetrics()
     tr._start_episode()
 
     def learn(n: int) -> float:
