@@ -15,7 +15,7 @@ import torch
 import torch.nn.functional as F  # noqa: N812 - the PyTorch idiom
 from gymnasium import spaces
 
-from agents.networks import Actor, Critic
+from agents.networks import build
 from agents.normalize import RunningNorm
 from agents.presets import DDPGConfig
 
@@ -35,12 +35,8 @@ class DDPG:
         obs_dim, act_dim = observation_space.shape[0], action_space.shape[0]
         self.low, self.high = action_space.low.astype(np.float32), action_space.high.astype(
             np.float32)
-        self.actor = Actor(obs_dim, act_dim, config.actor_hidden, self.low, self.high,
-                           config.actor_output, config.batch_norm)
-        n_critics = 2 if config.twin_critics else 1
-        self.critics = torch.nn.ModuleList(
-            Critic(obs_dim, act_dim, config.critic_hidden, config.critic_head,
-                   config.batch_norm, config.critic_layer_norm) for _ in range(n_critics))
+        self.actor, critics = build(config, obs_dim, act_dim, self.low, self.high)
+        self.critics = torch.nn.ModuleList(critics)
         self.critic = self.critics[0]  # the one the actor climbs
         self.actor_target = copy.deepcopy(self.actor).eval()
         self.critic_targets = copy.deepcopy(self.critics).eval()
@@ -48,11 +44,19 @@ class DDPG:
         for p in (*self.actor_target.parameters(), *self.critic_targets.parameters()):
             p.requires_grad_(False)
         self.actor_opt = torch.optim.Adam(self.actor.parameters(), config.actor_lr, fused=True)
-        self.critic_opt = torch.optim.Adam(self.critics.parameters(), config.critic_lr,
-                                           fused=True)
+        if config.critic_optimizer == "rmsprop":  # find-and-avoid's (PyTorch's defaults)
+            self.critic_opt = torch.optim.RMSprop(self.critics.parameters(), config.critic_lr,
+                                                  foreach=True)
+        else:
+            self.critic_opt = torch.optim.Adam(self.critics.parameters(), config.critic_lr,
+                                               fused=True)
         self._low_t, self._high_t = torch.from_numpy(self.low), torch.from_numpy(self.high)
-        self._sources = _floats(self.actor) + _floats(self.critics)
-        self._targets = _floats(self.actor_target) + _floats(self.critic_targets)
+        # the soft update's pairs; freeze_actor_target (an ablation) leaves the actor's out
+        self._sources = _floats(self.critics)
+        self._targets = _floats(self.critic_targets)
+        if not config.freeze_actor_target:
+            self._sources, self._targets = (_floats(self.actor) + self._sources,
+                                            _floats(self.actor_target) + self._targets)
         self.norm = RunningNorm(obs_dim) if config.obs_norm else None
         self.updates = 0
         self._training: bool | None = None

@@ -23,20 +23,23 @@ def evaluate(policy: Callable[[np.ndarray], np.ndarray], env, episodes: int, see
              meter=None) -> dict:
     """Run ``episodes`` episodes with the deterministic ``policy``; outcome rates and means.
 
-    An episode is a success when its last info says ``success``, a collision when it says
-    ``collision``, and a timeout when it was truncated. A ``meter`` measures more: its
+    An episode is a success when its last info says ``success``; otherwise a collision when
+    any of its infos said ``collision`` (a task whose collisions do not end the episode
+    counts a touch too), otherwise a timeout when it was truncated. ``contact_rate`` is the
+    share of episodes that touched anything, successes included. A ``meter`` measures more: its
     ``reset(env, info)``, ``step(env, info)`` and ``end(info, steps)`` see every episode,
     and its ``result()`` joins the returned dict.
     """
-    returns, steps, success, collision, timeout = [], [], 0, 0, 0
+    returns, steps, success, collision, timeout, contact = [], [], 0, 0, 0, 0
     for i in range(episodes):
         obs, info = env.reset(seed=eval_seed(seed, i))
         if meter is not None:
             meter.reset(env, info)
-        total, n = 0.0, 0
+        total, n, touched = 0.0, 0, False
         while True:
             obs, r, terminated, truncated, info = env.step(policy(obs))
             total, n = total + r, n + 1
+            touched = touched or bool(info.get("collision", False))
             if meter is not None:
                 meter.step(env, info)
             if terminated or truncated:
@@ -45,10 +48,13 @@ def evaluate(policy: Callable[[np.ndarray], np.ndarray], env, episodes: int, see
             meter.end(info, n)
         returns.append(total)
         steps.append(n)
-        success += bool(info.get("success", False))
-        collision += bool(info.get("collision", False)) and not info.get("success", False)
-        timeout += bool(truncated) and not (info.get("success") or info.get("collision"))
+        reached = bool(info.get("success", False))
+        success += reached
+        collision += touched and not reached
+        timeout += bool(truncated) and not (reached or touched)
+        contact += touched
     out = {"episodes": episodes, "success_rate": success / episodes,
            "collision_rate": collision / episodes, "timeout_rate": timeout / episodes,
+           "contact_rate": contact / episodes,
            "mean_return": float(np.mean(returns)), "mean_episode_steps": float(np.mean(steps))}
     return {**out, **meter.result()} if meter is not None else out

@@ -1,5 +1,5 @@
-"""The seed's actor and critic (§7.5): LeakyReLU MLPs, the action joining the critic
-after its second hidden layer."""
+"""The actor and critic networks: LeakyReLU MLPs with the action joining the critic after
+its state layers (§7.5), and the find-and-avoid variant the ``seed`` preset uses."""
 
 from __future__ import annotations
 
@@ -56,3 +56,68 @@ class Critic(nn.Module):
 
     def forward(self, obs: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
         return self.q(self.head(torch.cat([self.body(obs), act], dim=1))).squeeze(1)
+
+
+# --- the find-and-avoid networks -----------------------------------------------------------
+# deepworlds' examples/find_and_avoid/controllers/supervisor/models/networks.py, the code
+# the seed report most likely ran, rebuilt from its description (sizes from DDPGConfig).
+
+def _xavier(layer: nn.Linear, nonlinearity: str = "leaky_relu") -> nn.Linear:
+    nn.init.xavier_uniform_(layer.weight, gain=nn.init.calculate_gain(nonlinearity))
+    return layer
+
+
+def _act_norm(sizes: list[int]) -> nn.Sequential:
+    """Linear -> LeakyReLU -> LayerNorm for each consecutive pair (the norm after the
+    activation, as find-and-avoid orders them)."""
+    layers: list[nn.Module] = []
+    for a, b in zip(sizes[:-1], sizes[1:], strict=True):
+        layers += [_xavier(nn.Linear(a, b)), nn.LeakyReLU(), nn.LayerNorm(b)]
+    return nn.Sequential(*layers)
+
+
+class FindAndAvoidActor(Actor):
+    """obs -> 400 -> 300 -> 200 (each Linear -> LeakyReLU -> LayerNorm) -> sigmoid, rescaled
+    onto the action bounds; Xavier-uniform weights (LeakyReLU's gain, tanh's on the output)."""
+
+    def __init__(self, obs_dim: int, act_dim: int, hidden: tuple[int, ...], low, high):
+        super().__init__(obs_dim, act_dim, hidden, low, high, "sigmoid")
+        self.body = _act_norm([obs_dim, *hidden])
+        self.out = _xavier(nn.Linear(hidden[-1], act_dim), "tanh")
+
+
+class FindAndAvoidCritic(nn.Module):
+    """obs -> 400 -> 300 (Linear -> LeakyReLU -> LayerNorm); the action through its own
+    Linear(act -> 300) -> LeakyReLU; both concatenated -> 200 -> ReLU -> Q (linear)."""
+
+    def __init__(self, obs_dim: int, act_dim: int, hidden: tuple[int, ...],
+                 head: tuple[int, ...]):
+        super().__init__()
+        self.body = _act_norm([obs_dim, *hidden])
+        self.action = nn.Sequential(_xavier(nn.Linear(act_dim, hidden[-1])), nn.LeakyReLU())
+        layers: list[nn.Module] = []
+        for a, b in zip([2 * hidden[-1], *head[:-1]], head, strict=True):
+            layers += [_xavier(nn.Linear(a, b)), nn.ReLU()]
+        self.head = nn.Sequential(*layers)
+        self.q = nn.Linear(head[-1] if head else 2 * hidden[-1], 1)
+
+    def forward(self, obs: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
+        x = torch.cat([self.action(act), self.body(obs)], dim=1)
+        return self.q(self.head(x)).squeeze(1)
+
+
+def build(config, obs_dim: int, act_dim: int, low, high) -> tuple[nn.Module, list[nn.Module]]:
+    """The actor and the critics (two with ``twin_critics``) a DDPGConfig names."""
+    n = 2 if config.twin_critics else 1
+    if config.networks == "find_and_avoid":
+        if config.actor_output != "sigmoid" or config.batch_norm or config.critic_layer_norm:
+            raise ValueError("networks='find_and_avoid' fixes the output (sigmoid) and the "
+                             "norms (LayerNorm); unset actor_output, batch_norm and "
+                             "critic_layer_norm")
+        return (FindAndAvoidActor(obs_dim, act_dim, config.actor_hidden, low, high),
+                [FindAndAvoidCritic(obs_dim, act_dim, config.critic_hidden, config.critic_head)
+                 for _ in range(n)])
+    return (Actor(obs_dim, act_dim, config.actor_hidden, low, high, config.actor_output,
+                  config.batch_norm),
+            [Critic(obs_dim, act_dim, config.critic_hidden, config.critic_head,
+                    config.batch_norm, config.critic_layer_norm) for _ in range(n)])

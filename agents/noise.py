@@ -1,4 +1,4 @@
-"""Ornstein-Uhlenbeck exploration noise, one step per control step (dt = 1)."""
+"""Exploration noise: Ornstein-Uhlenbeck (time step ``dt`` in control steps) or Gaussian."""
 
 from __future__ import annotations
 
@@ -6,23 +6,25 @@ import numpy as np
 
 
 class OUNoise:
-    """``x <- x + theta (mu - x) + sigma N(0, 1)``; stationary std
-    ``sigma / sqrt(1 - (1 - theta)^2)``, lag-1 autocorrelation ``1 - theta``."""
+    """``x <- x + theta (mu - x) dt + sigma sqrt(dt) N(0, 1)`` (the Euler-Maruyama step
+    of the common PyTorch DDPG code); with ``k = theta dt`` the stationary std is
+    ``sigma sqrt(dt) / sqrt(1 - (1 - k)^2)`` and the lag-1 autocorrelation ``1 - k``."""
 
     def __init__(self, size: int, mu: float, theta: float, sigma: float,
-                 rng: np.random.Generator):
-        if not 0 < theta <= 1 or sigma < 0:
-            raise ValueError(f"OU noise needs 0 < theta <= 1 and sigma >= 0, got theta={theta}, "
-                             f"sigma={sigma}")
+                 rng: np.random.Generator, dt: float = 1.0):
+        if not (0 < theta * dt <= 1 and dt > 0) or sigma < 0:
+            raise ValueError(f"OU noise needs dt > 0, 0 < theta * dt <= 1 and sigma >= 0, got "
+                             f"theta={theta}, dt={dt}, sigma={sigma}")
         self.mu, self.theta, self.sigma, self.rng = mu, theta, sigma, rng
+        self.dt = dt
         self.x = np.full(size, mu, dtype=np.float64)
 
     def reset(self) -> None:
         self.x[:] = self.mu
 
     def __call__(self) -> np.ndarray:
-        self.x += self.theta * (self.mu - self.x) + self.sigma * self.rng.standard_normal(
-            self.x.shape)
+        self.x += (self.theta * self.dt * (self.mu - self.x)
+                   + self.sigma * np.sqrt(self.dt) * self.rng.standard_normal(self.x.shape))
         return self.x.copy()
 
     def state_dict(self) -> dict:
@@ -57,7 +59,8 @@ class GaussianNoise:
 def make_noise(config, size: int, rng: np.random.Generator):
     """The exploration noise a :class:`~agents.presets.DDPGConfig` names."""
     if config.exploration == "ou":
-        return OUNoise(size, config.ou_mu, config.ou_theta, config.ou_sigma, rng)
+        return OUNoise(size, config.ou_mu, config.ou_theta, config.ou_sigma, rng,
+                       config.ou_dt)
     if config.exploration == "gaussian":
         return GaussianNoise(size, config.gaussian_sigma, rng)
     raise ValueError(f"exploration {config.exploration!r}: expected 'ou' or 'gaussian'")

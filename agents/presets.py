@@ -1,17 +1,23 @@
-"""DDPG hyperparameters by name. ``seed`` is the report's Table 1 and §7.5.
+"""DDPG hyperparameters by name.
 
-Where the report is silent or ambiguous, this is what ``seed`` chooses:
+``seed`` is the report's system: its Table 1 and §7.5, and where the report is silent,
+the code it was built on (deepworlds' ``find_and_avoid`` supervisor, its ``networks.py``
+and ``noise_generator.py``). ``docs/results/seed_recipe.md`` compares the two point by
+point. In short, from the code:
 
-- Actor output: the report ends the actor in a sigmoid. A sigmoid spans (0, 1) while
-  gas and wheel span [-1, 1], so the sigmoid is rescaled onto the action bounds,
-  ``low + (high - low) * sigmoid(x)``.
-- Critic output: the report lists "LeakyReLU -> LeakyReLU -> LeakyReLU -> ReLU". A ReLU
-  on Q would clamp the negative returns of the ``-d_target`` reward at 0 and stop all
-  learning, so the three LeakyReLUs are the 400, 300 and 200 layers and Q is linear.
-- OU noise: mu 0, theta 0.2, sigma 0.15 per control step (dt = 1); stationary std 0.25.
-- Warm-up: not given; 1,000 uniformly random steps fill the buffer before the policy
-  acts and the updates begin. One update per environment step after that.
-- Weight initialisation: PyTorch's defaults (not given).
+- the find-and-avoid networks (:mod:`agents.networks`): LayerNorm after every hidden
+  activation of the actor and of the critic's state path, the action through its own
+  300-unit layer, a ReLU on the 200-unit layer and a linear Q, Xavier-uniform weights;
+- an RMSprop critic (the actor keeps Adam);
+- OU noise with dt 0.01 (θ·dt = 0.002 per step: the noise drifts over ~500 steps);
+- the noisy policy acts from the first step; updates start once the buffer holds a batch.
+
+Not taken from the code: the actor target that never moves (a bug, kept only as the
+``freeze_actor_target`` ablation), its batch of 256 (the report says 64), and its
+time-outs stored as terminal (the report's Algorithm 1 bootstraps every transition).
+
+``seed_literal`` is the report's text alone, with zenbots' own readings where it is
+ambiguous (plain MLPs, Adam critic, OU per control step, 1,000 uniform warm-up steps).
 """
 
 from __future__ import annotations
@@ -26,10 +32,12 @@ class DDPGConfig:
     critic_hidden: tuple[int, ...] = (400, 300)  # on the observation; the action joins after
     critic_head: tuple[int, ...] = (200,)  # on [features, action]
     actor_output: str = "sigmoid"  # "sigmoid" (rescaled to the bounds) or "tanh"
+    networks: str = "mlp"  # "mlp" or "find_and_avoid" (agents/networks.py)
     batch_norm: bool = False  # on the observation input and the pre-action hidden layers
     critic_layer_norm: bool = False  # LayerNorm after each hidden layer of the critic(s)
     actor_lr: float = 2.5e-4
     critic_lr: float = 2.5e-4
+    critic_optimizer: str = "adam"  # "adam" or "rmsprop"
     batch_size: int = 64
     buffer_size: int = 1_000_000
     tau: float = 0.001
@@ -38,6 +46,7 @@ class DDPGConfig:
     ou_mu: float = 0.0
     ou_theta: float = 0.2
     ou_sigma: float = 0.15
+    ou_dt: float = 1.0  # the OU time step, in control steps
     gaussian_sigma: float = 0.1  # std of "gaussian" exploration, in action units
     twin_critics: bool = False  # TD3: the target is the minimum of two critics
     target_noise: float = 0.0  # TD3: std of the target policy smoothing noise
@@ -46,9 +55,11 @@ class DDPGConfig:
     obs_norm: bool = False  # z-score observations by running statistics (clipped at 5)
     n_step: int = 1  # n-step returns: each stored reward sums this many steps (agents/train.py)
     train_every: int = 1  # one update round every this many environment steps
-    warmup_steps: int = 1_000
+    warmup_steps: int = 1_000  # no updates before; the actions are warmup_actions'
+    warmup_actions: str = "uniform"  # "uniform" random, or "policy" (the noisy policy)
     updates_per_step: int = 1
     threads: int = 1
+    freeze_actor_target: bool = False  # ablation only: deepworlds' bug, the target never moves
 
     def replace(self, **changes) -> DDPGConfig:
         unknown = set(changes) - {f.name for f in dataclasses.fields(self)}
@@ -68,10 +79,21 @@ class DDPGConfig:
     def __post_init__(self) -> None:
         if not (isinstance(self.n_step, int) and self.n_step >= 1):
             raise ValueError(f"n_step={self.n_step!r}: expected an int >= 1")
+        for name, allowed in CHOICES.items():
+            if getattr(self, name) not in allowed:
+                raise ValueError(f"{name}={getattr(self, name)!r}: expected one of "
+                                 f"{', '.join(map(repr, allowed))}")
+
+
+CHOICES = {"actor_output": ("sigmoid", "tanh"), "networks": ("mlp", "find_and_avoid"),
+           "critic_optimizer": ("adam", "rmsprop"), "exploration": ("ou", "gaussian"),
+           "warmup_actions": ("uniform", "policy")}
 
 
 PRESETS: dict[str, DDPGConfig] = {
-    "seed": DDPGConfig(),
+    "seed": DDPGConfig(networks="find_and_avoid", critic_optimizer="rmsprop", ou_dt=0.01,
+                       warmup_steps=64, warmup_actions="policy"),
+    "seed_literal": DDPGConfig(),
     # TD3's fixes on a smaller, faster DDPG; used with the task options of zenbots.table2's
     # "tuned" recipe. No running obs normalisation: the task's observations are already in
     # [0, 1] / [-1, 1], and z-scores clipped at 5 saturate the sparse IR channels (std

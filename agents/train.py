@@ -33,6 +33,7 @@ from agents.presets import DDPGConfig
 @dataclass(frozen=True)
 class TrainConfig:
     total_steps: int = 100_000
+    total_episodes: int = 0  # > 0: also stop after this many episodes (the seed's budget)
     seed: int = 0
     eval_every: int = 10_000  # 0: no periodic evaluation
     eval_episodes: int = 10
@@ -110,7 +111,8 @@ class Trainer:
 
     # --- the loop ------------------------------------------------------------------------
     def run(self, resume: bool = False) -> dict:
-        """Train to ``total_steps``; returns a summary. Ctrl-C saves and stops cleanly."""
+        """Train to ``total_steps`` (or ``total_episodes``); returns a summary. Ctrl-C saves
+        and stops cleanly."""
         self._build()
         ck = load_checkpoint(latest_checkpoint(self.run_dir)) if resume else None
         if ck is not None:
@@ -124,7 +126,7 @@ class Trainer:
                 raise RuntimeError("resume: replaying the interrupted episode did not reach "
                                    "the checkpoint's observation; the env is not deterministic")
             self._saved_at = self.step if ck is not None else -1
-            while self.step < self.tc.total_steps:
+            while not self.finished():
                 self._one_step()
                 self._periodic(t0, s0)
         except KeyboardInterrupt:
@@ -141,9 +143,13 @@ class Trainer:
         return {"steps": self.step, "episodes": self.episode, "interrupted": interrupted,
                 "wall_s": time.monotonic() - t0, "last_eval": self.last_eval}
 
+    def finished(self) -> bool:
+        tc = self.tc
+        return self.step >= tc.total_steps or 0 < tc.total_episodes <= self.episode
+
     def _one_step(self) -> None:
         cfg, obs = self.cfg, self.obs
-        if self.step < cfg.warmup_steps:
+        if self.step < cfg.warmup_steps and cfg.warmup_actions == "uniform":
             action = self.rng.uniform(self.low, self.high).astype(np.float32)
         else:
             action = np.clip(self.agent.act(obs) + self.noise(), self.low, self.high).astype(
@@ -201,15 +207,16 @@ class Trainer:
                 self.eval_env = self.eval_env_fn()
             self.last_eval = evaluate(self.agent.act, self.eval_env, tc.eval_episodes, tc.seed)
             self.metrics.log("eval", step, **self.last_eval)
-        if step % tc.checkpoint_every == 0 or step == tc.total_steps:
+        if step % tc.checkpoint_every == 0 or self.finished():
             self.save()
-        if self.progress and (step % 200 == 0 or step == tc.total_steps):
+        if self.progress and (step % 200 == 0 or self.finished()):
             self._print_progress(t0, s0)
 
     def _print_progress(self, t0: float, s0: int) -> None:
         rate = (self.step - s0) / max(time.monotonic() - t0, 1e-9)
+        of = f"/{self.tc.total_episodes}" if self.tc.total_episodes else ""
         parts = [f"step {self.step}/{self.tc.total_steps}", f"{rate:.0f} steps/s",
-                 f"episodes {self.episode}"]
+                 f"episodes {self.episode}{of}"]
         if self.recent:
             parts.append(f"return {np.mean([r for r, _ in self.recent]):.1f}")
             parts.append(f"success {np.mean([s for _, s in self.recent]):.0%}")

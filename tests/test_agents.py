@@ -24,21 +24,15 @@ SMALL = DDPGConfig(actor_hidden=(16, 16), critic_hidden=(16, 16), critic_head=(8
                    warmup_steps=50, buffer_size=1000)
 
 
-def test_seed_preset_is_table_1():
-    c = preset("seed")
-    assert (c.actor_hidden, c.critic_hidden, c.critic_head) == ((400, 300, 200), (400, 300),
-                                                               (200,))
-    assert (c.actor_lr, c.critic_lr, c.batch_size, c.buffer_size, c.tau, c.gamma) == (
-        2.5e-4, 2.5e-4, 64, 1_000_000, 0.001, 0.99)
-    assert (c.ou_mu, c.ou_theta, c.ou_sigma) == (0.0, 0.2, 0.15)
+def test_preset_names_and_settings_are_checked():
     with pytest.raises(ValueError, match="preset 'nope'"):
         preset("nope")
     with pytest.raises(ValueError, match="unknown DDPG settings: lr"):
-        c.replace(lr=1)
+        preset("seed").replace(lr=1)
 
 
-def test_networks_have_the_seed_shapes():
-    agent = DDPG(spaces.Box(-1, 1, (10,)), ACT, preset("seed"))
+def test_mlp_networks_have_the_seed_literal_shapes():
+    agent = DDPG(spaces.Box(-1, 1, (10,)), ACT, preset("seed_literal"))
     widths = [m.out_features for m in agent.actor.modules() if isinstance(m, torch.nn.Linear)]
     assert widths == [400, 300, 200, 2]
     lin = [m for m in agent.critic.modules() if isinstance(m, torch.nn.Linear)]
@@ -230,7 +224,7 @@ def test_evaluation_is_noise_free_and_repeatable():
     env = Corridor()
     a, b = evaluate(agent.act, env, 3, seed=5), evaluate(agent.act, env, 3, seed=5)
     assert a == b and set(a) == {"episodes", "success_rate", "collision_rate", "timeout_rate",
-                                 "mean_return", "mean_episode_steps"}
+                                 "contact_rate", "mean_return", "mean_episode_steps"}
 
 
 def _state(run_dir):
@@ -364,3 +358,21 @@ def test_a_run_killed_after_a_checkpoint_resumes_with_every_metrics_row(tmp_path
     Trainer(Corridor, tmp_path / "cut", cfg, tc, progress=False).run(resume=True)
     assert read_metrics(tmp_path / "cut") == read_metrics(tmp_path / "whole")
     assert any(r["kind"] == "eval" and r["step"] == 200 for r in read_metrics(tmp_path / "cut"))
+
+
+class Bumpy(Corridor):
+    """Touches a wall at step 3 without ending; reaches the end if pushed hard enough."""
+
+    def step(self, action):
+        obs, r, done, trunc, info = super().step(action)
+        return obs, r, done, trunc, {**info, "collision": self.t == 3}
+
+
+def test_a_touch_that_does_not_end_the_episode_counts_as_a_collision():
+    env = Bumpy()
+    stand = evaluate(lambda o: np.zeros(2, np.float32), env, 2)
+    assert stand["collision_rate"] == 1.0 and stand["timeout_rate"] == 0.0
+    assert stand["contact_rate"] == 1.0
+    push = evaluate(lambda o: np.ones(2, np.float32), env, 2)  # touches, then succeeds
+    assert push["success_rate"] == 1.0 and push["collision_rate"] == 0.0
+    assert push["contact_rate"] == 1.0

@@ -97,7 +97,7 @@ def test_train_with_a_recipe_records_its_task_options(tmp_path, capsys):
     assert main([*args, "--out", str(tmp_path / "x"), "--preset", "seed"]) == 2
     assert "--recipe tuned sets the preset" in capsys.readouterr().err
     assert main([*args[:-1], "sb3_td3", "--out", str(tmp_path / "y")]) == 2
-    assert "--recipe 'sb3_td3': expected one of seed, tuned," in capsys.readouterr().err
+    assert "--recipe 'sb3_td3': expected one of seed, seed_literal, tuned," in capsys.readouterr().err
 
 
 def test_ctrl_c_saves_stops_the_robot_and_resumes(tmp_path):
@@ -168,3 +168,16 @@ def test_eval_reports_path_metrics_and_takes_a_step_limit(run, capsys):
     assert "mean_steps_to_target" in out and "path_ratio" in out
     assert out["mean_episode_steps"] <= 5 and out["timeout_rate"] + out["success_rate"] + \
         out["collision_rate"] == pytest.approx(1.0)
+
+
+def test_a_recipe_with_an_episode_budget_trains_to_it(tmp_path):
+    """seed's budget is episodes (the report's loop); --episodes sets one for any run."""
+    out = tmp_path / "e"
+    args = ["train", "--world", "nav_fixed_empty", "--scheme", "single-process", "--recipe",
+            "seed", "--episodes", "2", "--max-episode-steps", "40", "--eval-every", "0",
+            "--quiet", "--out", str(out)]
+    assert main(args) == 0
+    spec = json.loads((out / "run.json").read_text())
+    assert spec["train"]["total_episodes"] == 2 and spec["env"]["threshold"] == 0.12
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["episodes"] == 2 and summary["steps"] <= 80

@@ -88,9 +88,9 @@ def _recipe(name: str, preset_flag: str | None) -> dict:
 
 
 # train's flags: the TrainConfig field each sets (None: not given; its default is TrainConfig's)
-TRAIN_FLAGS = {"steps": "total_steps", "seed": "seed", "eval_every": "eval_every",
-               "eval_episodes": "eval_episodes", "checkpoint_every": "checkpoint_every",
-               "log_every": "log_every"}
+TRAIN_FLAGS = {"steps": "total_steps", "episodes": "total_episodes", "seed": "seed",
+               "eval_every": "eval_every", "eval_episodes": "eval_episodes",
+               "checkpoint_every": "checkpoint_every", "log_every": "log_every"}
 FIXED_ON_RESUME = ("world", "scheme", "preset", "recipe", "seed", "out", "eval_every",
                    "eval_episodes", "checkpoint_every", "log_every", "max_episode_steps",
                    "reward", "warmup")
@@ -106,9 +106,12 @@ def _cmd_train(args: argparse.Namespace) -> int:
         for flag in FIXED_ON_RESUME:
             if getattr(args, flag) is not None:
                 raise ValueError(f"--resume {run_dir}: --{flag.replace('_', '-')} is fixed by "
-                                 f"the run ({run_dir / 'run.json'}); only --steps may change")
+                                 f"the run ({run_dir / 'run.json'}); only --steps and --episodes "
+                                 "may change")
         if args.steps is not None:
             spec.train["total_steps"] = args.steps
+        if args.episodes is not None:
+            spec.train["total_episodes"] = args.episodes
     else:
         if args.world is None or args.out is None:
             raise ValueError("--world and --out are required (or --resume DIR)")
@@ -125,8 +128,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
         overrides = dict(r.get("overrides", {}))
         if args.warmup is not None:
             overrides["warmup_steps"] = args.warmup
-        train = {f: getattr(args, flag) for flag, f in TRAIN_FLAGS.items()
-                 if getattr(args, flag) is not None}
+        train = {**r.get("train", {}), **{f: getattr(args, flag) for flag, f in
+                                          TRAIN_FLAGS.items() if getattr(args, flag) is not None}}
         spec = RunSpec.resolve(args.world, args.scheme or "two-process",
                                r.get("preset", args.preset or "seed"), overrides, train, env,
                                recipe=args.recipe)
@@ -272,6 +275,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--recipe", help="a zenbots table2 recipe: its preset and task options "
                                     "(e.g. tuned)")
     t.add_argument("--steps", type=_positive_int, help="total environment steps")
+    t.add_argument("--episodes", type=_positive_int,
+                   help="also stop after this many episodes (the seed recipe: 499)")
     t.add_argument("--seed", type=int)
     t.add_argument("--out", help="the run directory to create")
     t.add_argument("--resume", metavar="DIR", help="continue the run in DIR exactly")

@@ -42,8 +42,21 @@ EVAL_SETS = {"validation": 0, "test": 1}
 TUNED_ENV = {"reward": "progress_time", "reverse": False, "clearance": 0.4,
              "clearance_from": "body", "ir_obs": "linear", "history": 3}
 NO_TD3 = {"twin_critics": False, "target_noise": 0.0, "policy_delay": 1}
+# seed's task options and budget, from the find-and-avoid code where the report is silent
+# (agents/presets.py, docs/results/seed_recipe.md): its 0.12 m target threshold, its drive
+# (forward-only gas of 0-4 rad/s), its observation scaling, and its 499-episode loop of
+# episodes of at most 600 steps (the registered env's limit). The report's reward is a
+# per-step case table (-10 while in collision, +500 at the target, else -d); a collision
+# does not end the episode, or crashing at -10 would beat every episode that does not
+# find the target (the "seed-collision_ends" ablation). A recipe's "train" is its budget:
+# it replaces --steps.
+SEED_ENV = {"threshold": 0.12, "drive": "find_and_avoid", "ir_obs": "find_and_avoid",
+            "target_obs": "find_and_avoid", "terminate_on_collision": False}
+SEED_TRAIN = {"total_episodes": 499, "total_steps": 499 * 600}
 RECIPES: dict[str, dict] = {
-    "seed": {"preset": "seed", "env": {}},
+    "seed": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN},
+    # the report's text alone, ambiguities settled without its code (zenbots' first reading)
+    "seed_literal": {"preset": "seed_literal", "env": {}},
     "tuned": {"preset": "tuned", "env": TUNED_ENV},
     "sb3_td3": {"sb3": "TD3", "env": TUNED_ENV},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
@@ -59,15 +72,32 @@ RECIPES: dict[str, dict] = {
     "tuned-progress": {"preset": "tuned", "env": {**TUNED_ENV, "reward": "seed"}},
     "tuned+obs_norm": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"obs_norm": True}},
     "tuned+smooth": {"preset": "tuned", "env": {**TUNED_ENV, "smooth": 0.1}},
+    # ablations of seed: the find-and-avoid code's actor-target bug, and its differences
+    # from seed_literal one at a time
+    "seed+frozen_actor_target": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
+                                 "overrides": {"freeze_actor_target": True}},
+    "seed-collision_ends": {"preset": "seed", "env": {**SEED_ENV, "terminate_on_collision": True},
+                            "train": SEED_TRAIN},
+    "seed-threshold": {"preset": "seed", "env": {**SEED_ENV, "threshold": 0.05},
+                       "train": SEED_TRAIN},
+    "seed-ou_dt": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
+                   "overrides": {"ou_dt": 1.0}},
+    "seed-drive": {"preset": "seed", "env": {**SEED_ENV, "drive": "gas_wheel"},
+                   "train": SEED_TRAIN},
+    "seed-networks": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
+                      "overrides": {"networks": "mlp", "critic_optimizer": "adam"}},
 }
 
 
 def train_one(recipe: str, world: str, seed: int, steps: int, run_dir: Path) -> dict:
     """Train (or resume, or skip) one run; returns its wall clock and steps."""
     r = RECIPES[recipe]
+    budget = {"total_steps": steps, **r.get("train", {})}
     done = run_dir / "done.json"
-    if done.exists() and json.loads(done.read_text())["steps"] >= steps:
-        return json.loads(done.read_text())
+    if done.exists():
+        d = json.loads(done.read_text())
+        if d.get("budget", {"total_steps": d["steps"]}) == budget or d["steps"] >= steps:
+            return d
     t0 = time.monotonic()
     prior = json.loads((run_dir / "wall.json").read_text())["wall_s"] if (
         run_dir / "wall.json").exists() else 0.0
@@ -76,13 +106,12 @@ def train_one(recipe: str, world: str, seed: int, steps: int, run_dir: Path) -> 
     else:
         from agents.train import Trainer
 
-        train = {"total_steps": steps, "seed": seed, "eval_every": 0,
-                 "checkpoint_every": 25_000}
+        train = {**budget, "seed": seed, "eval_every": 0, "checkpoint_every": 25_000}
         spec = RunSpec.resolve(world, "single-process", r["preset"], r.get("overrides"), train,
                                r["env"], recipe=recipe)
         if (run_dir / "run.json").exists():  # resuming: the run's own record decides
             spec = RunSpec.load(run_dir)
-            spec.train["total_steps"] = steps
+            spec.train.update(budget)
         spec.save(run_dir)
         (run_dir / "recipe.json").write_text(json.dumps(r, indent=2) + "\n")
         trainer = Trainer(spec.make_env, run_dir, spec.ddpg_config(), spec.train_config(),
@@ -91,10 +120,12 @@ def train_one(recipe: str, world: str, seed: int, steps: int, run_dir: Path) -> 
         summary = trainer.run(resume=resume)
         if summary["interrupted"]:
             raise KeyboardInterrupt
-        steps_done = summary["steps"]
+        steps_done, episodes = summary["steps"], summary["episodes"]
     wall = prior + time.monotonic() - t0
     (run_dir / "wall.json").write_text(json.dumps({"wall_s": wall}) + "\n")
-    out = {"steps": steps_done, "wall_s": wall}
+    out = {"steps": steps_done, "wall_s": wall, "budget": budget}
+    if "sb3" not in r:
+        out["episodes"] = episodes
     done.write_text(json.dumps(out) + "\n")
     return out
 
@@ -135,6 +166,7 @@ def evaluate_nav(policy, env, episodes: int = 100, seed: int = 0) -> dict:
     """Outcome rates, mean steps to the target and path length over the straight line."""
     r = evaluate_policy(policy, env, episodes, seed)
     return {k: r[k] for k in ("episodes", "success_rate", "collision_rate", "timeout_rate",
+                              "contact_rate",
                               "mean_steps_to_target", "path_ratio")}
 
 
@@ -153,7 +185,7 @@ def evaluate_one(recipe: str, world: str, run_dir: Path, eval_world: str | None 
 
 
 def is_ablation(recipe: str) -> bool:
-    return recipe.startswith(("tuned-", "tuned+"))
+    return recipe.startswith(("tuned-", "tuned+", "seed-", "seed+"))
 
 
 def markdown(rows: list[dict], gen: list[dict]) -> str:
@@ -193,9 +225,11 @@ def markdown(rows: list[dict], gen: list[dict]) -> str:
     out = head + lines([r for r in rows if not is_ablation(r["recipe"])])
     if ablated:
         worlds = {r["world"] for r in ablated}
-        out += ["", "Ablation: `tuned-X` is `tuned` with ingredient X removed, `tuned+X` with X "
-                "added.", ""] + head + lines(
-            [r for r in rows if r["world"] in worlds and r["recipe"] == "tuned"] + ablated)
+        bases = {r["recipe"][:4] for r in ablated}  # "seed" or "tune"
+        out += ["", "Ablation: `R-X` is recipe `R` with ingredient X removed (or replaced by "
+                "`seed_literal`'s), `R+X` with X added.", ""] + head + lines(
+            [r for r in rows if r["world"] in worlds and r["recipe"] in ("seed", "tuned")
+             and r["recipe"][:4] in bases] + ablated)
     if gen:
         out += ["", "Generalisation: the same policies on layouts they never saw.", "",
                 "| trained on | evaluated on | recipe | seeds | success | collision | timeout |",

@@ -45,7 +45,7 @@ import numpy as np
 from gymnasium import spaces
 
 from supervisor_env.task import Task
-from worlds.epuck import IR_LOOKUP
+from worlds.epuck import IR_LOOKUP, EpuckParams
 
 IR_MAX = 4095.0
 CLEARANCE_MARGIN = 0.04  # m from a sensor: nearer than this, the clearance term bites
@@ -70,8 +70,24 @@ def proximity(ir: list[float], margin: float = CLEARANCE_MARGIN) -> float:
     return max(0.0, 1.0 - float(ir_distance(max(ir))) / margin)
 
 
+FIND_AND_AVOID_IR_MAX = 1023.0  # find-and-avoid scales IR from [0, 1023] (unclipped)
 IR_OBS = {"raw": lambda ir: np.clip(np.asarray(ir) / IR_MAX, 0.0, 1.0),
-          "linear": lambda ir: 1.0 - ir_distance(ir) / IR_RANGE}
+          "linear": lambda ir: 1.0 - ir_distance(ir) / IR_RANGE,
+          "find_and_avoid": lambda ir: np.asarray(ir) / FIND_AND_AVOID_IR_MAX}
+IR_OBS_HIGH = {"raw": 1.0, "linear": 1.0, "find_and_avoid": IR_MAX / FIND_AND_AVOID_IR_MAX}
+TARGET_OBS = ("zenbots", "find_and_avoid")
+FIND_AND_AVOID_DISTANCE = 1.5  # m: find-and-avoid scales the target distance from [0, 1.5]
+DRIVES = ("gas_wheel", "find_and_avoid")
+MAX_WHEEL_SPEED = EpuckParams.max_wheel_speed  # rad/s
+
+
+def find_and_avoid_wheels(gas: float, wheel: float) -> tuple[float, float]:
+    """find-and-avoid's robot.py: gas ``(g + 1) 2`` clipped to [0, 4] rad/s (always
+    forward), turn ``2 w`` clipped to [-2, 2], left ``gas + turn`` and right ``gas - turn``,
+    each clipped to [0, 6] rad/s."""
+    g = min(4.0, max(0.0, (gas + 1.0) * 2.0))
+    w = min(2.0, max(-2.0, wheel * 2.0))
+    return min(6.0, max(0.0, g + w)), min(6.0, max(0.0, g - w))
 
 
 NO_ACTION = np.zeros(2, np.float32)  # before an episode's first action
@@ -142,11 +158,16 @@ class NavigationTask(Task):
     def __init__(self, *, threshold: float = 0.05, reward: str = "seed",
                  clearance: float = 0.0, ir_obs: str = "raw", clearance_from: str = "ir",
                  smooth: float = 0.0, terminate_on_collision: bool = True,
-                 reverse: bool = True):
+                 reverse: bool = True, drive: str = "gas_wheel", target_obs: str = "zenbots"):
         if reward not in REWARDS:
             raise ValueError(f"reward={reward!r}: expected one of {', '.join(REWARDS)}")
         if ir_obs not in IR_OBS:
             raise ValueError(f"ir_obs={ir_obs!r}: expected one of {', '.join(IR_OBS)}")
+        if drive not in DRIVES:
+            raise ValueError(f"drive={drive!r}: expected one of {', '.join(DRIVES)}")
+        if target_obs not in TARGET_OBS:
+            raise ValueError(f"target_obs={target_obs!r}: expected one of "
+                             f"{', '.join(TARGET_OBS)}")
         if not (isinstance(threshold, (int, float)) and threshold > 0):
             raise ValueError(f"threshold={threshold}: expected a distance > 0 (m)")
         if not (math.isfinite(clearance) and clearance >= 0):
@@ -161,10 +182,13 @@ class NavigationTask(Task):
         self.clearance, self.clearance_from = float(clearance), clearance_from
         self.smooth = float(smooth)
         self.terminate_on_collision, self.reverse = terminate_on_collision, reverse
-        low = np.array([0.0] * self.sensors + [0.0, -1.0] + ([-1.0, -1.0] if self.smooth
-                                                             else []),
-                       dtype=np.float32)
-        self.observation_space = spaces.Box(low, np.ones(len(low), np.float32), dtype=np.float32)
+        self.drive, self.target_obs = drive, target_obs
+        bearing_low = 0.0 if target_obs == "find_and_avoid" else -1.0
+        low = np.array([0.0] * self.sensors + [0.0, bearing_low]
+                       + ([-1.0, -1.0] if self.smooth else []), dtype=np.float32)
+        high = np.ones(len(low), np.float32)
+        high[:self.sensors] = IR_OBS_HIGH.get(ir_obs, 1.0)
+        self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         self.diagonal = math.sqrt(2.0)
 
@@ -178,8 +202,13 @@ class NavigationTask(Task):
 
     def command(self, action) -> list[float]:
         """The ``[gas, wheel]`` the robot applies for ``action``. With ``reverse=False``
-        gas in [-1, 1] maps onto [0, 1]: the robot only drives forward (and turns)."""
+        gas in [-1, 1] maps onto [0, 1]: the robot only drives forward (and turns). With
+        ``drive="find_and_avoid"`` the wheel speeds are :func:`find_and_avoid_wheels`',
+        sent as the ``[gas, wheel]`` that gives them exactly."""
         gas, wheel = float(action[0]), float(action[1])
+        if self.drive == "find_and_avoid":
+            left, right = find_and_avoid_wheels(gas, wheel)
+            return [(left + right) / (2 * MAX_WHEEL_SPEED), (right - left) / (2 * MAX_WHEEL_SPEED)]
         return [gas if self.reverse else (gas + 1.0) / 2.0, wheel]
 
     def target_geometry(self, env, target: tuple[float, float]) -> tuple[float, float]:
@@ -207,8 +236,11 @@ class NavigationTask(Task):
         state = StepState(d, d if first else previous.distance, collided, d < self.threshold,
                           near, act, NO_ACTION if first else previous.action,
                           0 if first else previous.steps + 1, target)
-        frame = np.concatenate([self.sensor_obs(ir), [min(d / self.diagonal, 1.0),
-                                                  bearing / math.pi]]).astype(np.float32)
+        if self.target_obs == "find_and_avoid":
+            where = [min(d / FIND_AND_AVOID_DISTANCE, 1.0), (bearing + math.pi) / (2 * math.pi)]
+        else:
+            where = [min(d / self.diagonal, 1.0), bearing / math.pi]
+        frame = np.concatenate([self.sensor_obs(ir), where]).astype(np.float32)
         obs = np.concatenate([frame, act]) if self.smooth else frame
         return obs, state
 
