@@ -2,13 +2,15 @@
 
 ``<dir>/checkpoints/step_<N>.pt`` is written to a temporary file, flushed to disk and
 renamed into place; only then is ``latest.json`` (also replaced atomically) pointed at
-it. The newest ``keep`` checkpoints are kept.
+it. The newest ``keep`` checkpoints are kept. :func:`resume_point` falls back to the
+newest loadable one when the latest is damaged, and says so.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import sys
 from pathlib import Path
 
 import torch
@@ -50,7 +52,13 @@ def latest_checkpoint(run_dir: Path) -> Path:
     if not pointer.is_file():
         raise FileNotFoundError(f"{run_dir}: no checkpoint (expected {pointer}); is this a "
                                 "zenbots run directory?")
-    path = ckdir / json.loads(pointer.read_text())["file"]
+    try:
+        name = json.loads(pointer.read_text())["file"]
+        if not (isinstance(name, str) and name == Path(name).name):
+            raise ValueError(f"bad file name {name!r}")
+    except (ValueError, KeyError, TypeError) as e:
+        raise ValueError(f"{pointer}: not a checkpoint pointer ({e})") from None
+    path = ckdir / name
     if not path.is_file():
         raise FileNotFoundError(f"{pointer} names {path.name}, which is missing")
     return path
@@ -80,3 +88,40 @@ def load_checkpoint(path: Path) -> dict:
         first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
         raise ValueError(f"{path}: not a readable checkpoint, or one holding more than "
                          f"tensors, arrays and plain values ({first[:200]})") from None
+
+
+def clean_stale(run_dir: Path) -> list[Path]:
+    """Remove the ``*.tmp`` files a kill during a save left behind; returns them."""
+    stale = sorted((Path(run_dir) / "checkpoints").glob("*.tmp"))
+    for path in stale:
+        path.unlink(missing_ok=True)
+    return stale
+
+
+def resume_point(run_dir: Path, checkpoint: str | Path | None = None) -> tuple[Path, dict]:
+    """The checkpoint to resume from and its state: ``checkpoint`` if given, else the
+    latest, else (the latest damaged or missing) the newest older one that loads, with a
+    warning naming what was skipped and why."""
+    if checkpoint is not None:
+        path = Path(checkpoint)
+        if not path.is_file():
+            raise FileNotFoundError(f"--checkpoint {path}: no such file")
+        return path, load_checkpoint(path)
+    problems, tried = [], []
+    try:
+        tried.append(latest_checkpoint(run_dir))
+    except (FileNotFoundError, ValueError) as e:
+        problems.append(str(e))
+    older = sorted((Path(run_dir) / "checkpoints").glob("step_*.pt"), reverse=True)
+    tried += [p for p in older if p not in tried]
+    for path in tried:
+        try:
+            state = load_checkpoint(path)
+        except ValueError as e:
+            problems.append(str(e))
+            continue
+        if problems:
+            print(f"zenbots: resuming from {path}: " + "; ".join(problems), file=sys.stderr)
+        return path, state
+    raise FileNotFoundError(f"{run_dir}: no loadable checkpoint"
+                            + (f" ({'; '.join(problems)})" if problems else ""))

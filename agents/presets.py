@@ -23,6 +23,7 @@ ambiguous (plain MLPs, Adam critic, OU per control step, 1,000 uniform warm-up s
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 
@@ -79,6 +80,17 @@ class DDPGConfig:
     def __post_init__(self) -> None:
         if not (isinstance(self.n_step, int) and self.n_step >= 1):
             raise ValueError(f"n_step={self.n_step!r}: expected an int >= 1")
+        for name, least in (("warmup_steps", 0), ("batch_size", 1), ("buffer_size", 1),
+                            ("train_every", 1), ("updates_per_step", 1), ("policy_delay", 1),
+                            ("threads", 1)):
+            v = getattr(self, name)
+            if not (isinstance(v, int) and not isinstance(v, bool) and v >= least):
+                raise ValueError(f"{name}={v!r}: expected an int >= {least}")
+        for name, low, high in (("actor_lr", 0, math.inf), ("critic_lr", 0, math.inf),
+                                ("tau", 0, 1), ("gamma", 0, 1)):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and low < v <= high):
+                raise ValueError(f"{name}={v!r}: expected a number in ({low}, {high}]")
         for name, allowed in CHOICES.items():
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name}={getattr(self, name)!r}: expected one of "

@@ -22,9 +22,10 @@ import numpy as np
 import torch
 
 from agents.buffer import ReplayBuffer
-from agents.checkpoint import latest_checkpoint, load_checkpoint, save_checkpoint
+from agents.checkpoint import clean_stale, resume_point, save_checkpoint
 from agents.ddpg import DDPG
 from agents.evaluate import evaluate, train_seed
+from agents.lock import RunLock
 from agents.metrics import Metrics
 from agents.noise import make_noise
 from agents.presets import DDPGConfig
@@ -39,6 +40,21 @@ class TrainConfig:
     eval_episodes: int = 10
     checkpoint_every: int = 10_000
     log_every: int = 1_000  # mean losses over this many steps
+
+    def __post_init__(self) -> None:
+        for name, least in (("total_steps", 1), ("total_episodes", 0), ("seed", 0),
+                            ("eval_every", 0), ("eval_episodes", 1), ("checkpoint_every", 1),
+                            ("log_every", 1)):
+            v = getattr(self, name)
+            if not (isinstance(v, int) and not isinstance(v, bool) and v >= least):
+                raise ValueError(f"{name}={v!r}: expected an int >= {least}")
+
+    @classmethod
+    def from_dict(cls, d: dict) -> TrainConfig:
+        unknown = set(d) - {f.name for f in dataclasses.fields(cls)}
+        if unknown:
+            raise ValueError(f"unknown training settings: {', '.join(sorted(unknown))}")
+        return cls(**d)
 
 
 class Trainer:
@@ -110,14 +126,30 @@ class Trainer:
             self._saved_at = self.step
 
     # --- the loop ------------------------------------------------------------------------
-    def run(self, resume: bool = False) -> dict:
+    def run(self, resume: bool = False, checkpoint: str | Path | None = None,
+            on_ready: Callable[[], None] | None = None) -> dict:
         """Train to ``total_steps`` (or ``total_episodes``); returns a summary. Ctrl-C saves
-        and stops cleanly."""
-        self._build()
-        ck = load_checkpoint(latest_checkpoint(self.run_dir)) if resume else None
-        if ck is not None:
-            self._load(ck)
-        self.metrics = Metrics(self.run_dir, resume_step=self.step if resume else None)
+        and stops cleanly.
+
+        ``resume`` continues from ``checkpoint`` (default: the newest loadable one; with none
+        at all the run starts over). The run directory is locked while training, and
+        ``on_ready`` is called once the run is set up (the CLI writes run.json then, so a
+        run that fails to start leaves its record as it was)."""
+        with RunLock(self.run_dir):
+            clean_stale(self.run_dir)
+            ck = None
+            if resume and (checkpoint is not None or any(
+                    (self.run_dir / "checkpoints").glob("step_*.pt"))):
+                ck = resume_point(self.run_dir, checkpoint)[1]
+            self._build()
+            if ck is not None:
+                self._load(ck)
+            if on_ready is not None:
+                on_ready()
+            return self._run(ck)
+
+    def _run(self, ck: dict | None) -> dict:
+        self.metrics = Metrics(self.run_dir, resume_step=self.step)
         t0, s0, interrupted = time.monotonic(), self.step, False
         try:
             self._start_episode(self.ep_actions)

@@ -97,7 +97,8 @@ def test_train_with_a_recipe_records_its_task_options(tmp_path, capsys):
     assert main([*args, "--out", str(tmp_path / "x"), "--preset", "seed"]) == 2
     assert "--recipe tuned sets the preset" in capsys.readouterr().err
     assert main([*args[:-1], "sb3_td3", "--out", str(tmp_path / "y")]) == 2
-    assert "--recipe 'sb3_td3': expected one of seed, seed_literal, tuned," in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--recipe 'sb3_td3': expected one of seed, seed_literal, tuned," in err
 
 
 def test_ctrl_c_saves_stops_the_robot_and_resumes(tmp_path):

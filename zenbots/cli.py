@@ -116,7 +116,12 @@ def _cmd_train(args: argparse.Namespace) -> int:
         if args.world is None or args.out is None:
             raise ValueError("--world and --out are required (or --resume DIR)")
         run_dir = Path(args.out)
-        if (run_dir / "run.json").exists():
+        if args.checkpoint is not None:
+            raise ValueError("--checkpoint picks where --resume continues from; it needs "
+                             "--resume DIR")
+        if run_dir.exists() and not run_dir.is_dir():
+            raise ValueError(f"--out {run_dir} is a file, not a directory")
+        if any((run_dir / "checkpoints").glob("step_*.pt")):
             raise ValueError(f"--out {run_dir} already holds a run; continue it with "
                              f"--resume {run_dir}, or choose another --out")
         r = _recipe(args.recipe, args.preset) if args.recipe else {}
@@ -134,12 +139,14 @@ def _cmd_train(args: argparse.Namespace) -> int:
                                r.get("preset", args.preset or "seed"), overrides, train, env,
                                recipe=args.recipe)
         load_world(spec.world)  # fail on a bad world before anything is written
-    spec.save(run_dir)
-    tc = spec.train_config()
+    tc = spec.train_config()  # every setting checked before anything is written
     trainer = Trainer(spec.make_env, run_dir, spec.ddpg_config(), tc, progress=not args.quiet)
+    budget = f"{tc.total_steps} steps" + (f" or {tc.total_episodes} episodes"
+                                          if tc.total_episodes else "")
     print(f"zenbots train: {spec.world} ({spec.scheme}), {spec.recipe or spec.preset}, seed "
-          f"{tc.seed}, {tc.total_steps} steps -> {run_dir}", file=sys.stderr)
-    summary = trainer.run(resume=bool(args.resume))
+          f"{tc.seed}, {budget} -> {run_dir}", file=sys.stderr)
+    summary = trainer.run(resume=bool(args.resume), checkpoint=args.checkpoint,
+                          on_ready=lambda: spec.save(run_dir))
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     state = "interrupted, checkpoint saved" if summary["interrupted"] else "done"
     print(f"zenbots train: {state} at step {summary['steps']} ({summary['episodes']} "
@@ -234,6 +241,17 @@ def _positive_int(text: str) -> int:
     return v
 
 
+def _count(text: str) -> int:
+    """An int >= 0."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {v}")
+    return v
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="zenbots", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -277,17 +295,20 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--steps", type=_positive_int, help="total environment steps")
     t.add_argument("--episodes", type=_positive_int,
                    help="also stop after this many episodes (the seed recipe: 499)")
-    t.add_argument("--seed", type=int)
+    t.add_argument("--seed", type=_count)
     t.add_argument("--out", help="the run directory to create")
     t.add_argument("--resume", metavar="DIR", help="continue the run in DIR exactly")
-    t.add_argument("--eval-every", type=int, help="steps between evaluations (0: none)")
+    t.add_argument("--checkpoint", metavar="FILE",
+                   help="with --resume: continue from this checkpoint (default: the newest "
+                        "loadable one)")
+    t.add_argument("--eval-every", type=_count, help="steps between evaluations (0: none)")
     t.add_argument("--eval-episodes", type=_positive_int, help="episodes per evaluation")
     t.add_argument("--checkpoint-every", type=_positive_int, help="steps between checkpoints")
     t.add_argument("--log-every", type=_positive_int,
                    help="steps per logged mean of the losses")
     t.add_argument("--max-episode-steps", type=_positive_int, help="the env's step limit")
     t.add_argument("--reward", help="the task's reward preset (e.g. seed, progress)")
-    t.add_argument("--warmup", type=int, help="random steps before learning (preset's)")
+    t.add_argument("--warmup", type=_count, help="random steps before learning (preset's)")
     t.add_argument("--quiet", action="store_true", help="no progress line")
     t.set_defaults(func=_cmd_train)
 

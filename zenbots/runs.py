@@ -45,7 +45,7 @@ class RunSpec:
             raise ValueError(f"scheme {scheme!r}: expected one of {', '.join(SCHEMES)}")
         cfg = preset(preset_name).replace(**(overrides or {}))
         return cls(world=world, scheme=scheme, ddpg=dataclasses.asdict(cfg),
-                   train=dataclasses.asdict(TrainConfig(**(train or {}))),
+                   train=dataclasses.asdict(TrainConfig.from_dict(train or {})),
                    env=dict(env or {}), preset=preset_name, recipe=recipe)
 
     def ddpg_config(self):
@@ -56,7 +56,7 @@ class RunSpec:
     def train_config(self):
         from agents.train import TrainConfig
 
-        return TrainConfig(**self.train)
+        return TrainConfig.from_dict(self.train)
 
     def save(self, run_dir: Path) -> None:
         run_dir.mkdir(parents=True, exist_ok=True)
@@ -67,7 +67,12 @@ class RunSpec:
         path = Path(run_dir) / "run.json"
         if not path.is_file():
             raise FileNotFoundError(f"{run_dir}: no run.json; is this a zenbots run directory?")
-        data = json.loads(path.read_text())
+        try:
+            data = json.loads(path.read_text())
+            if not isinstance(data, dict):
+                raise ValueError(f"a JSON {type(data).__name__}, not an object")
+        except ValueError as e:
+            raise ValueError(f"{path}: not a run record ({e})") from None
         if "ddpg" not in data:  # format 1 recorded the preset's name only
             old = {k: data.pop(k) for k in ("steps", "seed", "eval_every", "eval_episodes",
                                             "checkpoint_every", "log_every") if k in data}
@@ -78,7 +83,12 @@ class RunSpec:
         unknown = set(data) - {f.name for f in dataclasses.fields(cls)}
         if unknown:
             raise ValueError(f"{path}: unknown keys {', '.join(sorted(unknown))}")
-        return cls(**data)
+        try:
+            spec = cls(**data)
+            spec.ddpg_config(), spec.train_config()  # every setting known and in range
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"{path}: {e}") from None
+        return spec
 
     def make_env(self, world: str | None = None, scheme: str | None = None, **kw):
         """The run's env (or the same task in another world or scheme)."""
