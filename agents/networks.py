@@ -27,8 +27,9 @@ class Actor(nn.Module):
     def __init__(self, obs_dim: int, act_dim: int, hidden: tuple[int, ...], low, high,
                  output: str = "sigmoid", batch_norm: bool = False):
         super().__init__()
-        if output not in ("sigmoid", "tanh"):
-            raise ValueError(f"actor output {output!r}: expected 'sigmoid' or 'tanh'")
+        if output not in ("sigmoid", "tanh", "sigmoid_unscaled"):
+            raise ValueError(f"actor output {output!r}: expected 'sigmoid', 'tanh' or "
+                             "'sigmoid_unscaled'")
         self.body = mlp([obs_dim, *hidden], batch_norm, bn_input=batch_norm)
         self.out = nn.Linear(hidden[-1], act_dim)
         self.output = output
@@ -37,6 +38,8 @@ class Actor(nn.Module):
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         x = self.out(self.body(obs))
+        if self.output == "sigmoid_unscaled":  # find-and-avoid's: (0, 1) whatever the bounds
+            return torch.sigmoid(x)
         unit = torch.sigmoid(x) if self.output == "sigmoid" else (torch.tanh(x) + 1) / 2
         return self.low + (self.high - self.low) * unit
 
@@ -77,11 +80,13 @@ def _act_norm(sizes: list[int]) -> nn.Sequential:
 
 
 class FindAndAvoidActor(Actor):
-    """obs -> 400 -> 300 -> 200 (each Linear -> LeakyReLU -> LayerNorm) -> sigmoid, rescaled
-    onto the action bounds; Xavier-uniform weights (LeakyReLU's gain, tanh's on the output)."""
+    """obs -> 400 -> 300 -> 200 (each Linear -> LeakyReLU -> LayerNorm) -> sigmoid (rescaled
+    onto the action bounds, or with ``sigmoid_unscaled`` in (0, 1) as find-and-avoid sends
+    it); Xavier-uniform weights (LeakyReLU's gain, tanh's on the output)."""
 
-    def __init__(self, obs_dim: int, act_dim: int, hidden: tuple[int, ...], low, high):
-        super().__init__(obs_dim, act_dim, hidden, low, high, "sigmoid")
+    def __init__(self, obs_dim: int, act_dim: int, hidden: tuple[int, ...], low, high,
+                 output: str = "sigmoid_unscaled"):
+        super().__init__(obs_dim, act_dim, hidden, low, high, output)
         self.body = _act_norm([obs_dim, *hidden])
         self.out = _xavier(nn.Linear(hidden[-1], act_dim), "tanh")
 
@@ -110,11 +115,11 @@ def build(config, obs_dim: int, act_dim: int, low, high) -> tuple[nn.Module, lis
     """The actor and the critics (two with ``twin_critics``) a DDPGConfig names."""
     n = 2 if config.twin_critics else 1
     if config.networks == "find_and_avoid":
-        if config.actor_output != "sigmoid" or config.batch_norm or config.critic_layer_norm:
-            raise ValueError("networks='find_and_avoid' fixes the output (sigmoid) and the "
-                             "norms (LayerNorm); unset actor_output, batch_norm and "
-                             "critic_layer_norm")
-        return (FindAndAvoidActor(obs_dim, act_dim, config.actor_hidden, low, high),
+        if config.actor_output == "tanh" or config.batch_norm or config.critic_layer_norm:
+            raise ValueError("networks='find_and_avoid' has a sigmoid output and LayerNorms; "
+                             "unset actor_output='tanh', batch_norm and critic_layer_norm")
+        return (FindAndAvoidActor(obs_dim, act_dim, config.actor_hidden, low, high,
+                                  config.actor_output),
                 [FindAndAvoidCritic(obs_dim, act_dim, config.critic_hidden, config.critic_head)
                  for _ in range(n)])
     return (Actor(obs_dim, act_dim, config.actor_hidden, low, high, config.actor_output,

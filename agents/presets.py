@@ -8,6 +8,9 @@ point. In short, from the code:
 - the find-and-avoid networks (:mod:`agents.networks`): LayerNorm after every hidden
   activation of the actor and of the critic's state path, the action through its own
   300-unit layer, a ReLU on the 200-unit layer and a linear Q, Xavier-uniform weights;
+- the actor's sigmoid sent as it is, in (0, 1), although the robot maps its commands as
+  if they spanned [-1, 1] (its comments say so): the policy alone always drives forward
+  at 2-4 rad/s and turns one way, and only the noise reaches the other half;
 - an RMSprop critic (the actor keeps Adam);
 - OU noise with dt 0.01 (θ·dt = 0.002 per step: the noise drifts over ~500 steps);
 - the noisy policy acts from the first step; updates start once the buffer holds a batch.
@@ -32,7 +35,8 @@ class DDPGConfig:
     actor_hidden: tuple[int, ...] = (400, 300, 200)
     critic_hidden: tuple[int, ...] = (400, 300)  # on the observation; the action joins after
     critic_head: tuple[int, ...] = (200,)  # on [features, action]
-    actor_output: str = "sigmoid"  # "sigmoid" (rescaled to the bounds) or "tanh"
+    actor_output: str = "sigmoid"  # "sigmoid" or "tanh" (rescaled to the bounds), or
+    # "sigmoid_unscaled" (0..1 whatever the bounds: find-and-avoid's)
     networks: str = "mlp"  # "mlp" or "find_and_avoid" (agents/networks.py)
     batch_norm: bool = False  # on the observation input and the pre-action hidden layers
     critic_layer_norm: bool = False  # LayerNorm after each hidden layer of the critic(s)
@@ -97,14 +101,15 @@ class DDPGConfig:
                                  f"{', '.join(map(repr, allowed))}")
 
 
-CHOICES = {"actor_output": ("sigmoid", "tanh"), "networks": ("mlp", "find_and_avoid"),
-           "critic_optimizer": ("adam", "rmsprop"), "exploration": ("ou", "gaussian"),
-           "warmup_actions": ("uniform", "policy")}
+CHOICES = {"actor_output": ("sigmoid", "tanh", "sigmoid_unscaled"),
+           "networks": ("mlp", "find_and_avoid"), "critic_optimizer": ("adam", "rmsprop"),
+           "exploration": ("ou", "gaussian"), "warmup_actions": ("uniform", "policy")}
 
 
 PRESETS: dict[str, DDPGConfig] = {
-    "seed": DDPGConfig(networks="find_and_avoid", critic_optimizer="rmsprop", ou_dt=0.01,
-                       warmup_steps=64, warmup_actions="policy"),
+    "seed": DDPGConfig(networks="find_and_avoid", actor_output="sigmoid_unscaled",
+                       critic_optimizer="rmsprop", ou_dt=0.01, warmup_steps=64,
+                       warmup_actions="policy"),
     "seed_literal": DDPGConfig(),
     # TD3's fixes on a smaller, faster DDPG; used with the task options of zenbots.table2's
     # "tuned" recipe. No running obs normalisation: the task's observations are already in

@@ -79,7 +79,7 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=2000, help="round trips per repeat and path")
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
-    cfg = TransportConfig.listener()
+    cfg = TransportConfig.listener(auth=False)
     proc = mp.get_context("spawn").Process(target=peer, args=(cfg.connector(),), daemon=True)
     proc.start()
     payload = ",".join(repr(v) for v in OBS.values()).encode()

@@ -79,9 +79,7 @@ class RobotEmitterReceiverCSV(RobotEmitterReceiver):
                 values = parse_csv(p.payload, where=f"{self.receiver.key} from "
                                    f"{p.sender or 'an unnamed sender'!r}", words=True)
             except MalformedMessageError as e:
-                self.receiver.rejected += 1
-                self.receiver.errors.append(str(e))
-                log.warning("robot %r skipped a message: %s", self.robot.getName(), e)
+                self.receiver.rejects(e, "csv")
                 continue
             self.use_message_data(values)
 

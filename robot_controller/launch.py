@@ -69,7 +69,8 @@ def controller_environment(robot: str, config: TransportConfig) -> dict[str, str
     return {"ZENBOTS_ROBOT": robot, "ZENBOTS_RUN_ID": config.run_id,
             "ZENBOTS_CONNECT": ",".join(config.connect),
             "ZENBOTS_ZENOH_CONFIG": config.config_file or "",
-            "ZENBOTS_TIMEOUT": repr(config.timeout_s)}
+            "ZENBOTS_TIMEOUT": repr(config.timeout_s), "ZENBOTS_USER": config.user or "",
+            "ZENBOTS_PASSWORD": config.password or ""}
 
 
 PATH_VARIABLE = "ZENBOTS_PATH"  # the parent's import path, for the child's launcher
@@ -184,13 +185,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.ignore_sigint:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
     _bind_paths()
-    if args.module:
-        sys.argv = [args.ref, *args.args]
-        runpy.run_module(args.ref, run_name="__main__", alter_sys=True)
-    elif is_script(args.ref):
-        run_script(args.ref, args.args)
-    else:
-        run_controller(args.ref)
+    try:
+        if args.module:
+            sys.argv = [args.ref, *args.args]
+            runpy.run_module(args.ref, run_name="__main__", alter_sys=True)
+        elif is_script(args.ref):
+            run_script(args.ref, args.args)
+        else:
+            run_controller(args.ref)
+    except Exception as e:
+        _robot.report_failure(e)  # the supervisor names it; the traceback still prints
+        raise
     return 0
 
 

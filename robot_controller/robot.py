@@ -7,7 +7,8 @@ device reads. It returns -1 when the simulation ends; it never calls ``exit()``.
 A controller started by a supervisor (or by ``zenbots robot``) finds its connection in
 the environment: ``ZENBOTS_ROBOT`` (its DEF name), ``ZENBOTS_RUN_ID``,
 ``ZENBOTS_CONNECT`` (comma-separated zenoh endpoints), ``ZENBOTS_ZENOH_CONFIG`` (a json5
-file, optional) and ``ZENBOTS_TIMEOUT`` (seconds). The single-process
+file, optional), ``ZENBOTS_TIMEOUT`` (seconds) and ``ZENBOTS_USER`` / ``ZENBOTS_PASSWORD``
+(its login to an authenticated run). The single-process
 :class:`~supervisor_env.RobotSupervisor` builds its ``Robot`` on the local link instead.
 """
 
@@ -15,6 +16,8 @@ from __future__ import annotations
 
 import contextlib
 import os
+import time
+import weakref
 from collections.abc import Iterator
 
 from robot_controller.devices import KINDS, Device
@@ -26,6 +29,20 @@ from transport.waiting import wait_until
 SUPERVISOR = "supervisor"  # the node name of the supervisor process
 _hosted: list[Robot] = []  # the robot a single-process env lends to the controller it builds
 created = 0  # Robots made in this process: a controller module that ran at import made one
+_joined: weakref.WeakSet = weakref.WeakSet()  # the Robots of this process on a zenoh link
+
+
+def report_failure(error: BaseException) -> None:
+    """Tell each supervisor this process's robots serve that the controller's own code
+    raised ``error`` (its type and first line), so the supervisor names it instead of
+    seeing only a death. Best effort: the report must not hide the error itself."""
+    for robot in list(_joined):
+        fail = getattr(robot._link, "fail", None)
+        if fail is not None and robot._bus is not None:
+            with contextlib.suppress(Exception):  # the original error is what matters
+                fail(error)
+    if _joined:
+        time.sleep(0.2)  # let the report leave before the session closes at exit
 
 
 def hosted() -> Robot | None:
@@ -62,7 +79,8 @@ def config_from_environment() -> tuple[str, TransportConfig]:
     timeout = float(os.environ.get("ZENBOTS_TIMEOUT", "10"))
     cfg = TransportConfig(run_id=os.environ["ZENBOTS_RUN_ID"], connect=connect,
                           config_file=os.environ.get("ZENBOTS_ZENOH_CONFIG") or None,
-                          timeout_s=timeout)
+                          timeout_s=timeout, user=os.environ.get("ZENBOTS_USER") or None,
+                          password=os.environ.get("ZENBOTS_PASSWORD") or None)
     return os.environ["ZENBOTS_ROBOT"], cfg
 
 
@@ -89,6 +107,7 @@ class Robot:
             except BaseException:
                 self._bus.close()
                 raise
+            _joined.add(self)
         self._link, self._name = link, name or (info or {}).get("robot", "robot")
         self._info = info or {}
         self._pending: dict[str, dict] = {"motors": {}, "enable": {}}

@@ -36,23 +36,27 @@ from transport import (
     format_csv,
     parse_csv,
 )
-from transport.config import EXTERNAL_ENDPOINT, EXTERNAL_RUN_ID
+from transport.auth import write_credentials
+from transport.channels import radio_key
+from transport.config import EXTERNAL_RUN_ID
 from transport.liveliness import Peer, alive_key
 from transport.steplink import ZenohStepServer
 from transport.waiting import wait_until
 from worlds.spec import World
 
 LISTEN_VARIABLE = "ZENBOTS_LISTEN"  # set by ``zenbots run``: it started the controllers
+SECRET_VARIABLE = "ZENBOTS_SECRET"  # and the run's secret (transport.auth), with it
 
 
 def launched_transport() -> TransportConfig | None:
     """The transport ``zenbots run`` gave this supervisor process, if it started it. The
     first env takes it: a second env of the process starts controllers of its own."""
     listen = os.environ.pop(LISTEN_VARIABLE, None)
+    secret = os.environ.pop(SECRET_VARIABLE, None) or None
     if not listen:
         return None
     return TransportConfig(os.environ.get("ZENBOTS_RUN_ID") or EXTERNAL_RUN_ID,
-                           listen=tuple(listen.split(",")))
+                           listen=tuple(listen.split(",")), secret=secret)
 
 
 class SupervisorEmitterReceiver(SupervisorEnv):
@@ -77,20 +81,20 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                          gui=gui, max_episode_steps=max_episode_steps)
         self.processes: dict[str, ControllerProcess] = {}
         self.bus = None
+        self._credential_files: list[Path] = []
         launched = launched_transport() if transport is None else None
         self._launched = launched is not None
         if self._launched:
             transport, external = launched, True
         refs = self._controller_refs(controllers or {}, external)
-        if transport is None and None in refs.values():  # someone must find us: fixed address
-            transport = TransportConfig(EXTERNAL_RUN_ID, listen=(EXTERNAL_ENDPOINT,))
         self.transport = transport or TransportConfig.listener()
         self.host = WorldHost(self.simulator)
-        self.bus = ZenohBus(self.transport)
+        self.bus = ZenohBus(self.transport, robots=list(refs))
         try:
             self.peers = {name: Peer(self.bus, name) for name in refs}
             self.server = ZenohStepServer(self.bus, list(refs), self.transport.timeout_s,
-                                          self.peers)
+                                          self.peers, int(self.simulator.getBasicTimeStep()),
+                                          self.transport.max_step_ms, self.host.check)
             self.emitter, self.receiver = self.initialize_comms(emitter_name, receiver_name)
             self.bus.token(alive_key(self.bus.prefix, SUPERVISOR))
             self._join(refs, join_timeout)
@@ -128,7 +132,7 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                 if not self._launched:
                     print(self._join_hint(name), file=sys.stderr, flush=True)
                 continue
-            self.processes[name] = ControllerProcess(ref, name, self.transport.connector())
+            self.processes[name] = ControllerProcess(ref, name, self.transport.connector(name))
         for name, ref in refs.items():
             timeout = join_timeout or (30.0 if ref or self._launched else 300.0)
             p = self.processes.get(name)
@@ -150,8 +154,13 @@ class SupervisorEmitterReceiver(SupervisorEnv):
         where = self.world.path or self.world.name
         join = (f"--connect {','.join(self.transport.listen)}" if self.transport.listen
                 else "--config <the robot's zenoh json5>")
+        login = ""
+        if self.transport.secret is not None:
+            path = write_credentials(self.transport.connector(robot))
+            self._credential_files.append(path)
+            login = f" --credentials {path}"
         return (f"zenbots: waiting for robot {robot!r}: run\n  zenbots robot --world {where} "
-                f"--robot {robot} --run-id {self.transport.run_id} {join}")
+                f"--robot {robot} --run-id {self.transport.run_id} {join}{login}")
 
     # --- deepbots API ----------------------------------------------------------------
     def initialize_comms(self, emitter_name: str = "emitter",
@@ -227,6 +236,8 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                     p.join(2)
             self.bus.close()
             self.bus = None
+        for path in self._credential_files:
+            path.unlink(missing_ok=True)
         super().close()
 
 
@@ -250,8 +261,10 @@ class SupervisorCSV(SupervisorEmitterReceiver):
             return self._received[3]
         p = self._received[2] if self._received is not None and self._received[0] == key \
             else self.wait_packet()
-        values = parse_csv(p.payload, where=f"{self.receiver.key} from {p.sender!r} "
-                           f"(episode {p.episode}, step {p.step})", words=words)
+        # only the robot itself may publish on its key (transport.auth): a bad message is
+        # its own controller's bug, named at once rather than waited out
+        values = parse_csv(p.payload, where=f"{radio_key(self.bus.prefix, p.sender)} from "
+                           f"{p.sender!r} (episode {p.episode}, step {p.step})", words=words)
         self._received = (key, words, p, values)
         return values
 

@@ -12,7 +12,12 @@ from __future__ import annotations
 
 import math
 
+from transport.errors import MalformedMessageError
 from worlds import Simulator
+
+
+def _number(v) -> bool:
+    return type(v) in (int, float) and math.isfinite(v)
 
 
 class WorldHost:
@@ -31,6 +36,30 @@ class WorldHost:
     def clock(self) -> tuple[int, float]:
         """(control steps, simulated seconds) since the last reset."""
         return self.sim.steps, self.sim.time
+
+    def check(self, robot: str, commands: dict) -> None:
+        """Raise MalformedMessageError unless ``commands`` is what :meth:`apply` can apply
+        to ``robot``: known keys and devices, numbers where numbers go."""
+        r = self.sim.robots[robot]
+        if set(commands) - {"motors", "enable"}:
+            raise MalformedMessageError(f"commands hold {sorted(set(commands))[:4]}; expected "
+                                        "'motors' and 'enable' only")
+        motors, enable = commands.get("motors", {}), commands.get("enable", {})
+        if not (isinstance(motors, dict) and isinstance(enable, dict)):
+            raise MalformedMessageError("'motors' and 'enable' must be objects")
+        for name, m in motors.items():
+            if name not in r.motors:
+                raise MalformedMessageError(f"robot {robot!r} has no motor {name[:40]!r}")
+            if not (isinstance(m, list) and 2 <= len(m) <= 3
+                    and all(v is None or _number(v) for v in m)):
+                raise MalformedMessageError(f"motor {name!r}: expected [position | null, "
+                                            "velocity | null(, torque | null)]")
+        for name, period in enable.items():
+            if name not in r.devices:
+                raise MalformedMessageError(f"robot {robot!r} has no device {name[:40]!r}")
+            if not (type(period) is int and period >= 0):
+                raise MalformedMessageError(f"device {name!r}: period {period!r:.20} is not "
+                                            "an int >= 0")
 
     def apply(self, robot: str, commands: dict) -> None:
         r = self.sim.robots[robot]

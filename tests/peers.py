@@ -30,7 +30,7 @@ def garbage(cfg, count: int = 200) -> None:
     """Publish junk on the radio key: short frames, bad magic, bad UTF-8, oversized."""
     with ZenohBus(cfg) as bus:
         bus.token(alive_key(bus.prefix, "garbage"))
-        key = f"{bus.prefix}/radio"
+        key = f"{bus.prefix}/radio/garbage"
         junk = [b"", b"xy", b"NOPE" + b"\0" * 20, b"ZB2" + b"\0" * 13 + b"\xff\xfe",
                 os.urandom(64)]
         for i in range(count):

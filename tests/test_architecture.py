@@ -189,6 +189,7 @@ def test_a_robot_only_install_drives_the_robot(tmp_path):
     ``zenbots robot`` joins a supervisor and drives."""
     from conftest import nav_two
     from transport import TransportConfig
+    from transport.auth import write_credentials
 
     venv = tmp_path / "robot-host"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=120)
@@ -200,10 +201,10 @@ def test_a_robot_only_install_drives_the_robot(tmp_path):
                            text=True, timeout=60, check=True, cwd=tmp_path).stdout
     assert found.strip() == "[]"
     cfg = TransportConfig.listener()
+    login = write_credentials(cfg.connector("EPUCK"))
     robot = subprocess.Popen([venv / "bin" / "zenbots", "robot", "--world", "nav_fixed_empty",
-                              "--run-id", cfg.run_id, "--connect", cfg.listen[0],
-                              "--timeout", "60"], cwd=tmp_path, stderr=subprocess.PIPE,
-                             text=True)
+                              "--credentials", str(login), "--timeout", "60"], cwd=tmp_path,
+                             stderr=subprocess.PIPE, text=True)
     try:
         env = nav_two("nav_fixed_empty", transport=cfg, external=True, join_timeout=60)
         try:

@@ -21,7 +21,9 @@ def test_messages_reject_nan_and_bad_fields():
         encode_message({"x": float("nan")})
     for bad, words in [(b'{"e":1,"s":2,"obs":NaN}', "not valid JSON"),
                        (b"\xff", "not valid JSON"), (b'{"e":1}', "lacks the fields"),
-                       (b'{"e":"1","s":2,"obs":1}', "must be integers")]:
+                       (b'{"e":"1","s":2,"obs":1}', "e='1' is not an int"),
+                       (b'{"e":true,"s":2,"obs":1}', "e=True is not an int"),
+                       (b'{"e":-1,"s":2,"obs":1}', "e=-1 is not an int in")]:
         with pytest.raises(MalformedMessageError, match=words):
             decode_message(bad, "zenbots/x/step/r/obs", ("e", "s", "obs"))
 
@@ -57,7 +59,7 @@ def run_server(server):
 @contextlib.contextmanager
 def stepping_robot(steps, timeout):
     """A step server here and a controller process that steps ``steps`` times."""
-    cfg = TransportConfig.listener()
+    cfg = TransportConfig.listener(auth=False)
     with ZenohBus(cfg) as bus:
         robot = Peer(bus, "robot")
         server = ZenohStepServer(bus, ["robot"], timeout=timeout, peers={"robot": robot})

@@ -163,7 +163,7 @@ def ping_pong(bus, n, payload=lambda i: f"{i},{i * 0.1!r}".encode(), peer=None):
 @contextlib.contextmanager
 def echo_peer():
     """A listening bus in this process and an echo peer process joined to it."""
-    cfg = TransportConfig.listener()
+    cfg = TransportConfig.listener(auth=False)
     with ZenohBus(cfg) as bus:
         proc = start(peers.echo, cfg.connector())
         bus.token(alive_key(bus.prefix, "parent"))
@@ -219,7 +219,7 @@ def test_a_hung_peer_is_a_timeout():
 
 
 def test_garbage_on_the_same_key_is_rejected_and_the_run_goes_on():
-    cfg = TransportConfig.listener()
+    cfg = TransportConfig.listener(auth=False)
     with ZenohBus(cfg) as bus:
         echo_proc = start(peers.echo, cfg.connector())
         junk_proc = start(peers.garbage, cfg.connector())
@@ -247,7 +247,7 @@ def _drain(rx):
 
 
 def test_two_runs_on_one_network_never_exchange_a_message():
-    a = TransportConfig.listener()
+    a = TransportConfig.listener(auth=False)
     b = TransportConfig(run_id="other" + a.run_id, connect=a.listen)  # same zenoh network
     with ZenohBus(a) as bus_a, ZenohBus(b) as bus_b:
         rx_a, rx_b = Receiver(bus_a, channel=-1), Receiver(bus_b, channel=-1)
@@ -284,7 +284,7 @@ def _proc_net(kind: str):
 
 
 def test_default_config_opens_loopback_sockets_only():
-    cfg = TransportConfig.listener()
+    cfg = TransportConfig.listener(auth=False)
     with ZenohBus(cfg) as bus:
         Receiver(bus).enable(32)
         time.sleep(0.3)

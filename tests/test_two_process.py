@@ -13,6 +13,7 @@ from gymnasium.utils.env_checker import check_env
 
 from conftest import cartpole, nav_single, nav_two
 from transport import MalformedMessageError, PeerDiedError, PeerTimeoutError, TransportConfig
+from transport.auth import write_credentials
 
 RESET = "reset"
 
@@ -148,7 +149,8 @@ def test_controller_that_crashes_at_start_is_reported_at_once():
 
 @pytest.mark.parametrize("ref, error, words", [
     ("controllers:GarbageController", MalformedMessageError,
-     r"field 2 of message on zenbots/\w+/radio from 'EPUCK' \(episode 1, step 0\) is not a number"),
+     r"field 2 of message on zenbots/\w+/radio/EPUCK from 'EPUCK' \(episode 1, step 0\) is "
+         "not a number"),
     ("controllers:WrongCountController", ValueError, "robot sent 5 values"),
 ])
 def test_malformed_observation_is_a_clear_error(ref, error, words):
@@ -163,8 +165,8 @@ def test_malformed_observation_is_a_clear_error(ref, error, words):
 def test_external_controller_joins_with_zenbots_robot():
     cfg = TransportConfig.listener()
     robot = subprocess.Popen(
-        [sys.executable, "-m", "zenbots", "robot", "--world", "nav_fixed_empty", "--run-id",
-         cfg.run_id, "--connect", cfg.listen[0], "--timeout", "30"],
+        [sys.executable, "-m", "zenbots", "robot", "--world", "nav_fixed_empty",
+         "--credentials", str(write_credentials(cfg.connector("EPUCK"))), "--timeout", "30"],
         stderr=subprocess.PIPE, text=True)
     try:  # a peer whose endpoint is not up yet keeps retrying, so the robot may start first
         env = nav_two("nav_fixed_empty", transport=cfg, external=True,

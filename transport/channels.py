@@ -1,16 +1,19 @@
 """Webots-style Emitter and Receiver over a bus (in-process or zenoh).
 
-Packets travel on ``<prefix>/radio`` in the frame of :mod:`transport.codec`, carrying
-the sender's node name, channel, episode id and step number. As in Webots, channel -1
-broadcasts, a receiver on -1 hears every channel, and a node's receivers never hear its
-own emitters.
+Packets travel on ``<prefix>/radio/<node>``, the sending node's own key, in the frame of
+:mod:`transport.codec`, carrying the sender's node name, channel, episode id and step
+number. A receiver hears ``<prefix>/radio/*`` and drops (and counts) a frame whose sender
+field is not the node of the key it came on: in an authenticated run only that node may
+publish on its key (:mod:`transport.auth`), so the sender is who the session is. As in
+Webots, channel -1 broadcasts, a receiver on -1 hears every channel, and a node's
+receivers never hear its own emitters.
 
 Receiver queue: bounded (``queue_size``, 256 by default). When it is full the *oldest*
 packet is dropped and ``dropped`` counts it. Lockstep traffic never fills it. Packets of
 an episode older than the receiver's ``episode`` are discarded on arrival and when the
 episode advances, so no packet of an old episode is ever read after a reset. Malformed
-frames are rejected on arrival: they are counted in ``rejected`` and described in
-``errors`` (key and reason), and the process goes on.
+frames are rejected on arrival: they are counted in ``rejected``, described in ``errors``
+(key, sender and reason) and logged at a bounded rate, and the process goes on.
 """
 
 from __future__ import annotations
@@ -21,9 +24,17 @@ import threading
 
 from transport.codec import Packet, decode_packet, encode_packet
 from transport.errors import MalformedMessageError
+from transport.rejects import Rejects
 from transport.waiting import wait_until
 
 log = logging.getLogger("zenbots.transport")
+
+
+def radio_key(prefix: str, node: str) -> str:
+    """The key a node's emitters publish on (``_`` for a node without a name)."""
+    if "/" in node or "*" in node or "$" in node:
+        raise ValueError(f"node name {node!r}: may not hold '/', '*' or '$'")
+    return f"{prefix}/radio/{node or '_'}"
 
 
 class Emitter:
@@ -31,7 +42,7 @@ class Emitter:
 
     def __init__(self, bus, name: str = "emitter", channel: int = 0, node: str = ""):
         self.bus, self.name, self.channel, self.node = bus, name, channel, node
-        self.key = f"{bus.prefix}/radio"
+        self.key = radio_key(bus.prefix, node)
         self.episode = 0
         self.step = 0
 
@@ -55,11 +66,11 @@ class Receiver:
     def __init__(self, bus, name: str = "receiver", channel: int = 0, queue_size: int = 256,
                  node: str = ""):
         self.bus, self.name, self.channel, self.node = bus, name, channel, node
-        self.key = f"{bus.prefix}/radio"
+        self.key = f"{bus.prefix}/radio/*"
         self.queue: collections.deque[Packet] = collections.deque()
         self.queue_size = queue_size
-        self.dropped = self.rejected = 0
-        self.errors: collections.deque[str] = collections.deque(maxlen=16)
+        self.dropped = 0
+        self.rejects = Rejects(log, f"receiver {name!r}" + (f" of {node!r}" if node else ""))
         self._episode = 0
         self._period = 0
         self._cond = threading.RLock()  # the queue is shared with the delivering thread
@@ -122,6 +133,15 @@ class Receiver:
 
     # --- zenbots additions ---------------------------------------------------------
     @property
+    def rejected(self) -> int:
+        """Frames dropped as malformed or as not from the node they claim."""
+        return self.rejects.count
+
+    @property
+    def errors(self) -> collections.deque[str]:
+        return self.rejects.errors
+
+    @property
     def episode(self) -> int:
         return self._episode
 
@@ -160,12 +180,14 @@ class Receiver:
         return None, dropped
 
     def _on_frame(self, data: bytes, key: str) -> None:
+        node = key.rsplit("/", 1)[-1]
         try:
             p = decode_packet(data, where=key)
         except MalformedMessageError as e:
-            self.rejected += 1
-            self.errors.append(str(e))
-            log.warning("receiver %r rejected a frame: %s", self.name, e)
+            self.rejects(e, key)
+            return
+        if p.sender != (node if node != "_" else ""):
+            self.rejects(f"frame on {key} claims to be from {p.sender!r}, not {node!r}", key)
             return
         if not (self.channel == -1 or p.channel == -1 or p.channel == self.channel):
             return

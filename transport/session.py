@@ -21,13 +21,18 @@ import time
 import uuid
 import weakref
 from collections import defaultdict
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import zenoh
 
 from transport.config import TransportConfig
 
 Callback = Callable[[bytes, str], None]  # (payload, key)
+
+
+def _wildcard(key: str) -> str:
+    """The one-level wildcard route a key also goes to: ``a/b/c`` -> ``a/b/*``."""
+    return key.rsplit("/", 1)[0] + "/*"
 
 
 class LocalBus:
@@ -40,10 +45,11 @@ class LocalBus:
         self._watchers: dict[str, list[Callable[[str, bool], None]]] = defaultdict(list)
 
     def put(self, key: str, data: bytes) -> None:
-        for cb in list(self._subs.get(key, ())):
+        for cb in [*self._subs.get(key, ()), *self._subs.get(_wildcard(key), ())]:
             cb(bytes(data), key)
 
     def subscribe(self, key: str, callback: Callback) -> Callable[[], None]:
+        """``key`` is a key, or ``parent/*`` for every key one level under ``parent``."""
         self._subs[key].append(callback)
         return lambda: self._subs[key].remove(callback)
 
@@ -89,11 +95,17 @@ class ZenohBus:
     subscribers otherwise hangs the exit.
     """
 
-    def __init__(self, config: TransportConfig):
+    def __init__(self, config: TransportConfig, robots: Sequence[str] = ()):
+        """``robots``: the robots an authenticating listener admits (each to its keys)."""
         self.config = config
         self.prefix = config.prefix
         zenoh.init_log_from_env_or("error")
-        self.session = zenoh.open(config.zenoh_config())
+        cfg, cleanup = config.zenoh_config(robots)
+        try:
+            self.session = zenoh.open(cfg)
+        finally:
+            for path in cleanup:
+                path.unlink(missing_ok=True)
         self._finalizer = weakref.finalize(self, _close_session, self.session)
         _OPEN.add(self._finalizer)
         self._publishers: dict[str, zenoh.Publisher] = {}
@@ -127,7 +139,8 @@ class ZenohBus:
 
     def subscribe(self, key: str, callback: Callback) -> Callable[[], None]:
         """``callback(payload, key)`` runs in the thread that calls :meth:`wait` or
-        :meth:`poll` (for keys outside the prefix: in a zenoh thread)."""
+        :meth:`poll` (for keys outside the prefix: in a zenoh thread). ``key`` is a key,
+        or ``parent/*`` for every key one level under ``parent``."""
         if not key.startswith(self.prefix + "/"):
             def on_sample(sample: zenoh.Sample) -> None:
                 callback(sample.payload.to_bytes(), str(sample.key_expr))
@@ -194,10 +207,10 @@ class ZenohBus:
 
     def _dispatch(self, sample: zenoh.Sample) -> None:
         key = str(sample.key_expr)
-        callbacks = self._routes.get(key)
+        callbacks = [*self._routes.get(key, ()), *self._routes.get(_wildcard(key), ())]
         if callbacks:
             data = sample.payload.to_bytes()
-            for cb in list(callbacks):
+            for cb in callbacks:
                 cb(data, key)
 
     def _tick(self) -> None:

@@ -21,6 +21,14 @@ Each answer echoes the number of the command it answers, so a stale or duplicate
 message is recognised and dropped, and a command of an earlier episode is never
 executed after a reset. A command dropped that way is sent again under the new episode,
 so no command is lost.
+
+Every message is validated field by field on arrival (:func:`check_command`,
+:func:`check_reply`): types (a bool is not an int), ``ms`` a positive multiple of the
+basic step within ``max_ms``, sequence numbers within a window of the last one, an
+episode that is not the future. A bad one is counted, logged at a bounded rate and
+dropped; it never raises into the env or the robot. A controller whose own code fails
+sends ``{"e", "s", "error": text}`` before it exits, and the simulator raises
+:class:`ControllerError` with that text.
 Two implementations share the interface: :class:`LocalStepLink` (one process, no
 zenoh) and :class:`ZenohStepClient` / :class:`ZenohStepServer`.
 """
@@ -29,14 +37,76 @@ from __future__ import annotations
 
 import collections
 import json
+import logging
+import math
 import threading
 from collections.abc import Callable
 
 from transport.codec import MAX_PAYLOAD
-from transport.errors import MalformedMessageError
+from transport.errors import MalformedMessageError, PeerDiedError
+from transport.rejects import Rejects
 from transport.waiting import wait_until
 
 Advance = Callable[[dict[str, dict], int], dict[str, dict]]  # (commands by robot, ms) -> obs
+log = logging.getLogger("zenbots.transport")
+SEQ_WINDOW = 1_000  # a command may skip at most this many numbers (resends after a reset)
+MAX_SEQ = 2**53  # sequence numbers and episodes stay exact in every JSON reader
+REPLY_KINDS = ("hello", "step", "reset", "episode", "end")
+
+
+class ControllerError(PeerDiedError):
+    """A robot controller's own code raised; the message carries its first line."""
+
+
+def _int(obj: dict, name: str, where: str, low: int = 0, high: int = MAX_SEQ) -> int:
+    v = obj.get(name)
+    if not (type(v) is int and low <= v <= high):
+        raise MalformedMessageError(f"message on {where}: {name}={v!r:.40} is not an int in "
+                                    f"[{low}, {high}]")
+    return v
+
+
+def _number(v) -> bool:
+    return type(v) in (int, float) and math.isfinite(v)
+
+
+def check_command(msg: dict, where: str, basic_ms: int | None = None,
+                  max_ms: int | None = None) -> dict:
+    """A controller's command message, validated (the content of ``cmd`` is the
+    server's ``check_cmd``'s to judge); raises MalformedMessageError."""
+    _int(msg, "e", where)
+    _int(msg, "s", where, 1)
+    if "error" in msg:
+        if not isinstance(msg["error"], str):
+            raise MalformedMessageError(f"message on {where}: error must be a str")
+        return msg
+    ms = _int(msg, "ms", where, 1, max_ms or MAX_SEQ)
+    if basic_ms and ms % basic_ms:
+        raise MalformedMessageError(f"message on {where}: ms={ms} is not a multiple of the "
+                                    f"basic time step {basic_ms} ms")
+    if not isinstance(msg.get("cmd"), dict):
+        raise MalformedMessageError(f"message on {where}: cmd must be an object")
+    return msg
+
+
+def check_reply(msg: dict, where: str) -> dict:
+    """A simulator message to a controller, validated; raises MalformedMessageError."""
+    _int(msg, "e", where)
+    _int(msg, "s", where)
+    kind = msg.get("kind")
+    if kind not in REPLY_KINDS:
+        raise MalformedMessageError(f"message on {where}: kind={kind!r:.40} is not one of "
+                                    f"{', '.join(REPLY_KINDS)}")
+    if kind in ("step", "reset"):
+        if not isinstance(msg.get("obs"), dict):
+            raise MalformedMessageError(f"message on {where}: a {kind} reply needs an 'obs' "
+                                        "object")
+        _int(msg, "k", where)
+        if not _number(msg.get("t", 0.0)):
+            raise MalformedMessageError(f"message on {where}: t must be a finite number")
+    if kind == "hello" and not isinstance(msg.get("info", {}), dict):
+        raise MalformedMessageError(f"message on {where}: hello info must be an object")
+    return msg
 
 
 def encode_message(obj: dict) -> bytes:
@@ -57,8 +127,8 @@ def decode_message(data: bytes, where: str, required: tuple[str, ...]) -> dict:
     if not isinstance(obj, dict) or any(k not in obj for k in required):
         raise MalformedMessageError(f"message on {where} lacks the fields {required}: "
                                     f"{data[:80]!r}")
-    if not (isinstance(obj["e"], int) and isinstance(obj["s"], int)):
-        raise MalformedMessageError(f"message on {where}: episode and step must be integers")
+    _int(obj, "e", where)
+    _int(obj, "s", where)
     return obj
 
 
@@ -91,22 +161,36 @@ class LocalStepLink:
 class _Inbox:
     """Messages from one key, decoded and validated in the zenoh callback."""
 
-    def __init__(self, bus, key: str, required: tuple[str, ...]):
-        self.bus, self.key, self.required = bus, key, required
+    def __init__(self, bus, key: str, required: tuple[str, ...],
+                 check: Callable[[dict, str], dict] | None = None, limit: int = 4096):
+        self.bus, self.key, self.required, self.check = bus, key, required, check
         self.items: collections.deque[dict] = collections.deque()
-        self.rejected = 0
-        self.errors: collections.deque[str] = collections.deque(maxlen=16)
+        self.limit = limit  # a flood cannot grow the queue without bound
+        self.rejects = Rejects(log, f"step link {key}")
         self.cond = threading.RLock()  # the queue is shared with the delivering thread
         self.unsubscribe = bus.subscribe(key, self._on)
+
+    @property
+    def rejected(self) -> int:
+        return self.rejects.count
+
+    @property
+    def errors(self) -> collections.deque[str]:
+        return self.rejects.errors
 
     def _on(self, data: bytes, key: str) -> None:
         try:
             msg = decode_message(data, key, self.required)
+            if self.check is not None:
+                self.check(msg, key)
         except MalformedMessageError as e:
-            self.rejected += 1
-            self.errors.append(str(e))
+            self.rejects(e, "bad")
             return
         with self.cond:
+            if len(self.items) >= self.limit:
+                self.rejects(f"{key}: more than {self.limit} messages waiting; dropped the "
+                             "oldest", "full")
+                self.items.popleft()
             self.items.append(msg)
 
     def take(self, accept: Callable[[dict], bool], timeout: float | None, peer=None,
@@ -136,7 +220,7 @@ class ZenohStepClient:
         self.bus, self.robot, self.timeout, self.peer = bus, robot, timeout, peer
         base = f"{bus.prefix}/step/{robot}"
         self.cmd_key, self.obs_key = f"{base}/cmd", f"{base}/obs"
-        self.inbox = _Inbox(bus, self.obs_key, ("e", "s"))
+        self.inbox = _Inbox(bus, self.obs_key, ("e", "s", "kind"), check_reply)
         self.episode = self.seq = self.k = self.stale = 0
         self.time = 0.0
         self.ended = False
@@ -190,20 +274,43 @@ class ZenohStepClient:
             if self._notice(msg):
                 self._absorb(msg)  # a new episode: send the same commands in it
                 continue
-            if not isinstance(msg.get("obs"), dict):
-                raise MalformedMessageError(f"reply on {self.obs_key} has no 'obs' object")
-            self.episode, self.k, self.time = msg["e"], msg.get("k", 0), msg.get("t", 0.0)
+            self.episode, self.k, self.time = msg["e"], msg["k"], float(msg.get("t", 0.0))
             return msg["obs"]
         return None
+
+    def fail(self, error: BaseException) -> None:
+        """Tell the simulator that this controller's own code raised ``error``."""
+        first = (str(error).strip().splitlines() or [""])[0][:300]
+        text = f"{type(error).__name__}: {first}" if first else type(error).__name__
+        self.seq += 1
+        self.bus.put(self.cmd_key, encode_message({"e": self.episode, "s": self.seq,
+                                                   "error": text}))
 
 
 class ZenohStepServer:
     """Simulator side over zenoh: waits for every controller, advances, replies."""
 
-    def __init__(self, bus, robots: list[str], timeout: float = 10.0, peers=None):
+    def __init__(self, bus, robots: list[str], timeout: float = 10.0, peers=None,
+                 basic_ms: int | None = None, max_ms: int | None = None,
+                 check_cmd: Callable[[str, dict], None] | None = None):
+        """``basic_ms`` / ``max_ms``: a command's step must be a multiple of the one and at
+        most the other; ``check_cmd(robot, cmd)`` raises MalformedMessageError on a
+        command the simulator cannot apply."""
         self.bus, self.robots, self.timeout = bus, list(robots), timeout
         self.peers = peers or {}
-        self.inboxes = {r: _Inbox(bus, f"{bus.prefix}/step/{r}/cmd", ("e", "s", "ms", "cmd"))
+
+        def checker(robot: str) -> Callable[[dict, str], dict]:
+            def check(m: dict, key: str) -> dict:
+                check_command(m, key, basic_ms, max_ms)
+                if check_cmd is not None and "error" not in m:
+                    try:
+                        check_cmd(robot, m["cmd"])
+                    except MalformedMessageError as e:
+                        raise MalformedMessageError(f"message on {key}: {e}") from None
+                return m
+            return check
+
+        self.inboxes = {r: _Inbox(bus, f"{bus.prefix}/step/{r}/cmd", ("e", "s"), checker(r))
                         for r in self.robots}
         self.episode = 0
         self.last: dict[str, int] = {}
@@ -225,13 +332,24 @@ class ZenohStepServer:
             self._send(r, {"kind": "end", "e": self.episode, "s": self.last.get(r, 0)})
 
     def wait_commands(self) -> dict[str, dict]:
-        """The next command of each robot in this episode (stale ones are dropped)."""
+        """The next command of each robot in this episode (stale ones are dropped, ones
+        from the future or too far ahead rejected). Raises :class:`ControllerError` when
+        a controller reports that its own code failed."""
         out = {}
         for r in self.robots:
-            last = self.last.get(r, 0)
-            out[r] = self.inboxes[r].take(
-                lambda m, last=last: m["s"] > last and m["e"] >= self.episode, self.timeout,
-                self.peers.get(r), f"commands from {r!r}")
+            last, inbox = self.last.get(r, 0), self.inboxes[r]
+
+            def accept(m: dict, last=last, inbox=inbox) -> bool:
+                if m["e"] > self.episode or m["s"] > last + SEQ_WINDOW:
+                    inbox.rejects(f"{inbox.key}: command (episode {m['e']}, number {m['s']}) "
+                                  f"is ahead of the run (episode {self.episode}, last "
+                                  f"{last})", "ahead")
+                    return False
+                return m["s"] > last and (m["e"] == self.episode or "error" in m)
+
+            out[r] = inbox.take(accept, self.timeout, self.peers.get(r), f"commands from {r!r}")
+            if "error" in out[r]:
+                raise ControllerError(f"robot {r!r}: its controller failed: {out[r]['error']}")
             self.last[r] = out[r]["s"]
         return out
 

@@ -12,7 +12,7 @@ import time
 from collections.abc import Callable
 from typing import TypeVar
 
-from transport.errors import PeerTimeoutError
+from transport.errors import PeerDiedError, PeerTimeoutError
 
 T = TypeVar("T")
 TICK = 0.05  # s: the longest sleep between two looks at the peer
@@ -36,7 +36,14 @@ def wait_until(bus, ready: Callable[[], T | None], timeout: float | None, peer=N
         if value is not None:
             return value
         if peer is not None:
-            peer.check()
+            try:
+                peer.check()
+            except PeerDiedError:  # what it sent before it died may still be on its way
+                bus.poll()
+                value = ready()
+                if value is not None:
+                    return value
+                raise
         left = deadline - time.monotonic()
         if left <= 0:
             raise PeerTimeoutError(what(timeout) if callable(what) else

@@ -84,7 +84,7 @@ class Steps:
         self.single.reset(seed=0)
         self.two.reset(seed=0)
         self.rng = np.random.default_rng(0)
-        cfg = TransportConfig.listener()
+        cfg = TransportConfig.listener(auth=False)  # raw zenoh round trips: no robot logins
         self.bus = ZenohBus(cfg)
         self.echo = subprocess.Popen([sys.executable, "-c", ECHO, cfg.run_id, cfg.listen[0]],
                                      env=child_environment({}))

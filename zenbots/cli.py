@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from transport.config import EXTERNAL_ENDPOINT, EXTERNAL_RUN_ID
+from transport.auth import read_credentials
 from transport.errors import TransportError
 from worlds import WorldError, bundled_worlds, load_world
 
@@ -55,12 +55,18 @@ def _cmd_robot(args: argparse.Namespace) -> int:
     if ref is None:
         raise ValueError(f"world {world.name!r}: robot {spec.def_name!r} names no controller; "
                          "pass --controller module:Class")
-    connect = tuple(e for e in (args.connect or "").split(",") if e)
-    if not connect and not args.config:
-        connect = (EXTERNAL_ENDPOINT,)
-    cfg = TransportConfig(args.run_id, connect=connect, config_file=args.config,
-                          timeout_s=args.timeout)
-    print(f"zenbots robot: {spec.def_name} ({ref}) joining run {args.run_id!r} at "
+    login = read_credentials(args.credentials) if args.credentials else {}
+    connect = tuple(e for e in (args.connect or "").split(",") if e) or tuple(
+        login.get("connect", ()))
+    run_id = args.run_id or login.get("run_id")
+    if not run_id or not (connect or args.config):
+        raise ValueError("zenbots robot: give --credentials FILE (the supervisor prints it "
+                         "when it waits for this robot), or --run-id with --connect or "
+                         "--config")
+    cfg = TransportConfig(run_id, connect=connect, config_file=args.config,
+                          timeout_s=args.timeout, user=login.get("user"),
+                          password=login.get("password"))
+    print(f"zenbots robot: {spec.def_name} ({ref}) joining run {run_id!r} at "
           f"{', '.join(connect) or args.config}", file=sys.stderr, flush=True)
     run_controller(ref, spec.def_name, cfg)
     print(f"zenbots robot: {spec.def_name}: the simulation ended", file=sys.stderr)
@@ -269,10 +275,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--world", required=True, help="bundled world name or path")
     r.add_argument("--robot", help="the robot's DEF name (default: the world's first robot)")
     r.add_argument("--controller", help="controller class 'module:Class' (default: the world's)")
-    r.add_argument("--run-id", default=EXTERNAL_RUN_ID,
-                   help=f"the supervisor's run id (default {EXTERNAL_RUN_ID!r})")
-    r.add_argument("--connect", help=f"zenoh endpoints, comma-separated "
-                   f"(default {EXTERNAL_ENDPOINT} unless --config)")
+    r.add_argument("--credentials", metavar="FILE",
+                   help="the robot's login, which the waiting supervisor prints (run id, "
+                        "endpoint, user, password)")
+    r.add_argument("--run-id", help="the supervisor's run id (default: the credentials')")
+    r.add_argument("--connect", help="zenoh endpoints, comma-separated (default: the "
+                                     "credentials')")
     r.add_argument("--config", help="a zenoh json5 config file (routers, TLS, user/password)")
     r.add_argument("--timeout", type=_positive_float, default=10.0,
                    help="seconds to wait for the supervisor to answer the join")

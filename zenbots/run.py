@@ -16,6 +16,7 @@ lingers is killed.
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 
@@ -53,18 +54,19 @@ def run_world(world_ref: str, args: list[str], timeout: float | None = None) -> 
     elif world.supervisor_controller is not None:
         main = program_command(world.supervisor_controller, args)
         variables = {"ZENBOTS_WORLD": path, "ZENBOTS_LISTEN": ",".join(cfg.listen),
-                     "ZENBOTS_RUN_ID": cfg.run_id}
+                     "ZENBOTS_RUN_ID": cfg.run_id, "ZENBOTS_SECRET": cfg.secret or ""}
     else:
         raise ValueError(f"world {world.name!r} names no supervisor controller; set "
                          f"[supervisor] controller = 'package.module' or 'file.py', or "
                          f"supervisor = true on a robot, in {world.path}")
     sup = subprocess.Popen(main, env=child_environment(variables))
     robots: dict[str, ControllerProcess] = {}
-    connector = TransportConfig(cfg.run_id, connect=cfg.listen, timeout_s=JOIN_S)
     try:
         for r in world.robots:
             if owner is None and r.controller is not None and not r.external:
-                robots[r.def_name] = ControllerProcess(r.controller, r.def_name, connector)
+                robots[r.def_name] = ControllerProcess(
+                    r.controller, r.def_name,
+                    dataclasses.replace(cfg.connector(r.def_name), timeout_s=JOIN_S))
         try:
             code = sup.wait(timeout)
         except subprocess.TimeoutExpired:

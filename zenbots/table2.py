@@ -85,7 +85,10 @@ RECIPES: dict[str, dict] = {
     "seed-drive": {"preset": "seed", "env": {**SEED_ENV, "drive": "gas_wheel"},
                    "train": SEED_TRAIN},
     "seed-networks": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
-                      "overrides": {"networks": "mlp", "critic_optimizer": "adam"}},
+                      "overrides": {"networks": "mlp", "actor_output": "sigmoid",
+                                    "critic_optimizer": "adam"}},
+    "seed-unscaled_actions": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
+                              "overrides": {"actor_output": "sigmoid"}},
 }
 
 
