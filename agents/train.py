@@ -233,6 +233,9 @@ class Trainer:
             self.metrics.log("train", step, **{k: float(np.mean(v))
                                                for k, v in self.losses.items()})
             self.losses = {}
+            stats = getattr(self.env.unwrapped, "transport_stats", None)
+            if stats and any(stats.values()):  # messages the transport dropped, if any
+                self.metrics.log("transport", step, **stats)
             self.metrics.flush()
         if tc.eval_every and step % tc.eval_every == 0:
             if self.eval_env is None:

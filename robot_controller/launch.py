@@ -167,6 +167,9 @@ def run_controller(ref: str, robot: str | None = None,
     controller = cls()
     try:
         controller.run()
+    except Exception as e:
+        _robot.report_failure(e)  # while the session is still open
+        raise
     finally:
         controller.robot.close()
 

@@ -36,13 +36,15 @@ def report_failure(error: BaseException) -> None:
     """Tell each supervisor this process's robots serve that the controller's own code
     raised ``error`` (its type and first line), so the supervisor names it instead of
     seeing only a death. Best effort: the report must not hide the error itself."""
-    for robot in list(_joined):
+    robots = list(_joined)
+    _joined.clear()  # reported once
+    for robot in robots:
         fail = getattr(robot._link, "fail", None)
         if fail is not None and robot._bus is not None:
             with contextlib.suppress(Exception):  # the original error is what matters
                 fail(error)
-    if _joined:
-        time.sleep(0.2)  # let the report leave before the session closes at exit
+    if robots:
+        time.sleep(0.2)  # let the report leave before the session closes
 
 
 def hosted() -> Robot | None:

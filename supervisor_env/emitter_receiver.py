@@ -150,6 +150,14 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                        lambda t, name=name: f"robot {name!r} did not join within {t:g} s")
             self.server.hello(name, self.host.info(name))
 
+    @property
+    def transport_stats(self) -> dict[str, int]:
+        """Messages dropped so far: malformed or misattributed radio frames, radio frames
+        lost to a full queue, rejected step-link commands, and stale packets."""
+        return {"radio_rejected": self.receiver.rejected, "radio_dropped": self.receiver.dropped,
+                "step_rejected": sum(i.rejected for i in self.server.inboxes.values()),
+                "stale": self.stale}
+
     def _join_hint(self, robot: str) -> str:
         where = self.world.path or self.world.name
         join = (f"--connect {','.join(self.transport.listen)}" if self.transport.listen

@@ -40,3 +40,13 @@ class PidController(EpuckNavigationController):
 
     def create_message(self):
         return [float(os.getpid()), *self.ir()[1:]]
+
+
+class FailingController(EpuckNavigationController):
+    """Its own code raises on the third action."""
+
+    def use_message_data(self, message):
+        self.n = getattr(self, "n", 0) + 1
+        if self.n == 3:
+            raise ZeroDivisionError("the controller's own bug")
+        super().use_message_data(message)

@@ -4,10 +4,12 @@ import json
 import subprocess
 import sys
 
-KEYS = ("raw_step_us", "single_process_step_us", "two_process_step_us", "zenoh_rtt_us",
+KEYS = ("raw_step_us", "single_process_step_us", "two_process_step_us",
+        "two_process_no_auth_step_us", "zenoh_rtt_us",
         "epuck_step_us", "lidar_bot_step_us", "arm_step_us", "camera_frame_us",
         "ddpg_update_us", "sb3_ddpg_update_us", "train_steps_per_s", "sb3_train_steps_per_s")
-RATIOS = ("single_over_raw", "two_over_raw", "ddpg_speedup_vs_sb3", "train_speedup_vs_sb3")
+RATIOS = ("single_over_raw", "two_over_raw", "auth_cost", "ddpg_speedup_vs_sb3",
+          "train_speedup_vs_sb3")
 
 
 def test_bench_quick_json(tmp_path):
@@ -22,6 +24,6 @@ def test_bench_quick_json(tmp_path):
         assert 0 < v["min"] <= v["median"] <= v["max"], key
     for key in RATIOS:
         assert result["ratios"][key] > 0, key
-    assert len(result["targets"]) == 4 and result["machine"]["cores"] >= 1
+    assert len(result["targets"]) == 5 and result["machine"]["cores"] >= 1
     # sanity between figures: a step over zenoh costs more than one without it
     assert result["two_process_step_us"]["median"] > result["single_process_step_us"]["median"]

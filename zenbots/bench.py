@@ -61,7 +61,8 @@ def _echo(run_id: str, endpoint: str) -> None:
 
 # --- the measurements -------------------------------------------------------------------
 class Steps:
-    """raw, single-process and two-process steps of nav_all_random, and the zenoh floor."""
+    """raw, single-process and two-process steps of nav_all_random (the two-process one
+    authenticated, as every run is, and without authentication), and the zenoh floor."""
 
     def __init__(self, world: str = "nav_all_random"):
         import zenoh
@@ -81,8 +82,11 @@ class Steps:
         self.robot.enabled.update([n for n, *_ in IR_SENSORS] + ["touch"])
         self.single = make(NavigationTask, world, "single-process", **big)
         self.two = make(NavigationTask, world, "two-process", **big)
+        self.two_open = make(NavigationTask, world, "two-process",
+                             transport=TransportConfig.listener(auth=False), **big)
         self.single.reset(seed=0)
         self.two.reset(seed=0)
+        self.two_open.reset(seed=0)
         self.rng = np.random.default_rng(0)
         cfg = TransportConfig.listener(auth=False)  # raw zenoh round trips: no robot logins
         self.bus = ZenohBus(cfg)
@@ -125,6 +129,9 @@ class Steps:
     def two_step(self) -> float:
         return self._env(self.two)
 
+    def two_open_step(self) -> float:
+        return self._env(self.two_open)
+
     def rtt(self) -> float:
         t = time.perf_counter()
         self.ping.put(self.payload)
@@ -133,7 +140,7 @@ class Steps:
 
     def reset_if_far(self) -> None:
         """Keep the robots inside the arena's interesting part (random walks drift)."""
-        for env in (self.single, self.two):
+        for env in (self.single, self.two, self.two_open):
             if env.episode_steps > 2000:
                 env.reset(seed=env.episode)
         if self.sim.steps > 2000:
@@ -148,6 +155,7 @@ class Steps:
             self.echo.wait(5)
         self.bus.close()
         self.two.close()
+        self.two_open.close()
         self.single.close()
         self.sim.close()
 
@@ -197,7 +205,7 @@ def _sb3_ddpg(env, warmup: int, seed: int = 0):
 
     from agents.presets import preset
 
-    c = preset("seed")
+    c = preset("seed_literal")  # plain MLPs, as SB3's: a like-for-like update
     noise = OrnsteinUhlenbeckActionNoise(np.zeros(2), np.full(2, c.ou_sigma), theta=c.ou_theta,
                                          dt=1.0)
     return SB3DDPG("MlpPolicy", env, learning_rate=c.actor_lr, buffer_size=c.buffer_size,
@@ -222,7 +230,7 @@ class Learners:
         from zenbots.runs import make_env
 
         torch.set_num_threads(1)
-        cfg = preset("seed").replace(warmup_steps=warmup)
+        cfg = preset("seed_literal").replace(warmup_steps=warmup)
         self.tmp = tempfile.TemporaryDirectory()
         self.trainer = Trainer(lambda: make_env(world, "single-process"), self.tmp.name, cfg,
                                TrainConfig(10**9, seed=0, eval_every=0, checkpoint_every=10**9),
@@ -339,18 +347,20 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     log("steps: raw PyBullet, single-process, two-process, bare zenoh ping-pong (interleaved)")
     s = Steps()
     try:
-        raw, single, two, rtt = [], [], [], []
+        raw, single, two, two_open, rtt = [], [], [], [], []
         for _ in range(reps):
             raw.append(_block(s.raw, n_step) * 1e6)
             single.append(_block(s.single_step, n_step) * 1e6)
             two.append(_block(s.two_step, n_step) * 1e6)
+            two_open.append(_block(s.two_open_step, n_step) * 1e6)
             rtt.append(_block(s.rtt, n_rtt) * 1e6)
             s.reset_if_far()
         gc.collect()
     finally:
         s.close()
     out.update(raw_step_us=_med(raw), single_process_step_us=_med(single),
-               two_process_step_us=_med(two), zenoh_rtt_us=_med(rtt))
+               two_process_step_us=_med(two), two_process_no_auth_step_us=_med(two_open),
+               zenoh_rtt_us=_med(rtt))
     log("robots: a single-process step of each bundled robot, one camera frame")
     rb = Robots()
     try:
@@ -383,6 +393,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     out["ratios"] = {
         "single_over_raw": pair(single, raw),
         "two_over_raw": pair(two, raw),
+        "auth_cost": pair(two, two_open),
         "ddpg_speedup_vs_sb3": pair(sb3_upd, upd),
         "train_speedup_vs_sb3": pair(tr, sb3_tr),
     }
@@ -390,6 +401,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
         "single_over_raw <= 1.15": out["ratios"]["single_over_raw"] <= 1.15,
         "two_process_step_us <= raw_step_us + 2 zenoh_rtt_us":
             m["two_process_step_us"] <= m["raw_step_us"] + 2 * m["zenoh_rtt_us"],
+        "auth_cost <= 1.10": out["ratios"]["auth_cost"] <= 1.10,
         "ddpg_speedup_vs_sb3 >= 1.25": out["ratios"]["ddpg_speedup_vs_sb3"] >= 1.25,
         "train_speedup_vs_sb3 >= 1.2": out["ratios"]["train_speedup_vs_sb3"] >= 1.2,
     }
@@ -401,12 +413,12 @@ def format_table(r: dict) -> str:
     rows = [f"zenbots bench{' --quick' if r['quick'] else ''}: {r['machine']['cpu']}, "
             f"{r['machine']['cores']} cores, Python {r['machine']['python']}, torch "
             f"{r['machine']['torch']}, zenoh {r['machine']['zenoh']} ({r['wall_s']:.0f} s)",
-            f"{'key':<26} {'median':>10} {'min':>10} {'max':>10}"]
+            f"{'key':<28} {'median':>10} {'min':>10} {'max':>10}"]
     for k, v in r.items():
         if isinstance(v, dict) and "median" in v:
-            rows.append(f"{k:<26} {v['median']:>10.1f} {v['min']:>10.1f} {v['max']:>10.1f}")
+            rows.append(f"{k:<28} {v['median']:>10.1f} {v['min']:>10.1f} {v['max']:>10.1f}")
     if "memory" in r:
-        rows.append(f"{'peak_rss_mb':<26} {r['memory']['peak_rss_mb']:>10.0f}   "
+        rows.append(f"{'peak_rss_mb':<28} {r['memory']['peak_rss_mb']:>10.0f}   "
                     f"(buffer {r['memory']['buffer_mb']:.0f} MB; {r['memory']['how']})")
     rows.append("ratios: " + ", ".join(f"{k} {v:.2f}" for k, v in r["ratios"].items()))
     rows += [f"  {'met ' if ok else 'MISSED'} {k}" for k, ok in r["targets"].items()]
