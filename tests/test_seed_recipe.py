@@ -55,8 +55,12 @@ def test_find_and_avoid_networks():
     w = agent.actor.body[0].weight
     bound = torch.nn.init.calculate_gain("leaky_relu") * math.sqrt(6 / (10 + 400))
     assert w.abs().max() <= bound and w.abs().max() > 0.95 * bound
-    a = agent.act(np.zeros(10, np.float32))
-    assert a.shape == (2,) and np.all(np.abs(a) < 1)
+    # find-and-avoid sends the sigmoid as it is: (0, 1) in a [-1, 1] action space, so the
+    # policy alone always drives forward at 2-4 rad/s and turns one way
+    acts = np.array([agent.act(o) for o in np.random.default_rng(0).random((50, 10),
+                                                                          np.float32)])
+    assert acts.shape == (50, 2) and np.all((acts > 0) & (acts < 1))
+    assert preset("seed").actor_output == "sigmoid_unscaled"
     # a ReLU on Q would clamp it at 0; the head's output can be negative
     q = agent.critic(torch.rand(256, 10), torch.rand(256, 2) * 2 - 1)
     assert (q < 0).any() and (q > 0).any()
