@@ -34,12 +34,12 @@ from agents.presets import DDPGConfig
 @dataclass(frozen=True)
 class TrainConfig:
     total_steps: int = 100_000
-    total_episodes: int = 0  # > 0: also stop after this many episodes (the seed's budget)
     seed: int = 0
     eval_every: int = 10_000  # 0: no periodic evaluation
     eval_episodes: int = 10
     checkpoint_every: int = 10_000
     log_every: int = 1_000  # mean losses over this many steps
+    total_episodes: int = 0  # > 0: also stop after this many episodes (the seed's budget)
 
     def __post_init__(self) -> None:
         for name, least in (("total_steps", 1), ("total_episodes", 0), ("seed", 0),

@@ -36,7 +36,8 @@ def _zenbots_learner(recipe: dict, make_env, seed: int):
     torch.set_num_threads(1)
     cfg = preset(recipe["preset"]).replace(**recipe.get("overrides", {}))
     tmp = tempfile.TemporaryDirectory()
-    tr = Trainer(make_env, tmp.name, cfg, TrainConfig(10**9, seed, 0, 1, 10**9),
+    tr = Trainer(make_env, tmp.name, cfg, TrainConfig(10**9, seed=seed, eval_every=0,
+                                                   checkpoint_every=10**9),
                  progress=False)
     tr._build()
     tr.metrics = NullMetrics()
