@@ -213,3 +213,44 @@ def test_a_stopped_robot_is_a_timeout_and_a_killed_one_died():
             if sig == signal.SIGSTOP:
                 os.kill(pid, signal.SIGCONT)
             env.close()
+
+
+def test_a_fuzzing_robot_changes_nothing_of_another():
+    """2,000 fuzzed frames from an authenticated robot B on every key of robot A's run,
+    between A's lockstep steps: A's every command and reply go through, none of B's."""
+    cfg = TransportConfig.listener()
+    rng = random.Random(1)
+    with ZenohBus(cfg, robots=["A", "B"]) as sup:
+        server = ZenohStepServer(sup, ["A"], timeout=10, basic_ms=32, max_ms=320)
+        rx = Receiver(sup, node="supervisor")
+        rx.enable(32)
+        a, b = ZenohBus(cfg.connector("A")), ZenohBus(cfg.connector("B"))
+        try:
+            a.token(alive_key(a.prefix, "A"))
+            b.token(alive_key(b.prefix, "B"))
+            Peer(sup, "A").wait_alive(10)
+            Peer(sup, "B").wait_alive(10)
+            keys = [f"{cfg.prefix}/{k}" for k in ("step/A/cmd", "step/A/obs", "radio/A",
+                                                  "radio/supervisor", "alive/A", "radio/B")]
+            got = []
+            for s in range(1, 41):
+                for _ in range(50):
+                    key = rng.choice(keys)
+                    data = rng.choice([
+                        encode_message({"e": 0, "s": s + rng.randrange(3), "ms": 32,
+                                        "cmd": {"fuzz": rng.random()}}),
+                        encode_packet(Packet(0, s, 0, b"fuzz", rng.choice(["A", "B", ""]))),
+                        os.urandom(rng.randrange(80))])
+                    b.put(key, data)
+                a.put(f"{cfg.prefix}/step/A/cmd", encode_message(
+                    {"e": 0, "s": s, "ms": 32, "cmd": {"real": s}}))
+                got.append(server.wait_commands()["A"]["cmd"])
+            assert got == [{"real": s} for s in range(1, 41)]
+            time.sleep(0.3)
+            sup.poll()
+            while rx.getQueueLength():  # only B's own, truthful packets may be heard
+                assert rx.getPacket().sender == "B"
+                rx.nextPacket()
+        finally:
+            a.close()
+            b.close()
