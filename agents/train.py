@@ -181,12 +181,18 @@ class Trainer:
 
     def _one_step(self) -> None:
         cfg, obs = self.cfg, self.obs
+        before = (self.rng.bit_generator.state, self.noise.state_dict())
         if self.step < cfg.warmup_steps and cfg.warmup_actions == "uniform":
             action = self.rng.uniform(self.low, self.high).astype(np.float32)
         else:
             action = np.clip(self.agent.act(obs) + self.noise(), self.low, self.high).astype(
                 np.float32)
-        next_obs, reward, terminated, truncated, info = self.env.step(action)
+        try:
+            next_obs, reward, terminated, truncated, info = self.env.step(action)
+        except BaseException:  # a dead robot, Ctrl-C: the step never happened, so the
+            self.rng.bit_generator.state = before[0]  # checkpoint saved on the way out
+            self.noise.load_state_dict(before[1])  # resumes as if it had not begun
+            raise
         self._store(obs, action, reward, next_obs, terminated, terminated or truncated)
         self.agent.observe(next_obs)
         self.obs = next_obs
