@@ -254,3 +254,14 @@ def test_a_fuzzing_robot_changes_nothing_of_another():
         finally:
             a.close()
             b.close()
+
+
+def test_a_supervisor_of_another_protocol_is_named():
+    from transport.steplink import PROTOCOL, ZenohStepClient
+
+    bus = LocalBus("zenbots/t")
+    client = ZenohStepClient(bus, "r", timeout=1)
+    bus.put("zenbots/t/step/r/obs", encode_message({"kind": "hello", "e": 0, "s": 0,
+                                                    "info": {}, "protocol": PROTOCOL - 1}))
+    with pytest.raises(Exception, match="speaks step-link protocol 1, this controller 2"):
+        client.hello()

@@ -52,6 +52,7 @@ log = logging.getLogger("zenbots.transport")
 SEQ_WINDOW = 1_000  # a command may skip at most this many numbers (resends after a reset)
 MAX_SEQ = 2**53  # sequence numbers and episodes stay exact in every JSON reader
 REPLY_KINDS = ("hello", "step", "reset", "episode", "end")
+PROTOCOL = 2  # the step link's message schema; the hello carries it, a mismatch is named
 
 
 class ControllerError(PeerDiedError):
@@ -231,6 +232,11 @@ class ZenohStepClient:
                               self.peer, "hello from the supervisor",
                               "is it running with this run id, at a reachable endpoint, with "
                               "matching TLS certificates and user/password?")
+        if msg.get("protocol") != PROTOCOL:
+            raise MalformedMessageError(
+                f"the supervisor on {self.obs_key} speaks step-link protocol "
+                f"{msg.get('protocol', 1)!r}, this controller {PROTOCOL}: install the same "
+                "zenbots version on both sides")
         return msg.get("info", {})
 
     def _notice(self, msg: dict) -> bool:
@@ -319,7 +325,8 @@ class ZenohStepServer:
         self.bus.put(f"{self.bus.prefix}/step/{robot}/obs", encode_message(msg))
 
     def hello(self, robot: str, info: dict) -> None:
-        self._send(robot, {"kind": "hello", "e": self.episode, "s": 0, "info": info})
+        self._send(robot, {"kind": "hello", "e": self.episode, "s": 0, "info": info,
+                           "protocol": PROTOCOL})
 
     def begin_episode(self, episode: int) -> None:
         """Tell every controller that ``episode`` has begun; older commands are dropped."""
