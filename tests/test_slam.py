@@ -1,0 +1,151 @@
+"""slam/: each part on its own, then the filter, on a synthetic room (numpy ray casting;
+no simulator)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from slam import RBPF, OccupancyGrid, OdometryModel
+from slam.measurement import blurred
+from slam.scan_match import match
+from worlds.kinematics import odometry
+
+RES, MAX_RANGE = 0.02, 3.0
+ANGLES = np.linspace(-math.pi, math.pi, 180, endpoint=False)
+WHEEL, AXLE = 0.033, 0.16
+# a 2 x 2 m room with a box and a pillar-like square: wall segments (x0, y0, x1, y1)
+SEGMENTS = np.array([
+    [-1, -1, 1, -1], [1, -1, 1, 1], [1, 1, -1, 1], [-1, 1, -1, -1],
+    [0.2, 0.2, 0.5, 0.2], [0.5, 0.2, 0.5, 0.4], [0.5, 0.4, 0.2, 0.4], [0.2, 0.4, 0.2, 0.2],
+    [-0.6, -0.5, -0.4, -0.5], [-0.4, -0.5, -0.4, -0.3], [-0.4, -0.3, -0.6, -0.3],
+    [-0.6, -0.3, -0.6, -0.5]], float)
+
+
+def scan(pose, noise=0.0, rng=None):
+    """Ranges of the 180 beams from ``pose`` against SEGMENTS (max range if no hit)."""
+    x, y, th = pose
+    d = np.stack([np.cos(th + ANGLES), np.sin(th + ANGLES)], -1)  # (B, 2)
+    p, q = SEGMENTS[:, :2], SEGMENTS[:, 2:] - SEGMENTS[:, :2]  # (S, 2)
+    o = np.array([x, y])
+    denom = d[:, None, 0] * q[None, :, 1] - d[:, None, 1] * q[None, :, 0]
+    w = p[None] - o
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (w[..., 0] * q[None, :, 1] - w[..., 1] * q[None, :, 0]) / denom
+        u = (w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / denom
+    t = np.where((np.abs(denom) > 1e-12) & (t > 0) & (u >= 0) & (u <= 1), t, np.inf)
+    r = np.minimum(t.min(1), MAX_RANGE)
+    if noise:
+        r = np.where(r < MAX_RANGE, r + noise * rng.standard_normal(len(r)), r)
+    return r
+
+
+def true_grid(size=2.2):
+    """The cells the segments pass through: the ground truth for map scores."""
+    g = OccupancyGrid((size, size), RES)
+    occ = np.zeros(g.shape, bool)
+    for x0, y0, x1, y1 in SEGMENTS:
+        n = int(math.hypot(x1 - x0, y1 - y0) / (RES / 4)) + 2
+        pts = np.stack([np.linspace(x0, x1, n), np.linspace(y0, y1, n)], -1)
+        row, col, inside = g.cells(pts)
+        occ[row[inside], col[inside]] = True
+    return g, occ
+
+
+def test_motion_model_without_noise_is_the_kinematics():
+    model = OdometryModel(WHEEL, AXLE, alpha_wheel=0.0, alpha_floor=0.0)
+    rng = np.random.default_rng(0)
+    poses = np.array([[0.1, -0.2, 0.3], [0.0, 0.0, -2.9]])
+    for dl, dr in ((1.0, 1.0), (0.4, 1.3), (-0.5, 0.5), (2.0, -0.1)):
+        out = model.sample(poses, dl, dr, rng)
+        for p, o in zip(poses, out, strict=True):
+            x, y, th = odometry(tuple(p), dl, dr, WHEEL, AXLE)
+            assert o[:2] == pytest.approx([x, y], abs=1e-12)
+            assert math.remainder(o[2] - th, math.tau) == pytest.approx(0, abs=1e-12)
+    noisy = OdometryModel(WHEEL, AXLE, alpha_wheel=0.1).sample(np.zeros((500, 3)), 1.0, 1.0,
+                                                               rng)
+    assert 0.01 < noisy[:, 2].std() < 0.1  # the wheels' noise turns the particles a little
+
+
+def test_a_static_robot_map_converges():
+    g, occ = true_grid()
+    grid = OccupancyGrid((2.2, 2.2), RES)
+    pose = (-0.2, -0.1, 0.4)
+    for _ in range(10):
+        grid.update(pose, scan(pose), ANGLES, MAX_RANGE)
+    p = grid.probability()
+    seen_walls = occ & (grid.log_odds != 0)
+    assert seen_walls.sum() > 150
+    assert np.mean(p[seen_walls] > 0.9) > 0.7  # most wall cells it sees are sure
+    free = (grid.log_odds < 0)
+    assert free.sum() > 2000 and not np.any(free & (p > 0.5))
+    row, col, _ = grid.cells(np.array([pose[:2]]))
+    assert p[row[0], col[0]] < 0.1  # where the robot stands is free
+
+
+def test_the_scan_matcher_recovers_a_known_offset():
+    grid = OccupancyGrid((2.2, 2.2), RES)
+    truth = np.array([0.05, -0.25, 0.7])
+    for _ in range(5):
+        grid.update(truth, scan(truth), ANGLES, MAX_RANGE)
+    field = blurred(grid)
+    ranges = scan(truth)
+    for offset in ([0.06, -0.04, 0.05], [-0.05, 0.05, -0.08]):
+        found, _ = match(field, grid, truth + offset, ranges, ANGLES, MAX_RANGE)
+        assert np.hypot(*(found[:2] - truth[:2])) < 0.01
+        assert abs(math.remainder(found[2] - truth[2], math.tau)) < math.radians(1.0)
+
+
+def drive(slip: float, steps: int = 120, seed: int = 0):
+    """A loop through the room: the true poses, and the encoder increments the robot
+    reads (the left wheel slips: it reports ``1 + slip`` times what it travelled)."""
+    pose = (-0.7, 0.6, -0.3)
+    truth, incs = [np.array(pose)], []
+    for k in range(steps):
+        dl, dr = (0.55, 0.45) if k % 60 < 40 else (0.2, 0.7)
+        pose = odometry(pose, dl, dr, WHEEL, AXLE)
+        truth.append(np.array(pose))
+        incs.append((dl * (1 + slip), dr))
+    return truth, incs
+
+
+def run_filter(slip: float, seed: int = 0, particles: int = 10):
+    truth, incs = drive(slip)
+    rng = np.random.default_rng(100 + seed)
+    f = RBPF(OdometryModel(WHEEL, AXLE, alpha_wheel=0.08), (2.2, 2.2), RES,
+             particles=particles, max_range=MAX_RANGE, pose=truth[0], seed=seed)
+    f.update(0.0, 0.0, scan(truth[0], 0.005, rng), ANGLES)
+    est = [f.pose()]
+    for (dl, dr), t in zip(incs, truth[1:], strict=True):
+        f.update(dl, dr, scan(t, 0.005, rng), ANGLES)
+        est.append(f.pose())
+    return f, truth, np.array(est)
+
+
+def test_the_filter_beats_pure_odometry_where_the_wheels_slip():
+    f, truth, est = run_filter(slip=0.15)
+    _, incs = drive(0.15)
+    dead = [truth[0]]
+    for dl, dr in incs:
+        dead.append(np.array(odometry(tuple(dead[-1]), dl, dr, WHEEL, AXLE)))
+    truth = np.array(truth)
+    err = lambda p: np.sqrt(np.mean(np.sum((p[:, :2] - truth[:, :2]) ** 2, 1)))  # noqa: E731
+    assert err(np.array(dead)) > 0.1  # the slipping wheel drags dead reckoning away
+    assert err(est) < 0.03  # the scans hold the filter on the true path
+    assert err(est) < err(np.array(dead)) / 4
+    assert min(f.n_eff_history) >= 1.0
+
+
+def test_the_same_seed_gives_the_same_map():
+    a, _, ea = run_filter(0.1, seed=3, particles=4)
+    b, _, eb = run_filter(0.1, seed=3, particles=4)
+    assert np.array_equal(ea, eb) and np.array_equal(a.map().log_odds, b.map().log_odds)
+    c, _, ec = run_filter(0.1, seed=4, particles=4)
+    assert not np.array_equal(ea, ec)
+
+
+def test_bad_arguments_are_named():
+    with pytest.raises(ValueError, match="particles=0"):
+        RBPF(OdometryModel(WHEEL, AXLE), (1, 1), particles=0)
+    with pytest.raises(ValueError, match="resolution"):
+        OccupancyGrid((1, 1), 0.0)
