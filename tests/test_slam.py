@@ -149,3 +149,27 @@ def test_bad_arguments_are_named():
         RBPF(OdometryModel(WHEEL, AXLE), (1, 1), particles=0)
     with pytest.raises(ValueError, match="resolution"):
         OccupancyGrid((1, 1), 0.0)
+
+
+def test_zenbots_slam_scores_against_the_ground_truth(tmp_path, capsys):
+    import json
+
+    from zenbots.cli import main
+
+    png = tmp_path / "map.png"
+    assert main(["slam", "--world", "slam_room", "--steps", "150", "--particles", "3",
+                 "--json", "--png", str(png)]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert {"ate_m", "heading_err_deg", "map_f1", "updates_per_s", "particles",
+            "beams"} <= set(r)
+    assert r["beams"] == 180 and r["particles"] == 3
+    assert r["ate_m"] < 0.03 and r["heading_err_deg"] < 3 and r["map_f1"] > 0.5
+    assert png.stat().st_size > 1000
+
+
+def test_slam_on_a_world_without_a_lidar_names_what_to_add(capsys):
+    from zenbots.cli import main
+
+    assert main(["slam", "--world", "nav_fixed_empty", "--steps", "5"]) == 2
+    err = capsys.readouterr().err
+    assert "nav_fixed_empty" in err and "'lidar'" in err and "type = 'lidar'" in err

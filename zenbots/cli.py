@@ -355,6 +355,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "(zenbots table2 --help)", add_help=False)
     sub.add_parser("time-to-success", help="env steps and wall clock until a recipe's policy "
                    "succeeds (zenbots time-to-success --help)", add_help=False)
+    sub.add_parser("slam", help="RBPF SLAM on a lidar robot's own sensors, scored against "
+                   "the ground truth (zenbots slam --help)", add_help=False)
     return p
 
 
@@ -368,6 +370,14 @@ def main(argv: list[str] | None = None) -> int:
         from zenbots.time_to_success import main as time_to_success
 
         return time_to_success(argv[1:])
+    if argv[:1] == ["slam"]:
+        from zenbots.slam_eval import main as slam
+
+        try:
+            return slam(argv[1:])
+        except (WorldError, ValueError) as e:
+            print(f"zenbots slam: error: {e}", file=sys.stderr)
+            return 2
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
