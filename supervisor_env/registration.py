@@ -36,6 +36,8 @@ TASKS = {
     "zenbots/LidarNavigation-v0": ("supervisor_env.tasks.lidar_navigation:LidarNavigationTask",
                                    600),
     "zenbots/ArmReach-v0": ("supervisor_env.tasks.arm_reach:ArmReachTask", 150),
+    "zenbots/SlamNavigation-v0": ("supervisor_env.tasks.slam_navigation:SlamNavigationTask",
+                                  600),
 }
 
 

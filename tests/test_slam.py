@@ -173,3 +173,59 @@ def test_slam_on_a_world_without_a_lidar_names_what_to_add(capsys):
     assert main(["slam", "--world", "nav_fixed_empty", "--steps", "5"]) == 2
     err = capsys.readouterr().err
     assert "nav_fixed_empty" in err and "'lidar'" in err and "type = 'lidar'" in err
+
+
+def test_geodesic_distance_goes_round_a_wall():
+    from slam.geodesic import geodesic
+
+    g = OccupancyGrid((2.0, 2.0), 0.02)
+    assert geodesic(g, (-0.5, 0.0), (0.5, 0.0)) == pytest.approx(1.0, abs=0.03)
+    # a wall across x = 0 from y = -0.8 to y = 1 (the map knows it): the way is round its end
+    row, col, _ = g.cells(np.stack([np.zeros(90), np.linspace(-0.8, 0.99, 90)], -1))
+    g.log_odds[row, col] = 3.0
+    d = geodesic(g, (-0.5, 0.0), (0.5, 0.0))
+    detour = 2 * math.hypot(0.5, 0.8)
+    assert detour - 0.03 < d < detour * 1.09  # 8-connected paths: at most ~8 % longer
+    assert geodesic(g, (-0.5, 0.0), (0.5, 0.0), radius=0.1) > d  # inflated: wider berth
+    with pytest.raises(ValueError, match="outside the map"):
+        geodesic(g, (0, 0), (5, 5))
+
+
+def test_potential_shaping_telescopes_on_a_closed_loop():
+    from supervisor_env.shaping import shaping
+
+    rng = np.random.default_rng(0)
+    phi = rng.normal(size=12)
+    phi[-1] = phi[0]  # back where it began
+    for gamma in (1.0, 0.9):
+        total = sum(gamma**t * shaping(phi[t], phi[t + 1], gamma) for t in range(11))
+        assert total == pytest.approx(gamma**11 * phi[0] - phi[0], abs=1e-12)
+    assert shaping(-2.0, -1.0, 0.99, terminal=True) == 2.0  # the terminal potential is 0
+
+
+def test_the_slam_task_runs_the_robots_own_filter_in_both_schemes():
+    from supervisor_env.registration import make
+    from supervisor_env.tasks.slam_navigation import SlamNavigationTask
+
+    for scheme in ("single-process", "two-process"):
+        env = make(SlamNavigationTask, "slam_room", scheme, max_episode_steps=600)
+        try:
+            obs, info = env.reset(seed=0)
+            assert obs.shape == env.observation_space.shape
+            x0, y0, th0 = env.unwrapped.getFromDef("BOT").pose2d()
+            rewards, infos = [], []
+            for _ in range(25):
+                obs, r, term, trunc, info = env.step(np.array([0.6, 0.0], np.float32))
+                rewards.append(r)
+                infos.append(info)
+            x, y, th = env.unwrapped.getFromDef("BOT").pose2d()
+            c, s = math.cos(th0), math.sin(th0)
+            truth = (c * (x - x0) + s * (y - y0), -s * (x - x0) + c * (y - y0))
+            est = infos[-1]["slam_pose"]
+            assert math.dist(truth, est[:2]) < 0.03, (truth, est)  # no privileged pose
+            assert math.dist(truth, (0, 0)) > 0.1  # it did drive
+            phis = [i["slam_phi"] for i in infos]
+            assert all(-10 < p < 0 for p in phis) and phis[-1] > phis[0]  # closer
+            assert not any(i["slam_diverged"] for i in infos)
+        finally:
+            env.close()

@@ -41,7 +41,7 @@ def test_bundled_worlds_load():
     names = sorted(p.stem for p in bundled_worlds())
     assert names == sorted(NAV + ["cartpole", "nav_unseen_more", "nav_unseen_large", "lidar_nav",
                                   "arm_reach", "nav_detour_wall", "nav_detour_utrap",
-                                  "nav_detour_packed"])
+                                  "nav_detour_packed", "slam_room"])
     for n in names:
         w = load_world(n)
         assert w.name == n and w.description

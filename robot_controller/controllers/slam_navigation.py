@@ -1,0 +1,73 @@
+"""A lidar robot that maps as it drives: it runs the RBPF (:mod:`slam`) on its own wheel
+encoders and scan, in its own process, and sends the supervisor what the map says.
+
+Message: the lidar sectors of
+:class:`~robot_controller.controllers.lidar_navigation.LidarNavigationController`, then
+its SLAM pose ``x, y, theta`` (in its start frame), the potential ``phi`` (minus the path
+distance to the goal through its map, m; ``-PHI_FLOOR`` when no way is known) and the
+filter's ``n_eff``. Command: ``[gas, wheel, goal_x, goal_y]``, the goal in the start
+frame. A world reset (the simulated time going back) starts a new map.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from robot_controller.controllers.lidar_navigation import (
+    SECTORS,
+    LidarNavigationController,
+    sector_minima,
+)
+from slam import RBPF, OdometryModel
+from slam.geodesic import geodesic
+
+PHI_FLOOR = 10.0  # m: the potential of a goal the map shows no way to
+
+
+class SlamNavigationController(LidarNavigationController):
+    wheel_radius, axle, body_radius = 0.03, 0.14, 0.1  # the bundled diffbot's (m)
+    map_size, resolution, particles = (5.0, 5.0), 0.04, 3
+
+    def __init__(self):
+        super().__init__()
+        self.encoders = [self.robot.getDevice(n) for n in ("left wheel sensor",
+                                                          "right wheel sensor")]
+        for e in self.encoders:
+            e.enable(self.timestep)
+        self.goal: tuple[float, float] | None = None
+        self.filter: RBPF | None = None
+        self._last_time = math.inf
+
+    def _restart(self) -> None:
+        self.filter = RBPF(OdometryModel(self.wheel_radius, self.axle), self.map_size,
+                           self.resolution, self.particles, self.lidar.getMaxRange())
+        self._enc = [e.getValue() for e in self.encoders]
+
+    def create_message(self) -> list[float]:
+        ranges = self.lidar.getRangeImage()
+        if self.robot.getTime() < self._last_time or self.filter is None:
+            self._restart()  # a new episode: the robot was put somewhere new
+        self._last_time = self.robot.getTime()
+        enc = [e.getValue() for e in self.encoders]
+        n = len(ranges)
+        angles = math.pi - np.arange(n) * (2 * math.pi / n)
+        self.filter.update(enc[0] - self._enc[0], enc[1] - self._enc[1], ranges, angles)
+        self._enc = enc
+        x, y, th = self.filter.pose()
+        phi = -PHI_FLOOR
+        if self.goal is not None:
+            d = geodesic(self.filter.map(), (x, y), self.goal, self.body_radius)
+            phi = -min(d, PHI_FLOOR)
+        return [*sector_minima(ranges, SECTORS, self.lidar.getMaxRange()),
+                float(x), float(y), float(th), phi, self.filter.n_eff]
+
+    def use_message_data(self, message: list[float]) -> None:
+        gas, wheel, gx, gy = message
+        self.goal = (float(gx), float(gy))
+        super().use_message_data([gas, wheel])
+
+
+if __name__ == "__main__":
+    SlamNavigationController().run()
