@@ -45,21 +45,24 @@ class OccupancyGrid:
         x, y, th = pose
         r = np.minimum(np.asarray(ranges, float), max_range)
         a = th + np.asarray(angles, float)
-        step = self.resolution / 2
-        t = np.arange(0.0, max_range, step)
+        step = self.resolution * 0.75  # under a cell: a beam skips no cell it crosses
+        t = np.arange(0.0, float(r.max()), step, dtype=np.float32)
         # points along every beam, stopping short of its end
         along = t[None, :] < (r[:, None] - step)
-        px = x + t[None, :] * np.cos(a)[:, None]
-        py = y + t[None, :] * np.sin(a)[:, None]
+        px = x + t[None, :] * np.cos(a).astype(np.float32)[:, None]
+        py = y + t[None, :] * np.sin(a).astype(np.float32)[:, None]
         row, col, inside = self.cells(np.stack([px, py], -1))
         keep = along & inside
-        flat = row[keep] * self.shape[1] + col[keep]
         hits = np.asarray(ranges) < max_range
         ex, ey = x + r * np.cos(a), y + r * np.sin(a)
         erow, ecol, ein = self.cells(np.stack([ex, ey], -1))
-        occ = np.unique(erow[hits & ein] * self.shape[1] + ecol[hits & ein])
-        free = np.setdiff1d(np.unique(flat), occ, assume_unique=True)
-        lo = self.log_odds.reshape(-1)
+        # each cell once per scan: mark, then add (a boolean scatter, no sort)
+        free = np.zeros(self.shape, bool)
+        free[row[keep], col[keep]] = True
+        occ = np.zeros(self.shape, bool)
+        occ[erow[hits & ein], ecol[hits & ein]] = True
+        free &= ~occ
+        lo = self.log_odds
         lo[free] += L_FREE
         lo[occ] += L_OCC
         np.clip(lo, -L_CLAMP, L_CLAMP, out=lo)

@@ -16,12 +16,21 @@ def blurred(grid: OccupancyGrid, sigma: float | None = None) -> np.ndarray:
     free cells are 0. Half a cell beat 0.75 and 1 cell on the synthetic slip loop of
     tests/test_slam.py (ATE 1.4 cm against 2.1 and 2.0 cm)."""
     sigma = grid.resolution / 2 if sigma is None else sigma
-    p = np.where(grid.log_odds > 0, grid.probability(), 0.0)
+    lo = grid.log_odds
+    p = np.where(lo > 0, 1.0 / (1.0 + np.exp(-lo)), 0.0).astype(np.float32)
     half = max(1, int(np.ceil(2.5 * sigma / grid.resolution)))
     k = np.exp(-0.5 * (np.arange(-half, half + 1) * grid.resolution / sigma) ** 2)
-    k /= k.max()
-    p = np.apply_along_axis(lambda v: np.convolve(v, k, "same"), 0, p)
-    p = np.apply_along_axis(lambda v: np.convolve(v, k, "same"), 1, p)
+    k = (k / k.max()).astype(np.float32)
+    for axis in (0, 1):  # separable: a few shifted adds per axis, no Python loop per row
+        out = p * k[half]
+        n = p.shape[axis]
+        for j in range(1, half + 1):
+            lead = [slice(None)] * 2
+            lag = [slice(None)] * 2
+            lead[axis], lag[axis] = slice(j, n), slice(0, n - j)
+            out[tuple(lead)] += k[half + j] * p[tuple(lag)]
+            out[tuple(lag)] += k[half - j] * p[tuple(lead)]
+        p = out
     return np.minimum(p, 1.0)
 
 

@@ -4,7 +4,10 @@ Each particle is a pose hypothesis with its own map. Per update: move every part
 the odometry model; refine its pose by scan matching in its own map (the improved
 proposal: the scan, not only the odometry, says where the robot went); weight it by how
 well the scan fits there; resample only when the weights degenerate (N_eff below a
-threshold); then fold the scan into each particle's map at its pose.
+threshold); then fold the scan into each particle's map at its pose. As GMapping, the
+scan is processed only once the robot has moved ``linear_update`` m or turned
+``angular_update`` rad since the last processed one; in between, odometry alone moves the
+particles (a standing robot re-reading the same scan adds nothing but cost).
 """
 
 from __future__ import annotations
@@ -21,7 +24,8 @@ class RBPF:
     def __init__(self, motion: OdometryModel, size: tuple[float, float],
                  resolution: float = 0.02, particles: int = 30, max_range: float = 3.5,
                  pose=(0.0, 0.0, 0.0), seed: int = 0, resample_ratio: float = 0.5,
-                 temperature: float = 0.05, match_after: int = 3):
+                 temperature: float = 0.05, match_after: int = 3,
+                 linear_update: float = 0.02, angular_update: float = 0.05):
         """``temperature`` flattens the scan likelihood into a weight (beams are not
         independent: summed over 180 of them the raw likelihood would make every update
         a resampling); ``match_after``: scans folded in before scan matching starts."""
@@ -34,7 +38,10 @@ class RBPF:
         self.maps = [OccupancyGrid(size, resolution) for _ in range(particles)]
         self.resample_ratio, self.temperature = resample_ratio, temperature
         self.match_after = match_after
-        self.updates = self.resamples = 0
+        self.linear_update, self.angular_update = linear_update, angular_update
+        self._moved = np.inf  # the first scan is always processed
+        self._turned = 0.0
+        self.updates = self.resamples = self.steps = 0
         self.n_eff_history: list[float] = []
 
     @property
@@ -54,7 +61,15 @@ class RBPF:
     def update(self, d_left: float, d_right: float, ranges, angles) -> dict:
         """One filter step: wheel increments (rad) since the last, and the new scan."""
         ranges, angles = np.asarray(ranges, float), np.asarray(angles, float)
-        self.poses = self.motion.sample(self.poses, d_left, d_right, self.rng)
+        self.steps += 1
+        if d_left or d_right or self.updates == 0:
+            self.poses = self.motion.sample(self.poses, d_left, d_right, self.rng)
+        r, b = self.motion.wheel_radius, self.motion.axle
+        self._moved += r * (abs(d_left) + abs(d_right)) / 2
+        self._turned += abs(r * (d_right - d_left) / b)
+        if self._moved < self.linear_update and self._turned < self.angular_update:
+            return {"n_eff": self.n_eff, "resampled": False, "processed": False}
+        self._moved = self._turned = 0.0
         if self.updates >= self.match_after:
             logw = np.empty(len(self.poses))
             for i, grid in enumerate(self.maps):
@@ -75,7 +90,7 @@ class RBPF:
         for pose, grid in zip(self.poses, self.maps, strict=True):
             grid.update(pose, ranges, angles, self.max_range)
         self.updates += 1
-        return {"n_eff": n_eff, "resampled": resampled}
+        return {"n_eff": n_eff, "resampled": resampled, "processed": True}
 
     def _resample(self) -> None:
         """Systematic resampling: low variance, each map copied with its particle."""
