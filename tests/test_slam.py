@@ -164,6 +164,7 @@ def test_zenbots_slam_scores_against_the_ground_truth(tmp_path, capsys):
             "beams"} <= set(r)
     assert r["beams"] == 180 and r["particles"] == 3
     assert r["ate_m"] < 0.03 and r["heading_err_deg"] < 3 and r["map_f1"] > 0.5
+    assert r["ate_m"] < r["odometry_ate_m"]  # the biased encoders drift; the scans hold it
     assert png.stat().st_size > 1000
 
 

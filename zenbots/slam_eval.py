@@ -8,7 +8,8 @@ The robot wanders (forward, turning away from what its lidar sees ahead); each c
 step the filter gets the wheel encoders' increments and the scan, nothing privileged. The
 filter's frame is the robot's start pose; the scores bring the truth into it:
 
-- ``ate_m``: RMSE of the estimated positions; ``heading_err_deg``: RMS heading error;
+- ``ate_m``: RMSE of the estimated positions (``odometry_ate_m``: of the wheel odometry
+  alone, for comparison); ``heading_err_deg``: RMS heading error;
 - ``map_f1``: occupied cells of the heaviest particle's map against the true surfaces
   (the cells a wall or obstacle boundary crosses), each counted a match within one cell;
   recall over the true cells within lidar range of the true path;
@@ -76,7 +77,10 @@ def _dilate(mask: np.ndarray) -> np.ndarray:
 
 
 def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
-        resolution: float = 0.02, png: str | None = None) -> dict:
+        resolution: float = 0.02, png: str | None = None, encoder_bias: float = 0.02) -> dict:
+    """``encoder_bias``: the left encoder reads that much more than its wheel turned and
+    the right that much less (a calibration error, as worn or unequal wheels give): the
+    odometry drifts, and the filter must hold the pose with its scans."""
     from slam import RBPF, OccupancyGrid, OdometryModel
     from worlds import Simulator, load_world
 
@@ -103,7 +107,9 @@ def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
             dx, dy = x - x0, y - y0
             return c * dx + s * dy, -s * dx + c * dy, th - th0
 
-        truth, est = [], []
+        from worlds.kinematics import odometry
+
+        truth, est, dead = [], [], [(0.0, 0.0, 0.0)]  # dead: odometry alone, for comparison
         enc = (robot.readings[LEFT], robot.readings[RIGHT])
         f.update(0.0, 0.0, np.array(robot.readings[LIDAR]), angles)
         truth.append(to_start(*robot.pose2d()))
@@ -124,15 +130,18 @@ def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
             robot.set_motor("right wheel motor", math.inf, wr)
             sim.step()
             new = (robot.readings[LEFT], robot.readings[RIGHT])
+            dl = (new[0] - enc[0]) * (1 + encoder_bias)
+            dr = (new[1] - enc[1]) * (1 - encoder_bias)
             t = time.perf_counter()
-            out = f.update(new[0] - enc[0], new[1] - enc[1],
-                           np.array(robot.readings[LIDAR]), angles)
+            out = f.update(dl, dr, np.array(robot.readings[LIDAR]), angles)
             spent += time.perf_counter() - t
+            dead.append(odometry(dead[-1], dl, dr, wheel, axle))
             enc = new
             truth.append(to_start(*robot.pose2d()))
             est.append(f.pose())
-        truth, est = np.array(truth), np.array(est)
+        truth, est, dead = np.array(truth), np.array(est), np.array(dead)
         pos_err = np.hypot(*(truth[:, :2] - est[:, :2]).T)
+        dead_err = np.hypot(*(truth[:, :2] - dead[:, :2]).T)
         head_err = np.degrees(np.arctan2(np.sin(truth[:, 2] - est[:, 2]),
                                          np.cos(truth[:, 2] - est[:, 2])))
         # the map, in the world frame
@@ -162,8 +171,10 @@ def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
         recall = int((observable & _dilate(predicted)).sum()) / max(int(observable.sum()), 1)
         f1 = 2 * precision * recall / max(precision + recall, 1e-12)
         result = {"world": world.name, "steps": steps, "seed": seed, "particles": particles,
+                  "encoder_bias": encoder_bias,
                   "beams": beams, "resolution_m": resolution,
                   "ate_m": float(np.sqrt(np.mean(pos_err ** 2))),
+                  "odometry_ate_m": float(np.sqrt(np.mean(dead_err ** 2))),
                   "heading_err_deg": float(np.sqrt(np.mean(head_err ** 2))),
                   "map_precision": precision, "map_recall": recall, "map_f1": f1,
                   "updates_per_s": steps / spent, "resamples": f.resamples,
@@ -190,8 +201,10 @@ def _picture(path: str, grid, truth, est, result: dict) -> None:
     ax.imshow(1 - grid.probability(), origin="lower", extent=ext, cmap="gray", vmin=0, vmax=1)
     ax.plot(truth[:, 0], truth[:, 1], "g-", lw=1, label="true path")
     ax.plot(est[:, 0], est[:, 1], "r--", lw=1, label="SLAM estimate")
-    span = np.abs(truth[:, :2]).max() + 1.2
-    ax.set(xlim=(-span, span), ylim=(-span, span),
+    rows, cols = np.nonzero(grid.log_odds != 0)  # frame what the map has seen
+    xs = grid.origin[0] + (cols + 0.5) * grid.resolution
+    ys = grid.origin[1] + (rows + 0.5) * grid.resolution
+    ax.set(xlim=(xs.min() - 0.1, xs.max() + 0.1), ylim=(ys.min() - 0.1, ys.max() + 0.1),
            title=f"{result['world']}: ATE {100 * result['ate_m']:.1f} cm, map F1 "
                  f"{result['map_f1']:.2f}")
     ax.legend(loc="upper right")
@@ -207,13 +220,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--particles", type=int, default=30)
     ap.add_argument("--resolution", type=float, default=0.02)
     ap.add_argument("--png", help="write the map with the true and estimated paths")
+    ap.add_argument("--encoder-bias", type=float, default=0.02,
+                    help="left encoder reads this much more, right this much less (0.02)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
-    r = run(args.world, args.steps, args.seed, args.particles, args.resolution, args.png)
+    r = run(args.world, args.steps, args.seed, args.particles, args.resolution, args.png,
+            args.encoder_bias)
     if args.json:
         print(json.dumps(r, indent=2))
     else:
-        print(f"{r['world']}: ATE {100 * r['ate_m']:.1f} cm, heading {r['heading_err_deg']:.1f}"
+        print(f"{r['world']}: ATE {100 * r['ate_m']:.1f} cm (odometry alone "
+              f"{100 * r['odometry_ate_m']:.1f} cm), heading {r['heading_err_deg']:.1f}"
               f" deg, map F1 {r['map_f1']:.2f}, {r['updates_per_s']:.1f} updates/s "
               f"({r['particles']} particles, {r['beams']} beams)")
     return 0
