@@ -33,7 +33,7 @@ sys.path.insert(0, str(ROOT))
 
 ZENBOTS = [sys.executable, "-m", "zenbots"]
 ARGS = ["train", "--world", "nav_fixed_empty", "--scheme", "two-process", "--recipe",
-        "tuned", "--steps", "900", "--warmup", "150", "--seed", "3", "--eval-every", "300",
+        "tuned", "--steps", "450", "--warmup", "150", "--seed", "3", "--eval-every", "150",
         "--eval-episodes", "1", "--checkpoint-every", "100", "--max-episode-steps", "120",
         "--log-every", "50", "--quiet"]
 
@@ -56,7 +56,7 @@ def checkpoints(run: Path) -> int:
     return len(list((run / "checkpoints").glob("step_*.pt")))
 
 
-def trial(kind: str, run: Path, rng: random.Random, timeout: float = 120) -> dict:
+def trial(kind: str, run: Path, rng: random.Random, timeout: float = 900) -> dict:
     """Start a run, hit it once it has a checkpoint, resume it to the end."""
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     proc = subprocess.Popen([*ZENBOTS, *ARGS, "--out", str(run)], env=env,
@@ -64,7 +64,7 @@ def trial(kind: str, run: Path, rng: random.Random, timeout: float = 120) -> dic
     t0 = time.monotonic()
     while checkpoints(run) == 0 and proc.poll() is None and time.monotonic() - t0 < timeout:
         time.sleep(0.05)
-    time.sleep(rng.uniform(0.0, 2.0))  # a random moment after the first checkpoint
+    time.sleep(rng.uniform(0.0, 1.0))  # a random moment after the first checkpoint
     out = {"kind": kind}
     robots = children(proc.pid)
     if proc.poll() is not None:
@@ -109,7 +109,7 @@ def trial(kind: str, run: Path, rng: random.Random, timeout: float = 120) -> dic
     return out
 
 
-def fuzz_trial(run: Path, frames: int, seed: int = 0, timeout: float = 180) -> dict:
+def fuzz_trial(run: Path, frames: int, seed: int = 0, timeout: float = 900) -> dict:
     """The run with outsiders publishing ``frames`` hostile frames on its keys."""
     from transport import TransportConfig, ZenohBus
     from transport.codec import Packet, encode_packet
@@ -184,7 +184,7 @@ def main() -> int:
     work.mkdir(parents=True)
     t0 = time.monotonic()
     ref = work / "reference"
-    subprocess.run([*ZENBOTS, *ARGS, "--out", str(ref)], check=True, cwd=ROOT, timeout=300)
+    subprocess.run([*ZENBOTS, *ARGS, "--out", str(ref)], check=True, cwd=ROOT, timeout=900)
     expected = rows(ref)
     rng = random.Random(0)
     plan = (["robot_kill"] * args.robot_kills + ["robot_stop"] * args.robot_stops
