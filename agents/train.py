@@ -265,8 +265,10 @@ class Trainer:
         if self.losses:
             losses = {k: v[-1] for k, v in self.losses.items()}
             self._shown_losses = losses
-        if losses:
-            parts.append(f"critic {losses['critic_loss']:.3g} actor {losses['actor_loss']:.3g}")
+        if losses:  # an actor loss only on the updates that moved the actor (policy_delay)
+            actor = losses.get("actor_loss")
+            parts.append(f"critic {losses['critic_loss']:.3g}"
+                         + (f" actor {actor:.3g}" if actor is not None else ""))
         if self.last_eval:
             parts.append(f"eval success {self.last_eval['success_rate']:.0%}")
         end = "\r" if sys.stderr.isatty() else "\n"

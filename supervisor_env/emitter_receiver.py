@@ -76,9 +76,9 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                  controllers: dict[str, str] | None = None, external: bool | None = None,
                  join_timeout: float | None = None, seed: int | None = None,
                  render_mode: str | None = None, gui: bool = False,
-                 max_episode_steps: int | None = None):
+                 max_episode_steps: int | None = None, check: bool = True):
         super().__init__(world, timestep=timestep, seed=seed, render_mode=render_mode,
-                         gui=gui, max_episode_steps=max_episode_steps)
+                         gui=gui, max_episode_steps=max_episode_steps, check=check)
         self.processes: dict[str, ControllerProcess] = {}
         self.bus = None
         self._credential_files: list[Path] = []

@@ -14,6 +14,7 @@ the observation, reward, flags and info of the new state are returned.
 from __future__ import annotations
 
 import abc
+import logging
 import math
 import os
 import sys
@@ -24,6 +25,8 @@ import numpy as np
 
 from worlds import Simulator, World, load_world
 from worlds.node import Node
+
+log = logging.getLogger("zenbots.env")
 
 WORLD_VARIABLE = "ZENBOTS_WORLD"  # set by ``zenbots run`` for the supervisor it starts
 
@@ -52,7 +55,11 @@ class SupervisorEnv(gym.Env, abc.ABC):
 
     def __init__(self, world: str | Path | World | None = None, *, timestep: int | None = None,
                  seed: int | None = None, render_mode: str | None = None, gui: bool = False,
-                 max_episode_steps: int | None = None):
+                 max_episode_steps: int | None = None, check: bool = True):
+        """``check``: each observation is checked against ``observation_space`` (shape,
+        finiteness; values outside declared bounds are counted in
+        ``observations_out_of_bounds`` and warned about once)."""
+        self._closed = False
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode={render_mode!r}: expected None or 'rgb_array'")
         self.world = resolve_world(world)
@@ -69,6 +76,9 @@ class SupervisorEnv(gym.Env, abc.ABC):
         self.max_episode_steps = max_episode_steps
         self.episode = 0  # 0 until the first reset; every reset starts a new episode id
         self.episode_steps = 0
+        self.metadata = {**self.metadata, "render_fps": 1000.0 / self.timestep}
+        self.check = check
+        self.actions_clipped = self.observations_out_of_bounds = 0
 
     # --- what a task writes ----------------------------------------------------------
     @abc.abstractmethod
@@ -112,21 +122,23 @@ class SupervisorEnv(gym.Env, abc.ABC):
                 raise TypeError(f"{type(self).__name__}.{attr} {what}: assign a "
                                 "gymnasium.spaces object in __init__ (zenbots.deepbots' "
                                 "classes take deepbots' ints)")
+        self._check_open("reset")
         super().reset(seed=seed)
         self.simulator.reset(seed, sense=False)
         self.randomize_episode()
         self.episode += 1
         self.episode_steps = 0
         self._begin_episode()
-        return self.get_observations(), self._info()
+        return self._checked(self.get_observations()), self._info()
 
     def step(self, action):
+        self._check_open("step")
         if self.episode == 0:
             raise RuntimeError(f"{type(self).__name__}.step() before reset()")
         self._act(self._check_action(action))
         self._advance()
         self.episode_steps += 1
-        obs = self.get_observations()
+        obs = self._checked(self.get_observations())
         reward = float(self.get_reward(action))
         terminated = bool(self.is_terminated())
         truncated = not terminated and bool(self.is_truncated())
@@ -139,9 +151,42 @@ class SupervisorEnv(gym.Env, abc.ABC):
         return self.simulator.render()
 
     def close(self) -> None:
+        self._closed = True
         sim = getattr(self, "simulator", None)
         if sim is not None:
             sim.close()
+
+    def _check_open(self, what: str) -> None:
+        if getattr(self, "_closed", False):
+            raise RuntimeError(f"{type(self).__name__}.{what}(): the env is closed; make a "
+                               "new one")
+
+    def _describe_observation(self) -> str:
+        """What made the observation, for an error about it (a task env names its robot)."""
+        return f"{type(self).__name__}.get_observations()"
+
+    def _checked(self, obs):
+        space = self.observation_space
+        if not (self.check and isinstance(space, gym.spaces.Box)):
+            return obs
+        try:
+            x = np.asarray(obs, dtype=space.dtype)
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"{self._describe_observation()} returned {type(obs).__name__} "
+                             f"that is not a {space.dtype} array: {e}") from None
+        if x.shape != space.shape:
+            raise ValueError(f"{self._describe_observation()} gave an observation of shape "
+                             f"{x.shape}; observation_space is {space.shape}")
+        if not np.isfinite(x).all():
+            raise ValueError(f"{self._describe_observation()} gave a non-finite "
+                             f"observation: {x.tolist()!r:.200}")
+        if not (np.all(x >= space.low) and np.all(x <= space.high)):
+            self.observations_out_of_bounds += 1
+            if self.observations_out_of_bounds == 1:
+                log.warning("%s: observation outside observation_space's bounds (counted in "
+                            "observations_out_of_bounds): %r", self._describe_observation(),
+                            x.tolist())
+        return obs
 
     # --- Webots supervisor calls --------------------------------------------------------
     def getFromDef(self, name: str) -> Node | None:
@@ -177,15 +222,21 @@ class SupervisorEnv(gym.Env, abc.ABC):
                                  f"expected {space.shape}")
             if not math.isfinite(a.sum()):  # a NaN or an inf anywhere makes the sum one
                 raise ValueError(f"{type(self).__name__}.step: action {a.tolist()} is not finite")
+            if np.any(a < space.low) or np.any(a > space.high):  # clipped, and counted
+                self.actions_clipped += 1
+                return np.clip(a, space.low, space.high).astype(space.dtype)
         return action
 
     def _info(self) -> dict:
+        """The task's info; ``is_success`` (Stable-Baselines3's key) mirrors ``success``."""
         info = self.get_info()
         if info is None:
             return {}
         if not isinstance(info, dict):
             raise TypeError(f"{type(self).__name__}.get_info() returned "
                             f"{type(info).__name__}; expected a dict")
+        if "success" in info and "is_success" not in info:
+            info = {**info, "is_success": bool(info["success"])}
         return info
 
 

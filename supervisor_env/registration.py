@@ -25,7 +25,7 @@ from worlds.spec import World
 # Options of the scheme envs (SupervisorEnv, SupervisorEmitterReceiver, RobotSupervisor;
 # gymnasium.make takes max_episode_steps itself, for its TimeLimit);
 # every other keyword argument is the task's.
-ENV_KEYS = frozenset({"max_episode_steps", "timestep", "seed", "render_mode", "gui",
+ENV_KEYS = frozenset({"max_episode_steps", "timestep", "seed", "render_mode", "gui", "check",
                       "transport", "controllers", "external", "join_timeout", "emitter_name",
                       "receiver_name"})
 

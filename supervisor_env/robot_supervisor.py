@@ -25,9 +25,9 @@ class RobotSupervisor(SupervisorEnv):
     def __init__(self, world: str | Path | World | None = None, timestep: int | None = None, *,
                  robot: str | None = None, seed: int | None = None,
                  render_mode: str | None = None, gui: bool = False,
-                 max_episode_steps: int | None = None):
+                 max_episode_steps: int | None = None, check: bool = True):
         super().__init__(world, timestep=timestep, seed=seed, render_mode=render_mode,
-                         gui=gui, max_episode_steps=max_episode_steps)
+                         gui=gui, max_episode_steps=max_episode_steps, check=check)
         name = robot or os.environ.get("ZENBOTS_ROBOT") or self.world.robots[0].def_name
         if name not in self.simulator.robots:
             raise ValueError(f"robot={name!r}: world {self.world.name!r} has no such robot; "

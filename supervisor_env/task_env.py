@@ -48,11 +48,17 @@ class _TaskFace:
         if self._observed is not None and self._observed[0] == key:
             return self._observed[1]
         first = self.episode_steps == 0
-        obs, self.state = self.task.observe(self, self.robot_message(),
+        self._message = self.robot_message()
+        obs, self.state = self.task.observe(self, self._message,
                                             None if first else self.state,
                                             None if first else self._action)
         self._observed = (key, obs)
         return obs
+
+    def _describe_observation(self) -> str:
+        n = len(self._message) if getattr(self, "_message", None) is not None else "?"
+        return (f"task {type(self.task).__name__}.observe (robot {self.task.robot!r} sent "
+                f"{n} values)")
 
     def get_reward(self, action) -> float:
         return self.task.reward(self.state)

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import traceback
 from pathlib import Path
 
 from transport.auth import read_credentials
@@ -360,6 +362,21 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+_OWN = tuple(str(Path(__file__).resolve().parents[1] / d) + os.sep for d in (
+    "zenbots", "worlds", "transport", "robot_controller", "supervisor_env", "agents", "slam"))
+_LIBRARIES = tuple({sys.prefix, sys.base_prefix, sys.exec_prefix})
+
+
+def raised_in_user_code(e: BaseException) -> bool:
+    """Whether the innermost frame that raised ``e`` is the user's code (not zenbots', not
+    the standard library's or an installed package's): then its traceback is the message."""
+    frames = traceback.extract_tb(e.__traceback__)
+    if not frames:
+        return False
+    f = str(Path(frames[-1].filename).resolve())
+    return not (f.startswith(_OWN) or f.startswith(_LIBRARIES) or f.startswith("<"))
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if argv[:1] == ["table2"]:  # its own parser: many options of its own
@@ -386,5 +403,8 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except (WorldError, ValueError, KeyError, RuntimeError, TransportError,
             FileNotFoundError) as e:
+        if raised_in_user_code(e):  # a bug in the user's task or controller: its traceback
+            traceback.print_exception(e)
+            return 1
         print(f"zenbots {args.command}: error: {e}", file=sys.stderr)
         return 2

@@ -29,6 +29,9 @@ def run_demo(world: World, steps: int, seed: int, gui: bool = False) -> dict:
         robot.enabled.update([n for n, *_ in IR_SENSORS] + ["gps", "compass", "touch"])
         layout = sim.reset(seed=seed)
         target = layout.target
+        if target is None:
+            raise ValueError(f"the demo drives to the target; world {world.name!r} has none "
+                             f"(add a [target] table to {world.path or 'the world file'})")
         collisions, reached_at, t0 = 0, None, time.perf_counter()
         for k in range(steps):
             r = robot.readings
