@@ -10,12 +10,11 @@ from zenbots.cli import main
 def test_worlds_json_lists_the_bundled_worlds(capsys):
     assert main(["worlds", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
-    assert {r["name"] for r in rows} == {"nav_fixed_empty", "nav_random_empty",
-                                         "nav_fixed_obstacles", "nav_random_obstacles",
-                                         "nav_all_random", "cartpole", "nav_unseen_more",
-                                         "nav_unseen_large", "lidar_nav", "arm_reach",
-                                         "nav_detour_wall", "nav_detour_utrap",
-                                         "nav_detour_packed"}
+    from worlds import bundled_worlds
+
+    assert {r["name"] for r in rows} == {p.stem for p in bundled_worlds()}
+    assert {"nav_fixed_empty", "nav_all_random", "cartpole", "lidar_nav"} <= {
+        r["name"] for r in rows}
     for r in rows:
         assert set(r) == {"name", "description", "path"} and r["description"]
         assert r["path"].endswith(f"{r['name']}.toml")

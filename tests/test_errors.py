@@ -96,9 +96,10 @@ def test_zenbots_sim_on_a_world_without_a_target_names_it(tmp_path, capsys):
 
 
 def test_the_progress_line_survives_a_critic_only_update(tmp_path):
+    from test_agents import Corridor
+
     from agents.presets import preset
     from agents.train import TrainConfig, Trainer
-    from test_agents import Corridor
 
     cfg = preset("tuned").replace(warmup_steps=199, actor_hidden=(8,), critic_hidden=(8,),
                                   critic_head=(8,), buffer_size=1000)

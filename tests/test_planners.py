@@ -1,0 +1,78 @@
+"""planners/: each planner on hand-made maps with known answers."""
+
+import math
+
+import numpy as np
+import pytest
+
+from planners import PLANNERS, Problem, planner
+
+RES = 0.01
+
+
+def room(walls=(), start=(-0.4, 0.0), goal=(0.4, 0.0), **kw) -> Problem:
+    """A 1 x 1 m free square; ``walls`` are blocked rectangles (x0, y0, x1, y1)."""
+    n = int(1.0 / RES)
+    blocked = np.zeros((n, n), bool)
+    blocked[[0, -1], :] = blocked[:, [0, -1]] = True
+    for x0, y0, x1, y1 in walls:
+        c0, c1 = int((x0 + 0.5) / RES), int((x1 + 0.5) / RES)
+        r0, r1 = int((y0 + 0.5) / RES), int((y1 + 0.5) / RES)
+        blocked[r0:r1, c0:c1] = True
+    return Problem(blocked, RES, (-0.5, -0.5), start, goal, **kw)
+
+
+WALL = [(-0.02, -0.49, 0.02, 0.3)]  # a wall across the middle, open at the top
+DETOUR = 2 * math.hypot(0.4, 0.3)  # start -> the wall's end -> goal
+
+
+def valid(p: Problem, path) -> bool:
+    return path[0] == p.start and path[-1] == p.goal and all(
+        p.segment_free(a, b) for a, b in zip(path[:-1], path[1:], strict=True))
+
+
+def test_astar_equals_dijkstra_and_goes_round_the_wall():
+    p = room(WALL)
+    a, d = planner("astar")(p), planner("dijkstra")(p)
+    assert valid(p, a.path) and valid(p, d.path)
+    assert a.cost == pytest.approx(d.cost, abs=1e-9)  # both optimal on the grid (ties
+    # between equal-cost cell paths may differ)
+    assert DETOUR < a.length < DETOUR * 1.09  # 8-connected: at most ~8 % over the true one
+    assert a.plan_ms < d.plan_ms * 2  # the heuristic does not make it slower
+    assert planner("astar")(room()).length == pytest.approx(0.8, abs=0.02)
+
+
+def test_rrtstar_approaches_the_shortest_path_given_time():
+    p = room(WALL, time_limit=2.0, seed=1)
+    r = planner("rrtstar")(p)
+    assert valid(p, r.path)
+    assert r.length < DETOUR * 1.15
+    for name in ("prm", "rrt"):
+        q = planner(name)(room(WALL, time_limit=0.5, seed=1))
+        assert q.path is not None and valid(room(WALL), q.path), name
+
+
+def test_the_potential_field_stalls_in_a_u_trap_and_works_in_the_open():
+    open_ = planner("potential_field")(room())
+    assert open_.path is not None and open_.length == pytest.approx(0.8, abs=0.05)
+    trap = [(0.05, -0.2, 0.1, 0.2), (-0.2, 0.15, 0.1, 0.2), (-0.2, -0.2, 0.1, -0.15)]
+    stuck = planner("potential_field")(room(trap, start=(-0.05, 0.0)))
+    assert stuck.path is None and "local minimum" in stuck.reason
+
+
+def test_the_genetic_planner_finds_a_valid_path():
+    p = room(WALL, seed=0)
+    g = planner("genetic")(p)
+    assert g.path is not None and valid(p, g.path)
+    assert g.length < DETOUR * 1.5
+
+
+def test_bad_input_is_named():
+    with pytest.raises(ValueError, match="expected one of dijkstra, astar"):
+        planner("bogus")
+    with pytest.raises(ValueError, match="the start .* is inside an obstacle"):
+        room(WALL, start=(0.0, 0.0))
+    walled = room([(-0.02, -0.49, 0.02, 0.49)])  # no way through
+    assert planner("astar")(walled).path is None
+    assert set(PLANNERS) == {"dijkstra", "astar", "prm", "rrt", "rrtstar", "potential_field",
+                             "genetic"}
