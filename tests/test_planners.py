@@ -76,3 +76,29 @@ def test_bad_input_is_named():
     assert planner("astar")(walled).path is None
     assert set(PLANNERS) == {"dijkstra", "astar", "prm", "rrt", "rrtstar", "potential_field",
                              "genetic"}
+
+
+def test_the_follower_drives_a_planned_path_in_pybullet():
+    from zenbots.plan import run
+
+    r = run("nav_fixed_obstacles", "astar", episodes=3, seed=1)
+    assert r["success_rate"] == 1.0 and r["collision_rate"] == 0.0
+    assert 1.0 <= r["path_ratio"] < 1.3 and r["plan_ms"] > 0
+    assert r["max_off_path_m"] < 0.03  # pure pursuit keeps within a few cm of the path
+
+
+def test_zenbots_plan_json_and_list(capsys):
+    import json
+
+    from zenbots.cli import main
+
+    assert main(["plan", "--list"]) == 0
+    assert capsys.readouterr().out.split() == list(PLANNERS)
+    for name in PLANNERS:
+        assert main(["plan", "--world", "nav_all_random", "--planner", name, "--episodes",
+                     "1", "--time-limit", "0.3", "--json"]) == 0
+        r = json.loads(capsys.readouterr().out)
+        assert {"planner", "episodes", "success_rate", "collision_rate", "timeout_rate",
+                "path_ratio", "mean_steps_to_target", "plan_ms"} <= set(r), name
+    assert main(["plan", "--world", "nav_all_random", "--planner", "nope"]) == 2
+    assert "expected one of dijkstra" in capsys.readouterr().err

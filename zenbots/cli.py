@@ -357,6 +357,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "(zenbots table2 --help)", add_help=False)
     sub.add_parser("time-to-success", help="env steps and wall clock until a recipe's policy "
                    "succeeds (zenbots time-to-success --help)", add_help=False)
+    sub.add_parser("plan", help="a classical planner and a path follower on a world's "
+                   "evaluation episodes (zenbots plan --help)", add_help=False)
     sub.add_parser("slam", help="RBPF SLAM on a lidar robot's own sensors, scored against "
                    "the ground truth (zenbots slam --help)", add_help=False)
     return p
@@ -387,6 +389,14 @@ def main(argv: list[str] | None = None) -> int:
         from zenbots.time_to_success import main as time_to_success
 
         return time_to_success(argv[1:])
+    if argv[:1] == ["plan"]:
+        from zenbots.plan import main as plan
+
+        try:
+            return plan(argv[1:])
+        except (WorldError, ValueError) as e:
+            print(f"zenbots plan: error: {e}", file=sys.stderr)
+            return 2
     if argv[:1] == ["slam"]:
         from zenbots.slam_eval import main as slam
 

@@ -1,0 +1,77 @@
+"""``zenbots plan``: a classical planner and a path follower on a navigation world, on the
+same evaluation episodes as the RL policies.
+
+    zenbots plan --world nav_all_random --planner astar [--episodes 100] [--seed 1]
+        [--json] [--gif OUT]
+    zenbots plan --list
+
+The planner gets the privileged layout, inflated by the e-puck's radius; the follower
+drives through ``env.step``. ``--seed 1`` is Table 2's test set (as ``zenbots eval``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from planners import PLANNERS, planner
+
+
+def run(world: str, name: str, episodes: int = 100, seed: int = 1,
+        time_limit: float = 1.0, max_episode_steps: int = 600) -> dict:
+    from planners.follower import PlannedPolicy
+    from zenbots.evaluation import evaluate_policy
+    from zenbots.runs import make_env
+
+    fn = planner(name)
+    env = make_env(world, "single-process", max_episode_steps=max_episode_steps)
+    if env.unwrapped.world.target is None:
+        env.close()
+        raise ValueError(f"world {world!r} has no target to plan to")
+    try:
+        policy = PlannedPolicy(env, fn, time_limit=time_limit, seed=seed)
+        r = evaluate_policy(policy, env, episodes, seed)
+    finally:
+        env.close()
+    ms = [p.plan_ms for p in policy.plans]
+    return {"planner": name, "world": world, "episodes": episodes,
+            "success_rate": r["success_rate"], "collision_rate": r["collision_rate"],
+            "timeout_rate": r["timeout_rate"], "path_ratio": r.get("path_ratio"),
+            "mean_steps_to_target": r.get("mean_steps_to_target"),
+            "plan_ms": float(np.mean(ms)) if ms else None,
+            "max_off_path_m": float(max(policy.tracking)) if policy.tracking else None,
+            "no_plan": sum(p.path is None for p in policy.plans)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="zenbots plan", description=__doc__.splitlines()[0])
+    ap.add_argument("--list", action="store_true", help="print the planner names")
+    ap.add_argument("--world")
+    ap.add_argument("--planner")
+    ap.add_argument("--episodes", type=int, default=100)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--time-limit", type=float, default=1.0,
+                    help="seconds per plan for the sampling planners")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+    if args.list:
+        print("\n".join(PLANNERS))
+        return 0
+    if not (args.world and args.planner):
+        ap.error("--world and --planner are required (or --list)")
+    r = run(args.world, args.planner, args.episodes, args.seed, args.time_limit)
+    if args.json:
+        print(json.dumps(r, indent=2))
+    else:
+        print(f"{r['planner']} on {r['world']}: {r['episodes']} episodes, success "
+              f"{r['success_rate']:.0%}, collision {r['collision_rate']:.0%}, timeout "
+              f"{r['timeout_rate']:.0%}, path/straight {r['path_ratio'] or float('nan'):.2f}, "
+              f"planning {r['plan_ms']:.1f} ms")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
