@@ -1,0 +1,65 @@
+"""docs/results/planners.md from planners.jsonl, beside the tuned DDPG policies' figures
+(table2.json on Table 2's worlds, detours.jsonl on the detour worlds).
+
+    .venv/bin/python bench/planners_table.py
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+R = Path(__file__).resolve().parents[1] / "docs" / "results"
+
+
+def pct(v):
+    return "–" if v is None else f"{100 * v:.0f} %"
+
+
+def main() -> int:
+    rows = [json.loads(line) for line in (R / "planners.jsonl").read_text().splitlines()
+            if line.strip()]
+    t2 = json.loads((R / "table2.json").read_text())["rows"]
+    rl = {}
+    for r in t2:
+        if r["recipe"] == "tuned":
+            rl.setdefault(r["world"], []).append(r)
+    for line in (R / "detours.jsonl").read_text().splitlines():
+        d = json.loads(line)
+        if d["world"].startswith("nav_detour"):
+            rl.setdefault(d["world"], []).append(d)
+    out = ["# Classical planners against the tuned DDPG policy", "",
+           "`bash bench/planners.sh 10`: every planner on the first 10 test episodes (seed 1, "
+           "Table 2's test set) of each world, with the pure-pursuit follower; then "
+           "`.venv/bin/python bench/planners_table.py`. The planners are given the "
+           "privileged layout (inflated by the e-puck's radius); the DDPG policy sees 8 IR "
+           "readings, the distance and the bearing. Its rows are from `table2.json` (100 "
+           "test episodes, seeds 0 and 1 averaged) and `detours.jsonl` (the rows 4 and 5 "
+           "policies, seed 0, averaged, 100 episodes each), so they cover more episodes "
+           "than the planners'.",
+           "", "| world | planner | success | collision | timeout | path / straight | "
+           "steps to target | planning ms |", "|---|---|---|---|---|---|---|---|"]
+    worlds = list(dict.fromkeys(r["world"] for r in rows))
+    for w in worlds:
+        for r in (r for r in rows if r["world"] == w):
+            pr = "–" if r["path_ratio"] is None else f"{r['path_ratio']:.2f}"
+            st = "–" if r["mean_steps_to_target"] is None else f"{r['mean_steps_to_target']:.0f}"
+            out.append(f"| {w} | {r['planner']} | {pct(r['success_rate'])} | "
+                       f"{pct(r['collision_rate'])} | {pct(r['timeout_rate'])} | {pr} | {st} | "
+                       f"{r['plan_ms']:.1f} |")
+        ref = rl.get(w, [])
+        if ref:
+            n = len(ref)
+            s = sum(r["success_rate"] for r in ref) / n
+            c = sum(r["collision_rate"] for r in ref) / n
+            t = sum(r["timeout_rate"] for r in ref) / n
+            prs = [r["path_ratio"] for r in ref if r.get("path_ratio")]
+            pr = f"{sum(prs) / len(prs):.2f}" if prs else "–"
+            out.append(f"| {w} | **tuned DDPG** | {pct(s)} | {pct(c)} | {pct(t)} | {pr} | – | – |")
+    (R / "planners.md").write_text("\n".join(out) + "\n")
+    print("\n".join(out))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
