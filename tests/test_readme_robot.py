@@ -1,5 +1,5 @@
-"""The README's "Write your own robot": its files are examples/my_robot/ exactly, and they
-run as the README says, in both schemes and under ``zenbots run``."""
+"""The docs' "Write your own robot": its files are examples/my_robot/ exactly, and they
+run as the page says, in both schemes and under ``zenbots run``."""
 
 import re
 import subprocess
@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-README = ROOT / "README.md"
+README = ROOT / "docs" / "own-robot.md"
 FILES = ("controller.py", "task.py", "world.toml", "train.py")
 
 CHECK = """
@@ -23,7 +23,7 @@ print("checked")
 
 def readme_blocks() -> list[tuple[str, str]]:
     text = README.read_text()
-    start = text.index("## Write your own robot")
+    start = text.index("# Write your own robot")
     section = text[start:text.index("\n## ", start + 1)]
     return re.findall(r"```(\w+)\n(.*?)```", section, re.S)
 

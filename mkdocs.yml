@@ -1,0 +1,56 @@
+site_name: zenbots
+site_description: deepbots without Webots - PyBullet physics, Eclipse Zenoh transport, DDPG in PyTorch
+docs_dir: docs
+site_dir: site
+theme:
+  name: material
+  features: [navigation.sections, content.code.copy]
+nav:
+  - Home: index.md
+  - Write your own robot: own-robot.md
+  - World files and the simulator: world-files.md
+  - The deepbots classes and the process model: process-model.md
+  - Transport: transport.md
+  - The robot on another host: another-host.md
+  - Security: security.md
+  - Training, evaluation and results: training.md
+  - SLAM: slam.md
+  - Planners: planners.md
+  - Performance: performance.md
+  - Migrating from deepbots: migrating.md
+  - The deepbots migration guide: deepbots.md
+  - API reference: api.md
+  - Results:
+      - results/README.md
+      - results/table2.md
+      - results/seed_recipe.md
+      - results/demo.md
+      - results/time_to_success.md
+      - results/detours.md
+      - results/urdf_robots.md
+      - results/deepbots_tutorials.md
+      - results/slam.md
+      - results/planners.md
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [.]
+          options:
+            docstring_style: sphinx
+            show_source: false
+            show_root_heading: true
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+validation:
+  links:
+    not_found: warn
+    unrecognized_links: info
+    absolute_links: info
+exclude_docs: |
+  zenoh/
