@@ -41,8 +41,8 @@ def main() -> int:
 
     import agents.train as train_mod
     from agents.train import TrainConfig, Trainer
+    from zenbots.recipes import RECIPES
     from zenbots.runs import RunSpec
-    from zenbots.table2 import RECIPES
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--recipe", default="tuned")

@@ -17,7 +17,7 @@ from agents.train import TrainConfig, Trainer
 from conftest import nav_single
 from robot_controller.controllers.epuck_navigation import wheel_velocities
 from supervisor_env.tasks.navigation import MAX_WHEEL_SPEED, find_and_avoid_wheels
-from zenbots.table2 import RECIPES, SEED_TRAIN
+from zenbots.recipes import RECIPES, SEED_TRAIN
 
 OBS10 = spaces.Box(0, 4, (10,), np.float32)
 ACT = spaces.Box(-1, 1, (2,), np.float32)

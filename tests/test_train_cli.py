@@ -85,7 +85,7 @@ def test_bad_invocations_are_named(run, tmp_path, capsys):
 
 
 def test_train_with_a_recipe_records_its_task_options(tmp_path, capsys):
-    from zenbots.table2 import RECIPES
+    from zenbots.recipes import RECIPES
 
     out = tmp_path / "r"
     args = ["train", *SHORT, "--scheme", "single-process", "--recipe", "tuned"]

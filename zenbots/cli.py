@@ -84,7 +84,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 def _recipe(name: str, preset_flag: str | None) -> dict:
     """A zenbots table2 recipe of DDPG (not an SB3 anchor)."""
-    from zenbots.table2 import RECIPES
+    from zenbots.recipes import RECIPES
 
     if preset_flag is not None:
         raise ValueError(f"--recipe {name} sets the preset; drop --preset {preset_flag}")

@@ -81,8 +81,8 @@ def measure(world: str, recipe: str, seed: int = 0, eval_every: int = 2500,
             eval_episodes: int = 20, max_steps: int = 100_000, threshold: float = 0.9,
             log=None) -> dict:
     """Train ``recipe`` on ``world`` until success reaches ``threshold`` twice running."""
+    from zenbots.recipes import RECIPES
     from zenbots.runs import make_env
-    from zenbots.table2 import RECIPES
 
     if recipe not in RECIPES:
         raise ValueError(f"--recipe {recipe!r}: expected one of {', '.join(RECIPES)}")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every planner on the five Table 2 worlds and the three detour worlds, on the first N
 # test episodes (seed 1, as Table 2), one JSON line per (planner, world).
-# Usage: bench/planners.sh [EPISODES] [OUT]   (default 20, docs/results/planners.jsonl)
+# Usage: experiments/planners.sh [EPISODES] [OUT]   (default 20, docs/results/planners.jsonl)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 episodes=${1:-20}

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Table 2, lane 1 of 2 (run both lanes at once on the 2-core machine, then merge):
-#   bash bench/table2_lane1.sh & bash bench/table2_lane2.sh; wait
+#   bash experiments/table2_lane1.sh & bash experiments/table2_lane2.sh; wait
 #   zenbots table2 --merge runs/results_v3_l1/table2.json runs/results_v3_l2/table2.json \
 #       --results docs/results
 # Everything is evaluated on the "test" episodes (recipes were chosen on "validation").

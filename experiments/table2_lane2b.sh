@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Table 2, lane 2 after its first line (bench/table2_lane2.sh was stopped there so that the
+# Table 2, lane 2 after its first line (experiments/table2_lane2.sh was stopped there so that the
 # SB3 anchor could run instead of three of its ablations; see docs/results/README.md).
 set -e
 Z=.venv/bin/zenbots

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The seed recipe's Table 2 rows, with the report's budget (499 episodes of at most 600
 # steps), two lanes of one thread each on the 2 cores; then the lanes are merged into
-# docs/results/table2.{json,md}. Usage: bench/seed_rows.sh [RECIPE] (default seed)
+# docs/results/table2.{json,md}. Usage: experiments/seed_rows.sh [RECIPE] (default seed)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 recipe=${1:-seed}

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Table 2, lane 1 after bench/table2_lane1.sh: two more ablations, as time allowed.
+# Table 2, lane 1 after experiments/table2_lane1.sh: two more ablations, as time allowed.
 set -e
 Z=.venv/bin/zenbots
 A="--steps 100000 --out runs/v3 --results runs/results_v3_l1"

@@ -1,0 +1,64 @@
+"""Training recipes by name: a DDPG preset (with overrides), the task options and, for
+``seed``, its own budget; or an SB3 algorithm as an outside anchor. ``zenbots train
+--recipe``, ``zenbots table2`` and ``zenbots time-to-success`` read them.
+"""
+
+from __future__ import annotations
+
+# A recipe: an agent preset (with overrides) and the task options, or an SB3 algorithm.
+# tuned's task options (supervisor_env.tasks.navigation): progress reward with a time cost,
+# forward-only drive, the clearance term (weight 0.4) on the body's true gap to the nearest
+# obstacle (privileged, as the supervisor's reward may be), IR values linearised in
+# distance, and the last 3 observation frames; the "tuned" preset has TD3's fixes,
+# LayerNorm critics and 3-step returns (agents/presets.py).
+TUNED_ENV = {"reward": "progress_time", "reverse": False, "clearance": 0.4,
+             "clearance_from": "body", "ir_obs": "linear", "history": 3}
+NO_TD3 = {"twin_critics": False, "target_noise": 0.0, "policy_delay": 1}
+# seed's task options and budget, from the find-and-avoid code where the report is silent
+# (agents/presets.py, docs/results/seed_recipe.md): its 0.12 m target threshold, its drive
+# (forward-only gas of 0-4 rad/s), its observation scaling, and its 499-episode loop of
+# episodes of at most 600 steps (the registered env's limit). The report's reward is a
+# per-step case table (-10 while in collision, +500 at the target, else -d); a collision
+# does not end the episode, or crashing at -10 would beat every episode that does not
+# find the target (the "seed-collision_ends" ablation). A recipe's "train" is its budget:
+# it replaces --steps.
+SEED_ENV = {"threshold": 0.12, "drive": "find_and_avoid", "ir_obs": "find_and_avoid",
+            "target_obs": "find_and_avoid", "terminate_on_collision": False}
+SEED_TRAIN = {"total_episodes": 499, "total_steps": 499 * 600}
+RECIPES: dict[str, dict] = {
+    "seed": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN},
+    # the report's text alone, ambiguities settled without its code (zenbots' first reading)
+    "seed_literal": {"preset": "seed_literal", "env": {}},
+    "tuned": {"preset": "tuned", "env": TUNED_ENV},
+    "sb3_td3": {"sb3": "TD3", "env": TUNED_ENV},
+    # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
+    "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
+    "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},
+    "tuned-body_clearance": {"preset": "tuned", "env": {**TUNED_ENV, "clearance_from": "ir"}},
+    "tuned-clearance": {"preset": "tuned", "env": {**TUNED_ENV, "clearance": 0.0}},
+    "tuned-td3": {"preset": "tuned", "env": TUNED_ENV, "overrides": NO_TD3},
+    "tuned-layer_norm": {"preset": "tuned", "env": TUNED_ENV,
+                         "overrides": {"critic_layer_norm": False}},
+    "tuned-forward_only": {"preset": "tuned", "env": {**TUNED_ENV, "reverse": True}},
+    "tuned-linear_ir": {"preset": "tuned", "env": {**TUNED_ENV, "ir_obs": "raw"}},
+    "tuned-progress": {"preset": "tuned", "env": {**TUNED_ENV, "reward": "seed"}},
+    "tuned+obs_norm": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"obs_norm": True}},
+    "tuned+smooth": {"preset": "tuned", "env": {**TUNED_ENV, "smooth": 0.1}},
+    # ablations of seed: the find-and-avoid code's actor-target bug, and its differences
+    # from seed_literal one at a time
+    "seed+frozen_actor_target": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
+                                 "overrides": {"freeze_actor_target": True}},
+    "seed-collision_ends": {"preset": "seed", "env": {**SEED_ENV, "terminate_on_collision": True},
+                            "train": SEED_TRAIN},
+    "seed-threshold": {"preset": "seed", "env": {**SEED_ENV, "threshold": 0.05},
+                       "train": SEED_TRAIN},
+    "seed-ou_dt": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
+                   "overrides": {"ou_dt": 1.0}},
+    "seed-drive": {"preset": "seed", "env": {**SEED_ENV, "drive": "gas_wheel"},
+                   "train": SEED_TRAIN},
+    "seed-networks": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
+                      "overrides": {"networks": "mlp", "actor_output": "sigmoid",
+                                    "critic_optimizer": "adam"}},
+    "seed-unscaled_actions": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
+                              "overrides": {"actor_output": "sigmoid"}},
+}
