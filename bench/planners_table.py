@@ -29,7 +29,8 @@ def main() -> int:
         if d["world"].startswith("nav_detour"):
             rl.setdefault(d["world"], []).append(d)
     out = ["# Classical planners against the tuned DDPG policy", "",
-           "`bash experiments/planners.sh 10`: every planner on the first 10 test episodes (seed 1, "
+           "`bash experiments/planners.sh 10`: every planner on the first 10 test episodes "
+           "(seed 1, "
            "Table 2's test set) of each world, with the pure-pursuit follower; then "
            "`.venv/bin/python bench/planners_table.py`. The planners are given the "
            "privileged layout (inflated by the e-puck's radius); the DDPG policy sees 8 IR "

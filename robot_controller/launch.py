@@ -204,3 +204,39 @@ def main(argv: list[str] | None = None) -> int:
 
 if __name__ == "__main__":
     sys.exit(main())
+
+
+def check_ref(ref: str, where: str) -> None:
+    """Fail early, in the parent and without running the user's code, on a controller
+    reference that cannot work: a missing ``.py`` file, a module that cannot be found, or
+    a module that defines no ``Name`` (read from its source). ``where`` names the world
+    file and key, for the message."""
+    import ast
+    import importlib.util
+
+    if is_script(ref):
+        if not Path(ref).is_file():
+            raise ValueError(f"{where}: controller {ref!r}: no such file")
+        return
+    module, _, attr = ref.partition(":")
+    if not module or not attr:
+        raise ValueError(f"{where}: controller {ref!r}: expected 'package.module:Class' or a "
+                         "'.py' file")
+    try:
+        spec = importlib.util.find_spec(module)
+    except (ImportError, ValueError) as e:
+        raise ValueError(f"{where}: controller {ref!r}: cannot find module {module!r} "
+                         f"({e})") from None
+    if spec is None:
+        raise ValueError(f"{where}: controller {ref!r}: no module {module!r} on the import "
+                         "path (the world file's folder and the working directory are on it)")
+    if spec.origin and spec.origin.endswith(".py"):
+        tree = ast.parse(Path(spec.origin).read_text(encoding="utf-8"), spec.origin)
+        names = {n.name for n in tree.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
+        names |= {t.id for n in tree.body if isinstance(n, ast.Assign) for t in n.targets
+                  if isinstance(t, ast.Name)}
+        names |= {a.asname or a.name for n in tree.body if isinstance(n, ast.ImportFrom)
+                  for a in n.names}
+        if attr not in names:
+            raise ValueError(f"{where}: controller {ref!r}: module {module!r} "
+                             f"({spec.origin}) defines no {attr!r}")

@@ -22,7 +22,7 @@ import os
 import sys
 from pathlib import Path
 
-from robot_controller.launch import ControllerProcess
+from robot_controller.launch import ControllerProcess, check_ref
 from robot_controller.robot import SUPERVISOR
 from supervisor_env.env import SupervisorEnv
 from supervisor_env.world_host import WorldHost
@@ -127,6 +127,10 @@ class SupervisorEmitterReceiver(SupervisorEnv):
 
     def _join(self, refs: dict, join_timeout: float | None) -> None:
         """Start the controllers, wait until each is alive, send it its hello."""
+        for name, ref in refs.items():  # a reference that cannot work fails here, named
+            if ref is not None:
+                check_ref(ref, f"{self.world.path or self.world.name}: [[robot]] {name}: "
+                               "controller")
         for name, ref in refs.items():
             if ref is None:
                 if not self._launched:

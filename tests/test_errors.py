@@ -105,3 +105,17 @@ def test_the_progress_line_survives_a_critic_only_update(tmp_path):
                                   critic_head=(8,), buffer_size=1000)
     tr = Trainer(Corridor, tmp_path, cfg, TrainConfig(400, eval_every=0), progress=True)
     tr.run()  # the progress line at step 200 follows a critic-only update
+
+
+@pytest.mark.parametrize("ref, words", [
+    ("no_such_module:Ctrl", "no module 'no_such_module'"),
+    ("robot_controller.controllers.epuck_navigation:Nope", "defines no 'Nope'"),
+    ("missing_file.py", "no such file"),
+    ("justamodule", "expected 'package.module:Class'"),
+])
+def test_a_wrong_controller_reference_is_named_before_any_process_starts(ref, words):
+    from conftest import nav_two
+
+    with pytest.raises(ValueError, match=words) as e:
+        nav_two("nav_fixed_empty", controllers={"EPUCK": ref})
+    assert "nav_fixed_empty.toml: [[robot]] EPUCK: controller" in str(e.value)
