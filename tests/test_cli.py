@@ -23,7 +23,9 @@ def test_worlds_json_lists_the_bundled_worlds(capsys):
 def test_worlds_plain_listing(capsys):
     assert main(["worlds"]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
-    assert len(lines) == 13 and lines[0].split()[0] == "arm_reach"
+    from worlds import bundled_worlds
+
+    assert len(lines) == len(bundled_worlds()) and lines[0].split()[0] == "arm_reach"
 
 
 def test_sim_reports_what_happened(capsys):
@@ -47,4 +49,6 @@ def test_bad_world_and_arguments_are_clear_errors(capsys):
 def test_console_entry_point_runs():
     out = subprocess.run([sys.executable, "-m", "zenbots", "worlds", "--json"],
                          capture_output=True, text=True, timeout=60, check=True).stdout
-    assert len(json.loads(out)) == 13
+    from worlds import bundled_worlds
+
+    assert len(json.loads(out)) == len(bundled_worlds())
