@@ -4,6 +4,10 @@ The state space is SE(2) with the heading ignored (the grid is inflated by the r
 radius, so the robot is a point); a state is valid when its cell is free; OMPL checks
 motions at a sixth of a cell and the path is checked again at a third. Each planner gets
 ``problem.time_limit`` seconds; PRM and RRT paths are then simplified (shortcut), RRT*'s is its own.
+
+OMPL has one random generator per process, seeded once (by the first problem's seed):
+runs are repeatable as a whole, and, planning being time-bounded, only as far as the CPU
+time each plan gets is. OMPL's log goes to stdout; it is set to errors only.
 """
 
 from __future__ import annotations
@@ -11,6 +15,8 @@ from __future__ import annotations
 import time
 
 from planners.problem import Plan, Problem
+
+_seeded = False
 
 
 def _solve(p: Problem, make, simplify: bool) -> Plan:
@@ -31,7 +37,11 @@ def _solve(p: Problem, make, simplify: bool) -> Plan:
     si = ss.getSpaceInformation()
     # OMPL's resolution is a fraction of the space's extent (heading included)
     si.setStateValidityCheckingResolution(p.resolution / 6 / si.getMaximumExtent())
-    ou.RNG.setSeed(int(p.seed) + 1)  # OMPL samples from one process-wide generator
+    global _seeded
+    ou.setLogLevel(ou.LogLevel.LOG_ERROR)
+    if not _seeded:  # OMPL refuses a new seed once it has sampled
+        ou.RNG.setSeed(int(p.seed) + 1)
+        _seeded = True
     start, goal = space.allocState(), space.allocState()
     for st, (x, y) in ((start, p.start), (goal, p.goal)):
         st.setX(x)
