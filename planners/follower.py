@@ -35,6 +35,18 @@ def pursue(pose, path: list[tuple[float, float]], lookahead: float, v_max: float
     return (*wheel_speeds(v, omega, axle), progress)
 
 
+def densify(path, spacing: float) -> list[tuple[float, float]]:
+    """The path with points every ``spacing`` m along it, so that the nearest point and
+    the lookahead point move forward with the robot (a sampling planner's path has few
+    vertices, far apart)."""
+    out = [tuple(path[0])]
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        n = max(1, int(math.ceil(math.dist(a, b) / spacing)))
+        out += [(a[0] + (b[0] - a[0]) * k / n, a[1] + (b[1] - a[1]) * k / n)
+                for k in range(1, n + 1)]
+    return out
+
+
 def off_path(xy, path) -> float:
     """Distance from ``xy`` to the polyline ``path``."""
     pts = np.asarray(path, float)
@@ -74,7 +86,8 @@ class PlannedPolicy:
                                       time_limit=self.time_limit)
         plan = self.plan_fn(problem)
         self.plans.append(plan)
-        self.path, self.progress = plan.path, 0
+        self.path = densify(plan.path, self.resolution) if plan.path else None
+        self.progress = 0
         self.tracking.append(0.0)
 
     def __call__(self, obs) -> np.ndarray:

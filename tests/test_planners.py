@@ -85,6 +85,8 @@ def test_the_follower_drives_a_planned_path_in_pybullet():
     assert r["success_rate"] == 1.0 and r["collision_rate"] == 0.0
     assert 1.0 <= r["path_ratio"] < 1.3 and r["plan_ms"] > 0
     assert r["max_off_path_m"] < 0.03  # pure pursuit keeps within a few cm of the path
+    sparse = run("nav_fixed_obstacles", "rrt", episodes=2, seed=1, time_limit=0.5)
+    assert sparse["success_rate"] == 1.0  # a path of few vertices is followed forward
 
 
 def test_zenbots_plan_json_and_list(capsys):
