@@ -119,3 +119,15 @@ def test_a_wrong_controller_reference_is_named_before_any_process_starts(ref, wo
     with pytest.raises(ValueError, match=words) as e:
         nav_two("nav_fixed_empty", controllers={"EPUCK": ref})
     assert "nav_fixed_empty.toml: [[robot]] EPUCK: controller" in str(e.value)
+
+
+def test_randomisation_outside_the_arena_fails_at_load_naming_file_and_key(tmp_path):
+    from worlds import WorldError, load_world
+
+    src = load_world("nav_all_random").path.read_text()
+    assert "x = [-0.4, 0.4]" in src
+    bad = tmp_path / "bad.toml"
+    bad.write_text(src.replace("x = [-0.4, 0.4]", "x = [-0.4, 0.9]", 1))
+    with pytest.raises(WorldError, match=r"bad.toml: randomize\.\w+\.x: \[-0.4, 0.9\] reaches "
+                                         r"outside the arena"):
+        load_world(bad)

@@ -158,7 +158,8 @@ def sample_layout(world: World, rng: np.random.Generator) -> Layout:
         except LayoutError:
             continue
         return layout
-    raise LayoutError("randomize", f"no feasible layout in {rz.max_tries} tries",
+    raise LayoutError("randomize", f"{world.path or world.name}: [randomize]: no feasible "
+                      f"layout in {rz.max_tries} tries",
                       "wider ranges, fewer or smaller obstacles, or a smaller clearance")
 
 

@@ -416,12 +416,21 @@ def _device(t: _Table, info: UrdfInfo | None) -> DeviceSpec:
                       params=params)
 
 
-def _pose_rand(t: _Table | None, with_yaw: bool) -> PoseRandomization | None:
+def _inside(t: _Table, key: str, r: Range, half: float) -> Range:
+    """A position range must lie inside the arena, or no layout can ever be drawn."""
+    if r.lo < -half or r.hi > half:
+        t.fail(key, f"[{r.lo:g}, {r.hi:g}] reaches outside the arena", f"a range within "
+               f"[{-half:g}, {half:g}] (the arena is {2 * half:g} m across)")
+    return r
+
+
+def _pose_rand(t: _Table | None, with_yaw: bool, arena: Arena) -> PoseRandomization | None:
     if t is None:
         return None
     t.check_keys(("x", "y", "yaw_deg") if with_yaw else ("x", "y"))
+    hx, hy = arena.half
     return PoseRandomization(
-        t.range("x"), t.range("y"),
+        _inside(t, "x", t.range("x"), hx), _inside(t, "y", t.range("y"), hy),
         t.range("yaw_deg", None, scale=math.pi / 180) if with_yaw else None,
     )
 
@@ -451,8 +460,8 @@ def _obstacle_rand(t: _Table | None, arena: Arena) -> ObstacleRandomization | No
     if size.lo <= 0:
         t.fail("size", f"got [{size.lo:g}, {size.hi:g}]", "sizes > 0")
     return ObstacleRandomization(
-        region_x=t.range("region_x", [-hx, hx]),
-        region_y=t.range("region_y", [-hy, hy]),
+        region_x=_inside(t, "region_x", t.range("region_x", [-hx, hx]), hx),
+        region_y=_inside(t, "region_y", t.range("region_y", [-hy, hy]), hy),
         clearance=t.number("clearance", d.clearance, lo=0.0),
         yaw=t.range("yaw_deg", [math.degrees(d.yaw.lo), math.degrees(d.yaw.hi)],
                     scale=math.pi / 180),
@@ -469,8 +478,8 @@ def _randomization(t: _Table | None, arena: Arena) -> Randomization:
     t.check_keys(("robot", "target", "obstacles", "min_robot_target_distance", "max_tries"))
     d = Randomization()
     return Randomization(
-        _pose_rand(t.table("robot", None), True),
-        _pose_rand(t.table("target", None), False),
+        _pose_rand(t.table("robot", None), True, arena),
+        _pose_rand(t.table("target", None), False, arena),
         _obstacle_rand(t.table("obstacles", None), arena),
         t.number("min_robot_target_distance", d.min_robot_target_distance, lo=0.0),
         t.integer("max_tries", d.max_tries, lo=1),
