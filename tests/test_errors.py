@@ -96,7 +96,7 @@ def test_zenbots_sim_on_a_world_without_a_target_names_it(tmp_path, capsys):
 
 
 def test_the_progress_line_survives_a_critic_only_update(tmp_path):
-    from test_agents import Corridor
+    from corridor import Corridor
 
     from agents.presets import preset
     from agents.train import TrainConfig, Trainer

@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 import torch
+from corridor import SMALL, Corridor
 from gymnasium import spaces
-from test_agents import SMALL, Corridor
 
 from agents.ddpg import DDPG
 from agents.evaluate import train_seed
