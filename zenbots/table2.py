@@ -72,7 +72,7 @@ def train_one(recipe: str, world: str, seed: int, steps: int, run_dir: Path) -> 
     (run_dir / "wall.json").write_text(json.dumps({"wall_s": wall}) + "\n")
     out = {"steps": steps_done, "wall_s": wall, "budget": budget}
     if "sb3" not in r:
-        out["episodes"] = episodes
+        out["train_episodes"] = episodes
     done.write_text(json.dumps(out) + "\n")
     return out
 
