@@ -7,6 +7,7 @@ theme:
   features: [navigation.sections, content.code.copy]
 nav:
   - Home: index.md
+  - Getting started: getting-started.md
   - Write your own robot: own-robot.md
   - World files and the simulator: world-files.md
   - The deepbots classes and the process model: process-model.md

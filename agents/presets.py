@@ -111,13 +111,9 @@ PRESETS: dict[str, DDPGConfig] = {
                        critic_optimizer="rmsprop", ou_dt=0.01, warmup_steps=64,
                        warmup_actions="policy"),
     "seed_literal": DDPGConfig(),
-    # TD3's fixes on a smaller, faster DDPG; used with the task options of zenbots.table2's
-    # "tuned" recipe. No running obs normalisation: the task's observations are already in
-    # [0, 1] / [-1, 1], and z-scores clipped at 5 saturate the sparse IR channels (std
-    # ~0.01 on the raw scale: every reading nearer than ~3 cm looked the same). LayerNorm
-    # in the critics: without it a critic on the narrow data of a fixed world diverged late
-    # (critic loss 0.1 -> 6 between 30k and 90k steps, then the policy collapsed). 3-step
-    # returns carry a collision's cost back three control steps (~0.1 s) per update.
+    # TD3's fixes on a smaller, faster DDPG, LayerNorm critics and 3-step returns; with the
+    # "tuned" recipe's task options (zenbots/recipes.py). Why each ingredient, and what was
+    # tried and dropped: docs/training.md (the ablations).
     "tuned": DDPGConfig(actor_hidden=(256, 256), critic_hidden=(256,), critic_head=(256,),
                         actor_output="tanh", actor_lr=1e-3, critic_lr=1e-3, batch_size=128,
                         tau=0.005, exploration="gaussian", gaussian_sigma=0.2,
