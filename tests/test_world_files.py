@@ -39,9 +39,10 @@ def write(tmp_path, text, name="w.toml"):
 
 def test_bundled_worlds_load():
     names = sorted(p.stem for p in bundled_worlds())
-    assert names == sorted(NAV + ["cartpole", "nav_unseen_more", "nav_unseen_large", "lidar_nav",
-                                  "arm_reach", "nav_detour_wall", "nav_detour_utrap",
-                                  "nav_detour_packed", "slam_room"])
+    assert set(NAV + ["cartpole", "nav_unseen_more", "nav_unseen_large", "lidar_nav",
+                      "arm_reach", "nav_detour_wall", "nav_detour_utrap", "nav_detour_packed",
+                      "slam_room"]) <= set(names)
+    assert {f"slam_{n}" for n in NAV} <= set(names)  # their lidar versions, for SLAM
     for n in names:
         w = load_world(n)
         assert w.name == n and w.description
