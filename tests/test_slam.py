@@ -156,9 +156,9 @@ def test_zenbots_slam_scores_against_the_ground_truth(tmp_path, capsys):
 
     from zenbots.cli import main
 
-    png = tmp_path / "map.png"
+    png, gif = tmp_path / "map.png", tmp_path / "growing.gif"
     assert main(["slam", "--world", "slam_room", "--steps", "150", "--particles", "3",
-                 "--json", "--png", str(png)]) == 0
+                 "--json", "--png", str(png), "--gif", str(gif)]) == 0
     r = json.loads(capsys.readouterr().out)
     assert {"ate_m", "heading_err_deg", "map_f1", "updates_per_s", "particles",
             "beams"} <= set(r)
@@ -166,6 +166,9 @@ def test_zenbots_slam_scores_against_the_ground_truth(tmp_path, capsys):
     assert r["ate_m"] < 0.03 and r["heading_err_deg"] < 3 and r["map_f1"] > 0.5
     assert r["ate_m"] < r["odometry_ate_m"]  # the biased encoders drift; the scans hold it
     assert png.stat().st_size > 1000
+    from PIL import Image
+
+    assert Image.open(gif).n_frames == 6  # one frame every 25 steps
 
 
 def test_slam_on_a_world_without_a_lidar_names_what_to_add(capsys):

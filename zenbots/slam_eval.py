@@ -2,7 +2,7 @@
 simulator's ground truth.
 
     zenbots slam --world slam_room [--steps 1875] [--seed 0] [--particles 30] --json
-        [--png map.png]
+        [--png map.png] [--gif growing.gif]
 
 The robot wanders (forward, turning away from what its lidar sees ahead); each control
 step the filter gets the wheel encoders' increments and the scan, nothing privileged. The
@@ -77,7 +77,8 @@ def _dilate(mask: np.ndarray) -> np.ndarray:
 
 
 def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
-        resolution: float = 0.02, png: str | None = None, encoder_bias: float = 0.02) -> dict:
+        resolution: float = 0.02, png: str | None = None, encoder_bias: float = 0.02,
+        gif: str | None = None) -> dict:
     """``encoder_bias``: the left encoder reads that much more than its wheel turned and
     the right that much less (a calibration error, as worn or unequal wheels give): the
     odometry drifts, and the filter must hold the pose with its scans."""
@@ -116,7 +117,10 @@ def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
         est.append(f.pose())
         vmax = 6.0
         spent = 0.0
-        for _ in range(steps):
+        frames = []
+        for k in range(steps):
+            if gif and k % 25 == 0:  # the map as it grows, 1.25 frames per simulated second
+                frames.append(_frame(f.map(), f.pose()))
             r = np.array(robot.readings[LIDAR])  # beam k looks at pi - 2 pi k / beams
             front = np.min(r[5 * beams // 12: 7 * beams // 12])
             if front < 0.35:
@@ -183,9 +187,24 @@ def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
                   "last_update": out}
         if png:
             _picture(png, m, truth, est, result)
+        if gif and frames:
+            frames[0].save(gif, save_all=True, append_images=frames[1:], duration=80, loop=0)
         return result
     finally:
         sim.close()
+
+
+def _frame(grid, pose):
+    """The map as an image (white free, black occupied, grey unknown), the robot red."""
+    from PIL import Image
+
+    img = (255 * (1 - grid.probability()))[::-1].astype(np.uint8)
+    rgb = np.stack([img] * 3, -1)
+    row, col, inside = grid.cells(np.array([pose[:2]]))
+    if inside[0]:
+        r = grid.shape[0] - 1 - row[0]
+        rgb[max(0, r - 2):r + 3, max(0, col[0] - 2):col[0] + 3] = (220, 30, 30)
+    return Image.fromarray(rgb)
 
 
 def _picture(path: str, grid, truth, est, result: dict) -> None:
@@ -220,12 +239,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--particles", type=int, default=30)
     ap.add_argument("--resolution", type=float, default=0.02)
     ap.add_argument("--png", help="write the map with the true and estimated paths")
+    ap.add_argument("--gif", help="write a GIF of the map growing")
     ap.add_argument("--encoder-bias", type=float, default=0.02,
                     help="left encoder reads this much more, right this much less (0.02)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     r = run(args.world, args.steps, args.seed, args.particles, args.resolution, args.png,
-            args.encoder_bias)
+            args.encoder_bias, args.gif)
     if args.json:
         print(json.dumps(r, indent=2))
     else:
