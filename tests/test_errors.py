@@ -131,3 +131,17 @@ def test_randomisation_outside_the_arena_fails_at_load_naming_file_and_key(tmp_p
     with pytest.raises(WorldError, match=r"bad.toml: randomize\.\w+\.x: \[-0.4, 0.9\] reaches "
                                          r"outside the arena"):
         load_world(bad)
+
+
+def test_an_infeasible_layout_names_the_world_file(tmp_path):
+    from worlds import Simulator, load_world
+
+    src = load_world("nav_random_empty").path.read_text()
+    assert "min_robot_target_distance" in src
+    lines = [ln if not ln.startswith("min_robot_target_distance") else
+             "min_robot_target_distance = 5.0\nmax_tries = 20" for ln in src.splitlines()]
+    world = tmp_path / "cramped.toml"
+    world.write_text("\n".join(lines) + "\n")
+    with Simulator(load_world(world)) as sim, pytest.raises(
+            ValueError, match=r"cramped.toml: \[randomize\]: no feasible layout in 20 tries"):
+        sim.reset(seed=0)
