@@ -89,7 +89,7 @@ def test_the_follower_drives_a_planned_path_in_pybullet():
     assert sparse["success_rate"] == 1.0  # a path of few vertices is followed forward
 
 
-def test_zenbots_plan_json_and_list(capsys):
+def test_zenbots_plan_json_list_and_gif(capsys, tmp_path):
     import json
 
     from zenbots.cli import main
@@ -102,5 +102,9 @@ def test_zenbots_plan_json_and_list(capsys):
         r = json.loads(capsys.readouterr().out)
         assert {"planner", "episodes", "success_rate", "collision_rate", "timeout_rate",
                 "path_ratio", "mean_steps_to_target", "plan_ms"} <= set(r), name
+    gif = tmp_path / "astar.gif"
+    assert main(["plan", "--world", "nav_fixed_obstacles", "--planner", "astar", "--episodes",
+                 "1", "--json", "--gif", str(gif)]) == 0
+    assert json.loads(capsys.readouterr().out)["gif"]["success"] and gif.stat().st_size > 1000
     assert main(["plan", "--world", "nav_all_random", "--planner", "nope"]) == 2
     assert "expected one of dijkstra" in capsys.readouterr().err

@@ -20,6 +20,20 @@ import numpy as np
 from planners import PLANNERS, planner
 
 
+def gif(world: str, name: str, out: str, seed: int = 1, time_limit: float = 1.0) -> dict:
+    """The first evaluation episode of planner ``name`` and the follower, as a GIF."""
+    from planners.follower import PlannedPolicy
+    from zenbots.media import render_episode
+    from zenbots.runs import make_env
+
+    env = make_env(world, "single-process", max_episode_steps=600, render_mode="rgb_array")
+    try:
+        return render_episode(PlannedPolicy(env, planner(name), time_limit=time_limit,
+                                            seed=seed), env, out, seed)
+    finally:
+        env.close()
+
+
 def run(world: str, name: str, episodes: int = 100, seed: int = 1,
         time_limit: float = 1.0, max_episode_steps: int = 600) -> dict:
     from planners.follower import PlannedPolicy
@@ -56,6 +70,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--time-limit", type=float, default=1.0,
                     help="seconds per plan for the sampling planners")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--gif", metavar="OUT", help="also write the first episode as a GIF")
     args = ap.parse_args(argv)
     if args.list:
         print("\n".join(PLANNERS))
@@ -63,6 +78,9 @@ def main(argv: list[str] | None = None) -> int:
     if not (args.world and args.planner):
         ap.error("--world and --planner are required (or --list)")
     r = run(args.world, args.planner, args.episodes, args.seed, args.time_limit)
+    if args.gif:
+        g = gif(args.world, args.planner, args.gif, args.seed, args.time_limit)
+        r["gif"] = {"path": args.gif, "success": g["success"], "steps": g["steps"]}
     if args.json:
         print(json.dumps(r, indent=2))
     else:
