@@ -45,7 +45,7 @@ def value(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
-        return '"' + v.replace("\\\\", "\\\\\\\\").replace('"', '\\\\"') + '"'
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
     if isinstance(v, float):
         return repr(round(v, 6))
     if isinstance(v, list):

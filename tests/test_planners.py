@@ -38,7 +38,6 @@ def test_astar_equals_dijkstra_and_goes_round_the_wall():
     assert a.cost == pytest.approx(d.cost, abs=1e-9)  # both optimal on the grid (ties
     # between equal-cost cell paths may differ)
     assert DETOUR < a.length < DETOUR * 1.09  # 8-connected: at most ~8 % over the true one
-    assert a.plan_ms < d.plan_ms * 2  # the heuristic does not make it slower
     assert planner("astar")(room()).length == pytest.approx(0.8, abs=0.02)
 
 

@@ -96,8 +96,10 @@ def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
         info = robot.devices[LIDAR].params
         beams, max_range = int(info["beams"]), float(info["max_range"])
         angles = math.pi - np.arange(beams) * (2 * math.pi / beams)
-        wheel, axle = robot.model.wheel_geometry(robot) if hasattr(
-            robot.model, "wheel_geometry") else (0.03, 0.14)
+        from robot_controller.controllers.slam_navigation import SlamNavigationController
+
+        # the geometry the robot's own SLAM controller assumes (the bundled lidar robot's)
+        wheel, axle = SlamNavigationController.wheel_radius, SlamNavigationController.axle
         x0, y0, th0 = robot.pose2d()
         size = (2 * math.hypot(*world.arena.size),) * 2
         f = RBPF(OdometryModel(wheel, axle), size, resolution, particles, max_range,
