@@ -75,20 +75,9 @@ class Problem:
     def clearance(self) -> np.ndarray:
         """Metres from each cell to the nearest blocked cell (0 inside one)."""
         if self._dist is None:
-            d = np.where(self.blocked, 0.0, np.inf)
-            h, w = d.shape
-            for _ in range(h + w):
-                new = d.copy()
-                for dr in (-1, 0, 1):
-                    for dc in (-1, 0, 1):
-                        if dr or dc:
-                            src = d[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
-                            dst = new[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
-                            np.minimum(dst, src + math.hypot(dr, dc) * self.resolution,
-                                       out=dst)
-                if np.array_equal(new, d):
-                    break
-                d = new
+            from slam.geodesic import wavefront  # the same 8-connected relaxation
+
+            d = wavefront(np.where(self.blocked, 0.0, np.inf), self.resolution)
             self._dist = d
         return self._dist
 

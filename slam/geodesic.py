@@ -31,6 +31,25 @@ def blocked(grid: OccupancyGrid, radius: float = 0.0) -> np.ndarray:
     return out
 
 
+def wavefront(d: np.ndarray, resolution: float, walls: np.ndarray | None = None,
+              max_sweeps: int | None = None) -> np.ndarray:
+    """Relax ``d`` (0 at the sources, inf elsewhere) until every cell holds its 8-connected
+    path distance in metres to the nearest source, never through ``walls``."""
+    h, w = d.shape
+    for _ in range(max_sweeps or (h + w) * 2):
+        new = d.copy()
+        for dr, dc, cost in _MOVES:
+            src = d[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
+            dst = new[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
+            np.minimum(dst, src + cost * resolution, out=dst)
+        if walls is not None:
+            new[walls] = np.inf
+        if np.array_equal(new, d):
+            break
+        d = new
+    return d
+
+
 def distance_field(grid: OccupancyGrid, goal_xy, radius: float = 0.0,
                    max_sweeps: int | None = None) -> np.ndarray:
     """Metres from every cell to ``goal_xy`` through unblocked cells (inf: unreachable)."""
@@ -41,18 +60,7 @@ def distance_field(grid: OccupancyGrid, goal_xy, radius: float = 0.0,
         raise ValueError(f"goal {tuple(goal_xy)} is outside the map")
     d[row[0], col[0]] = 0.0
     wall[row[0], col[0]] = False
-    h, w = grid.shape
-    for _ in range(max_sweeps or (h + w) * 2):
-        new = d.copy()
-        for dr, dc, cost in _MOVES:
-            src = d[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
-            dst = new[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
-            np.minimum(dst, src + cost * grid.resolution, out=dst)
-        new[wall] = np.inf
-        if np.array_equal(new, d):
-            break
-        d = new
-    return d
+    return wavefront(d, grid.resolution, wall, max_sweeps)
 
 
 def geodesic(grid: OccupancyGrid, start_xy, goal_xy, radius: float = 0.0) -> float:
