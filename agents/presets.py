@@ -82,14 +82,8 @@ class DDPGConfig:
         return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in d.items()})
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.n_step, int) and self.n_step >= 1):
-            raise ValueError(f"n_step={self.n_step!r}: expected an int >= 1")
-        for name, least in (("warmup_steps", 0), ("batch_size", 1), ("buffer_size", 1),
-                            ("train_every", 1), ("updates_per_step", 1), ("policy_delay", 1),
-                            ("threads", 1)):
-            v = getattr(self, name)
-            if not (isinstance(v, int) and not isinstance(v, bool) and v >= least):
-                raise ValueError(f"{name}={v!r}: expected an int >= {least}")
+        require_ints(self, n_step=1, warmup_steps=0, batch_size=1, buffer_size=1, train_every=1,
+                     updates_per_step=1, policy_delay=1, threads=1)
         for name, low, high in (("actor_lr", 0, math.inf), ("critic_lr", 0, math.inf),
                                 ("tau", 0, 1), ("gamma", 0, 1)):
             v = getattr(self, name)
@@ -99,6 +93,14 @@ class DDPGConfig:
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name}={getattr(self, name)!r}: expected one of "
                                  f"{', '.join(map(repr, allowed))}")
+
+
+def require_ints(obj, **least: int) -> None:
+    """Each named field of ``obj`` is an int (not a bool) of at least its bound."""
+    for name, low in least.items():
+        v = getattr(obj, name)
+        if not (isinstance(v, int) and not isinstance(v, bool) and v >= low):
+            raise ValueError(f"{name}={v!r}: expected an int >= {low}")
 
 
 CHOICES = {"actor_output": ("sigmoid", "tanh", "sigmoid_unscaled"),

@@ -28,7 +28,7 @@ from agents.evaluate import evaluate, train_seed
 from agents.lock import RunLock
 from agents.metrics import Metrics
 from agents.noise import make_noise
-from agents.presets import DDPGConfig
+from agents.presets import DDPGConfig, require_ints
 
 
 @dataclass(frozen=True)
@@ -42,12 +42,8 @@ class TrainConfig:
     total_episodes: int = 0  # > 0: also stop after this many episodes (the seed's budget)
 
     def __post_init__(self) -> None:
-        for name, least in (("total_steps", 1), ("total_episodes", 0), ("seed", 0),
-                            ("eval_every", 0), ("eval_episodes", 1), ("checkpoint_every", 1),
-                            ("log_every", 1)):
-            v = getattr(self, name)
-            if not (isinstance(v, int) and not isinstance(v, bool) and v >= least):
-                raise ValueError(f"{name}={v!r}: expected an int >= {least}")
+        require_ints(self, total_steps=1, total_episodes=0, seed=0, eval_every=0,
+                     eval_episodes=1, checkpoint_every=1, log_every=1)
 
     @classmethod
     def from_dict(cls, d: dict) -> TrainConfig:

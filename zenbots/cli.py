@@ -379,31 +379,21 @@ def raised_in_user_code(e: BaseException) -> bool:
     return not (f.startswith(_OWN) or f.startswith(_LIBRARIES) or f.startswith("<"))
 
 
+# commands whose module parses its own arguments: name -> module with main(argv)
+OWN_PARSERS = {"table2": "zenbots.table2", "time-to-success": "zenbots.time_to_success",
+               "plan": "zenbots.plan", "slam": "zenbots.slam_eval"}
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    if argv[:1] == ["table2"]:  # its own parser: many options of its own
-        from zenbots.table2 import main as table2
-
-        return table2(argv[1:])
-    if argv[:1] == ["time-to-success"]:
-        from zenbots.time_to_success import main as time_to_success
-
-        return time_to_success(argv[1:])
-    if argv[:1] == ["plan"]:
-        from zenbots.plan import main as plan
+    own = OWN_PARSERS.get(argv[0]) if argv else None
+    if own is not None:  # a command with a parser of its own (many options)
+        import importlib
 
         try:
-            return plan(argv[1:])
+            return importlib.import_module(own).main(argv[1:])
         except (WorldError, ValueError) as e:
-            print(f"zenbots plan: error: {e}", file=sys.stderr)
-            return 2
-    if argv[:1] == ["slam"]:
-        from zenbots.slam_eval import main as slam
-
-        try:
-            return slam(argv[1:])
-        except (WorldError, ValueError) as e:
-            print(f"zenbots slam: error: {e}", file=sys.stderr)
+            print(f"zenbots {argv[0]}: error: {e}", file=sys.stderr)
             return 2
     args = build_parser().parse_args(argv)
     try:
