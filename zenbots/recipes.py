@@ -31,6 +31,10 @@ RECIPES: dict[str, dict] = {
     "seed_literal": {"preset": "seed_literal", "env": {}},
     "tuned": {"preset": "tuned", "env": TUNED_ENV},
     "sb3_td3": {"sb3": "TD3", "env": TUNED_ENV},
+    # the lidar robot with its own SLAM (zenbots/SlamNavigation-v0, whose defaults are
+    # tuned's task options): the map's potential shapes the reward, or does not
+    "slam": {"preset": "tuned", "env": {"slam_shaping": 1.0}},
+    "slam-shaping": {"preset": "tuned", "env": {"slam_shaping": 0.0}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},
