@@ -8,11 +8,50 @@ scheme."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from planners.problem import Plan, Problem
+from worlds.epuck import EpuckParams
 from worlds.kinematics import wheel_speeds
+
+
+@dataclass(frozen=True)
+class DriveParams:
+    """A differential drive as the follower needs it (m, rad/s); ``radius`` inflates the
+    map (the body's radius and a margin)."""
+
+    radius: float
+    wheel_radius: float
+    axle: float
+    max_wheel_speed: float
+
+
+EPUCK = DriveParams(0.045, EpuckParams.wheel_radius, EpuckParams.axle_length,
+                    EpuckParams.max_wheel_speed)  # body 3.7 cm
+DIFFBOT = DriveParams(0.1, 0.03, 0.14, 10.0)  # worlds/data/models/diffbot.urdf, body 8 cm
+
+
+def drive_params(env) -> DriveParams:
+    """The bundled robot the env's task drives: the lidar diffbot or the e-puck."""
+    spec = env.unwrapped.world.robot(env.unwrapped.task.robot)
+    return DIFFBOT if spec.urdf and spec.urdf.endswith("diffbot.urdf") else EPUCK
+
+
+def drive_action(task, v_left: float, v_right: float, p: DriveParams) -> np.ndarray:
+    """The action that makes ``task`` (a navigation task) drive its wheels at
+    ``v_left, v_right`` m/s: the drive is ``left = gas - wheel, right = gas + wheel`` in
+    max-speed units, and with ``reverse=False`` the gas action [-1, 1] maps onto [0, 1]."""
+    if getattr(task, "drive", "gas_wheel") != "gas_wheel":
+        raise ValueError(f"the follower drives with gas and wheel; the task's drive is "
+                         f"{task.drive!r}")
+    top = p.wheel_radius * p.max_wheel_speed
+    left, right = v_left / top, v_right / top
+    gas, wheel = (left + right) / 2, (right - left) / 2
+    if not task.reverse:
+        gas = 2 * max(gas, 0.0) - 1
+    return np.clip([gas, wheel], -1, 1).astype(np.float32)
 
 
 def pursue(pose, path: list[tuple[float, float]], lookahead: float, v_max: float,
@@ -58,17 +97,16 @@ def off_path(xy, path) -> float:
 
 
 class PlannedPolicy:
-    """A planner and the follower as a policy of an e-puck navigation env."""
+    """A planner and the follower as a policy of a navigation env (the e-puck's or the
+    lidar robot's: :func:`drive_params`). ``lookahead`` defaults to the robot's radius,
+    at least 5 cm."""
 
-    def __init__(self, env, plan_fn, robot_radius: float = 0.045, resolution: float = 0.01,
-                 lookahead: float = 0.05, time_limit: float = 1.0, seed: int = 0):
-        from worlds.epuck import EpuckParams
-
+    def __init__(self, env, plan_fn, resolution: float = 0.01, lookahead: float | None = None,
+                 time_limit: float = 1.0, seed: int = 0, params: DriveParams | None = None):
         self.env, self.plan_fn = env.unwrapped, plan_fn
-        self.radius, self.resolution, self.lookahead = robot_radius, resolution, lookahead
+        self.p = params or drive_params(env)
+        self.resolution, self.lookahead = resolution, lookahead or max(0.05, self.p.radius)
         self.time_limit, self.seed = time_limit, seed
-        p = EpuckParams()
-        self.wheel, self.axle, self.max_speed = p.wheel_radius, p.axle_length, p.max_wheel_speed
         self.episode = -1
         self.plans: list[Plan] = []
         self.path: list | None = None
@@ -81,7 +119,7 @@ class PlannedPolicy:
         x, y, _ = env.getFromDef(task.robot).pose2d()
         goal = tuple(env.getFromDef(task.target_def).getPosition()[:2])
         problem = Problem.from_layout(env.world, env.simulator.layout, (x, y), goal,
-                                      self.radius, self.resolution,
+                                      self.p.radius, self.resolution,
                                       seed=self.seed + env.episode,
                                       time_limit=self.time_limit)
         plan = self.plan_fn(problem)
@@ -98,9 +136,8 @@ class PlannedPolicy:
             return np.zeros(2, np.float32)
         pose = self.env.getFromDef(self.env.task.robot).pose2d()
         self.tracking[-1] = max(self.tracking[-1], off_path(pose[:2], self.path))
+        p = self.p
         vl, vr, self.progress = pursue(pose, self.path, self.lookahead,
-                                       0.9 * self.max_speed * self.wheel, self.axle,
+                                       0.9 * p.max_wheel_speed * p.wheel_radius, p.axle,
                                        self.progress)
-        left, right = vl / (self.wheel * self.max_speed), vr / (self.wheel * self.max_speed)
-        # the task's drive: left = gas - wheel, right = gas + wheel (in max-speed units)
-        return np.clip([(left + right) / 2, (right - left) / 2], -1, 1).astype(np.float32)
+        return drive_action(self.env.task, vl, vr, p)

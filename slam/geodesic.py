@@ -68,3 +68,45 @@ def geodesic(grid: OccupancyGrid, start_xy, goal_xy, radius: float = 0.0) -> flo
     d = distance_field(grid, goal_xy, radius)
     row, col, inside = grid.cells(np.asarray(start_xy, float)[None])
     return float(d[row[0], col[0]]) if inside[0] else float("inf")
+
+
+def entry(field: np.ndarray, grid: OccupancyGrid, xy, radius: float) -> tuple[
+        float, int, int] | None:
+    """Where a robot at ``xy`` joins the shortest paths of ``field``: ``(distance, row,
+    col)``, the distance to the goal through that cell. Its own cell when the field
+    reaches it; else, as when the robot stands inside the inflation of an obstacle it
+    has just seen, the best reachable cell within ``radius`` m (and the way to it).
+    ``None``: no way known."""
+    row, col, inside = grid.cells(np.asarray(xy, float)[None])
+    if not inside[0]:
+        return None
+    r, c = int(row[0]), int(col[0])
+    if np.isfinite(field[r, c]):
+        return float(field[r, c]), r, c
+    k = int(np.ceil(radius / grid.resolution))
+    r0, r1, c0, c1 = max(0, r - k), min(field.shape[0], r + k + 1), max(0, c - k), \
+        min(field.shape[1], c + k + 1)
+    rows, cols = np.mgrid[r0:r1, c0:c1]
+    cost = field[r0:r1, c0:c1] + np.hypot(rows - r, cols - c) * grid.resolution
+    cost[np.hypot(rows - r, cols - c) > k] = np.inf
+    i = int(np.argmin(cost))
+    if not np.isfinite(cost.flat[i]):
+        return None
+    return float(cost.flat[i]), int(rows.flat[i]), int(cols.flat[i])
+
+
+def descend(field: np.ndarray, grid: OccupancyGrid, cell: tuple[int, int],
+            length: float) -> tuple[float, float]:
+    """The point ``length`` m along the shortest path from ``cell`` down ``field`` (a
+    :func:`distance_field`): the waypoint of Dijkstra's path on the map, which moves as
+    the map grows. It stops early at the goal."""
+    r, c = cell
+    h, w = field.shape
+    for _ in range(max(1, int(round(length / grid.resolution)))):
+        best = min(((field[r + dr, c + dc], r + dr, c + dc) for dr, dc, _ in _MOVES
+                    if 0 <= r + dr < h and 0 <= c + dc < w), default=(np.inf, r, c))
+        if not best[0] < field[r, c]:
+            break  # the goal: stop here
+        r, c = best[1], best[2]
+    res = grid.resolution
+    return (float(grid.origin[0] + (c + 0.5) * res), float(grid.origin[1] + (r + 0.5) * res))

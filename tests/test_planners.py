@@ -94,7 +94,7 @@ def test_zenbots_plan_json_list_and_gif(capsys, tmp_path):
     from zenbots.cli import main
 
     assert main(["plan", "--list"]) == 0
-    assert capsys.readouterr().out.split() == list(PLANNERS)
+    assert capsys.readouterr().out.split() == [*PLANNERS, "slam"]
     for name in PLANNERS:
         assert main(["plan", "--world", "nav_all_random", "--planner", name, "--episodes",
                      "1", "--time-limit", "0.3", "--json"]) == 0
@@ -107,3 +107,39 @@ def test_zenbots_plan_json_list_and_gif(capsys, tmp_path):
     assert json.loads(capsys.readouterr().out)["gif"]["success"] and gif.stat().st_size > 1000
     assert main(["plan", "--world", "nav_all_random", "--planner", "nope"]) == 2
     assert "expected one of dijkstra" in capsys.readouterr().err
+
+
+def test_descend_follows_the_wavefront_round_a_wall_and_entry_leaves_an_inflated_cell():
+    from slam.geodesic import descend, distance_field, entry
+    from slam.grid import OccupancyGrid
+
+    g = OccupancyGrid((1.0, 1.0), 0.02)
+    wall = g.cells(np.array([[0.0, y] for y in np.arange(-0.5, 0.3, 0.01)]))
+    g.log_odds[wall[0], wall[1]] = 5.0  # a wall at x = 0 from the bottom to y = 0.3
+    field = distance_field(g, (0.3, -0.3), radius=0.04)
+    d, r, c = entry(field, g, (-0.3, -0.3), 0.04)
+    assert d > 0.6 + 2 * 0.04  # round the wall's end, not through it
+    wx, wy = descend(field, g, (r, c), 0.2)
+    assert wy > -0.3 + 0.1  # the path's first 20 cm head up towards the gap
+    inside = (-0.03, -0.3)  # within the wall's inflation: the field is inf there
+    rr, cc, _ = g.cells(np.array([inside]))
+    assert not np.isfinite(field[rr[0], cc[0]])
+    way = entry(field, g, inside, 0.06)
+    assert way is not None and np.isfinite(way[0])
+    assert entry(field, g, inside, 0.0) is None
+
+
+def test_zenbots_plan_slam_plans_on_the_robots_own_map(capsys):
+    import json
+
+    from zenbots.cli import main
+
+    assert main(["plan", "--world", "slam_nav_detour_wall", "--planner", "slam", "--episodes",
+                 "1", "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["success_rate"] == 1.0 and r["collision_rate"] == 0.0
+    assert r["path_ratio"] > 1.2  # it went round the wall, through the gap
+    assert r["plan_ms"] is None  # planned in the robot process
+    assert main(["plan", "--world", "nav_all_random", "--planner", "slam", "--episodes",
+                 "1"]) == 2
+    assert "'nav_all_random' has no SLAM task" in capsys.readouterr().err

@@ -5,8 +5,11 @@ same evaluation episodes as the RL policies.
         [--json] [--gif OUT]
     zenbots plan --list
 
-The planner gets the privileged layout, inflated by the e-puck's radius; the follower
+The planner gets the privileged layout, inflated by the robot's radius; the follower
 drives through ``env.step``. ``--seed 1`` is Table 2's test set (as ``zenbots eval``).
+``--planner slam`` plans on the robot's own partial map instead (the SLAM worlds,
+``slam_nav_*``): Dijkstra's wavefront in the robot process, replanned at every step as
+the map grows (:mod:`planners.slam_follower`).
 """
 
 from __future__ import annotations
@@ -19,45 +22,63 @@ import numpy as np
 
 from planners import PLANNERS, planner
 
+SLAM = "slam"  # the robot's own map: planners.slam_follower
+NAMES = (*PLANNERS, SLAM)
+
+
+def _policy(env, name: str, time_limit: float, seed: int):
+    if name == SLAM:
+        from planners.slam_follower import SlamMapPolicy
+
+        if not hasattr(env.unwrapped.task, "slam_shaping"):
+            raise ValueError(f"--planner {SLAM} plans on the robot's SLAM map; world "
+                             f"{env.unwrapped.world.name!r} has no SLAM task (try a "
+                             "slam_nav_* world)")
+        return SlamMapPolicy(env)
+    from planners.follower import PlannedPolicy
+
+    if name not in PLANNERS:
+        raise ValueError(f"planner {name!r}: expected one of {', '.join(NAMES)}")
+    return PlannedPolicy(env, planner(name), time_limit=time_limit, seed=seed)
+
 
 def gif(world: str, name: str, out: str, seed: int = 1, time_limit: float = 1.0) -> dict:
     """The first evaluation episode of planner ``name`` and the follower, as a GIF."""
-    from planners.follower import PlannedPolicy
     from zenbots.media import render_episode
     from zenbots.runs import make_env
 
     env = make_env(world, "single-process", max_episode_steps=600, render_mode="rgb_array")
     try:
-        return render_episode(PlannedPolicy(env, planner(name), time_limit=time_limit,
-                                            seed=seed), env, out, seed)
+        return render_episode(_policy(env, name, time_limit, seed), env, out, seed)
     finally:
         env.close()
 
 
 def run(world: str, name: str, episodes: int = 100, seed: int = 1,
         time_limit: float = 1.0, max_episode_steps: int = 600) -> dict:
-    from planners.follower import PlannedPolicy
     from zenbots.evaluation import evaluate_policy
     from zenbots.runs import make_env
 
-    fn = planner(name)
+    if name not in NAMES:
+        raise ValueError(f"planner {name!r}: expected one of {', '.join(NAMES)}")
     env = make_env(world, "single-process", max_episode_steps=max_episode_steps)
-    if env.unwrapped.world.target is None:
-        env.close()
-        raise ValueError(f"world {world!r} has no target to plan to")
     try:
-        policy = PlannedPolicy(env, fn, time_limit=time_limit, seed=seed)
+        if env.unwrapped.world.target is None:
+            raise ValueError(f"world {world!r} has no target to plan to")
+        policy = _policy(env, name, time_limit, seed)
         r = evaluate_policy(policy, env, episodes, seed)
     finally:
         env.close()
-    ms = [p.plan_ms for p in policy.plans]
+    plans = getattr(policy, "plans", [])  # the robot plans in its own process: not timed
+    tracking = getattr(policy, "tracking", [])
+    ms = [p.plan_ms for p in plans]
     return {"planner": name, "world": world, "episodes": episodes,
             "success_rate": r["success_rate"], "collision_rate": r["collision_rate"],
             "timeout_rate": r["timeout_rate"], "path_ratio": r.get("path_ratio"),
             "mean_steps_to_target": r.get("mean_steps_to_target"),
             "plan_ms": float(np.mean(ms)) if ms else None,
-            "max_off_path_m": float(max(policy.tracking)) if policy.tracking else None,
-            "no_plan": sum(p.path is None for p in policy.plans)}
+            "max_off_path_m": float(max(tracking)) if tracking else None,
+            "no_plan": sum(p.path is None for p in plans)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -73,7 +94,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--gif", metavar="OUT", help="also write the first episode as a GIF")
     args = ap.parse_args(argv)
     if args.list:
-        print("\n".join(PLANNERS))
+        print("\n".join(NAMES))
         return 0
     if not (args.world and args.planner):
         ap.error("--world and --planner are required (or --list)")
@@ -86,8 +107,9 @@ def main(argv: list[str] | None = None) -> int:
     else:
         print(f"{r['planner']} on {r['world']}: {r['episodes']} episodes, success "
               f"{r['success_rate']:.0%}, collision {r['collision_rate']:.0%}, timeout "
-              f"{r['timeout_rate']:.0%}, path/straight {r['path_ratio'] or float('nan'):.2f}, "
-              f"planning {r['plan_ms']:.1f} ms")
+              f"{r['timeout_rate']:.0%}, path/straight {r['path_ratio'] or float('nan'):.2f}"
+              + (f", planning {r['plan_ms']:.1f} ms" if r["plan_ms"] is not None else
+                 ", planned in the robot process at every step"))
     return 0
 
 

@@ -4,9 +4,12 @@ encoders and scan, in its own process, and sends the supervisor what the map say
 Message: the lidar sectors of
 :class:`~robot_controller.controllers.lidar_navigation.LidarNavigationController`, then
 its SLAM pose ``x, y, theta`` (in its start frame), the potential ``phi`` (minus the path
-distance to the goal through its map, m; ``-PHI_FLOOR`` when no way is known) and the
-filter's ``n_eff``. Command: ``[gas, wheel, goal_x, goal_y]``, the goal in the start
-frame. A world reset (the simulated time going back) starts a new map.
+distance to the goal through its map, m, joining the map's paths within its radius:
+:func:`slam.geodesic.entry`; ``-PHI_FLOOR`` when no way is known), the
+filter's ``n_eff``, and the waypoint ``WAYPOINT_M`` m along the shortest path to the goal
+through its map (Dijkstra's, replanned at every step as the map grows; the robot's own
+pose when there is no goal or no way). Command: ``[gas, wheel, goal_x, goal_y]``, the
+goal in the start frame. A world reset (the simulated time going back) starts a new map.
 """
 
 from __future__ import annotations
@@ -21,9 +24,10 @@ from robot_controller.controllers.lidar_navigation import (
     sector_minima,
 )
 from slam import RBPF, OdometryModel
-from slam.geodesic import geodesic
+from slam.geodesic import descend, distance_field, entry
 
 PHI_FLOOR = 10.0  # m: the potential of a goal the map shows no way to
+WAYPOINT_M = 0.12  # m along the map's shortest path: the waypoint sent
 
 
 class SlamNavigationController(LidarNavigationController):
@@ -56,12 +60,16 @@ class SlamNavigationController(LidarNavigationController):
         self.filter.update(enc[0] - self._enc[0], enc[1] - self._enc[1], ranges, angles)
         self._enc = enc
         x, y, th = self.filter.pose()
-        phi = -PHI_FLOOR
+        phi, waypoint = -PHI_FLOOR, (x, y)
         if self.goal is not None:
-            d = geodesic(self.filter.map(), (x, y), self.goal, self.body_radius)
-            phi = -min(d, PHI_FLOOR)
+            grid = self.filter.map()
+            field = distance_field(grid, self.goal, self.body_radius)
+            way = entry(field, grid, (x, y), self.body_radius)
+            if way is not None:
+                phi = -min(way[0], PHI_FLOOR)
+                waypoint = descend(field, grid, way[1:], WAYPOINT_M)
         return [*sector_minima(ranges, SECTORS, self.lidar.getMaxRange()),
-                float(x), float(y), float(th), phi, self.filter.n_eff]
+                float(x), float(y), float(th), phi, self.filter.n_eff, *map(float, waypoint)]
 
     def use_message_data(self, message: list[float]) -> None:
         gas, wheel, gx, gy = message

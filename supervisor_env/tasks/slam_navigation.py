@@ -21,7 +21,7 @@ from supervisor_env.shaping import shaping
 from supervisor_env.tasks.lidar_navigation import SECTORS, LidarNavigationTask
 from supervisor_env.tasks.navigation import StepState
 
-SLAM_FIELDS = 5  # x, y, theta, phi, n_eff
+SLAM_FIELDS = 7  # x, y, theta, phi, n_eff, waypoint x, y
 DIVERGED_N_EFF = 1.5
 log = logging.getLogger("zenbots.slam")
 
@@ -34,6 +34,7 @@ class SlamStepState:
     pose: tuple[float, float, float]  # the robot's SLAM estimate, in its start frame
     n_eff: float
     goal: tuple[float, float]
+    waypoint: tuple[float, float]  # on the robot's shortest path through its map
 
 
 class SlamNavigationTask(LidarNavigationTask):
@@ -53,7 +54,7 @@ class SlamNavigationTask(LidarNavigationTask):
             raise ValueError(f"robot sent {len(message)} values, expected {SECTORS} lidar "
                              f"sectors and {SLAM_FIELDS} SLAM values (is its controller "
                              "SlamNavigationController?)")
-        sectors, (x, y, th, phi, n_eff) = message[:SECTORS], message[SECTORS:]
+        sectors, (x, y, th, phi, n_eff, wx, wy) = message[:SECTORS], message[SECTORS:]
         obs, nav = super().observe(env, sectors, None if previous is None else previous.nav,
                                    action)
         goal = self._goal(env, nav) if previous is None else previous.goal
@@ -66,7 +67,8 @@ class SlamNavigationTask(LidarNavigationTask):
         if n_eff < DIVERGED_N_EFF:
             log.warning("SLAM filter degenerate: n_eff %.2f at step %d", n_eff, nav.steps)
         state = SlamStepState(nav, float(phi), float(phi) if previous is None else previous.phi,
-                              (float(x), float(y), float(th)), float(n_eff), goal)
+                              (float(x), float(y), float(th)), float(n_eff), goal,
+                              (float(wx), float(wy)))
         return obs.astype(np.float32), state
 
     def _goal(self, env, nav: StepState) -> tuple[float, float]:
@@ -91,4 +93,5 @@ class SlamNavigationTask(LidarNavigationTask):
 
     def info(self, s: SlamStepState) -> dict:
         return {**super().info(s.nav), "slam_pose": s.pose, "slam_phi": s.phi,
-                "slam_n_eff": s.n_eff, "slam_diverged": s.n_eff < DIVERGED_N_EFF}
+                "slam_n_eff": s.n_eff, "slam_diverged": s.n_eff < DIVERGED_N_EFF,
+                "slam_waypoint": s.waypoint}
