@@ -9,9 +9,12 @@ out=${2:-docs/results/planners.jsonl}
 : > "$out"
 for world in nav_fixed_empty nav_random_empty nav_fixed_obstacles nav_random_obstacles \
     nav_all_random nav_detour_wall nav_detour_packed nav_detour_utrap; do
-  for planner in $(.venv/bin/zenbots plan --list); do
+  for planner in $(.venv/bin/zenbots plan --list | grep -v '^slam$'); do
     .venv/bin/zenbots plan --world "$world" --planner "$planner" --episodes "$episodes" \
       --seed 1 --json | python3 -c "import json,sys; print(json.dumps(json.load(sys.stdin)))" \
       >> "$out"
   done
 done
+# The lidar robot on the SLAM worlds: A* on the privileged layout against planning on the
+# robot's own partial map (--planner slam), the same episodes: docs/results/planners_slam.jsonl
+bash experiments/planners_slam.sh "$episodes"
