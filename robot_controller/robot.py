@@ -7,9 +7,10 @@ device reads. It returns -1 when the simulation ends; it never calls ``exit()``.
 A controller started by a supervisor (or by ``zenbots robot``) finds its connection in
 the environment: ``ZENBOTS_ROBOT`` (its DEF name), ``ZENBOTS_RUN_ID``,
 ``ZENBOTS_CONNECT`` (comma-separated zenoh endpoints), ``ZENBOTS_ZENOH_CONFIG`` (a json5
-file, optional), ``ZENBOTS_TIMEOUT`` (seconds) and ``ZENBOTS_USER`` / ``ZENBOTS_PASSWORD``
-(its login to an authenticated run). The single-process
-:class:`~supervisor_env.RobotSupervisor` builds its ``Robot`` on the local link instead.
+file, optional), ``ZENBOTS_TIMEOUT`` (seconds), ``ZENBOTS_USER`` / ``ZENBOTS_PASSWORD``
+(its login to an authenticated run) and ``ZENBOTS_EXPRESS`` (non-empty: express puts).
+The single-process :class:`~supervisor_env.RobotSupervisor` builds its ``Robot`` on the
+local link instead.
 """
 
 from __future__ import annotations
@@ -82,7 +83,8 @@ def config_from_environment() -> tuple[str, TransportConfig]:
     cfg = TransportConfig(run_id=os.environ["ZENBOTS_RUN_ID"], connect=connect,
                           config_file=os.environ.get("ZENBOTS_ZENOH_CONFIG") or None,
                           timeout_s=timeout, user=os.environ.get("ZENBOTS_USER") or None,
-                          password=os.environ.get("ZENBOTS_PASSWORD") or None)
+                          password=os.environ.get("ZENBOTS_PASSWORD") or None,
+                          express=bool(os.environ.get("ZENBOTS_EXPRESS")))
     return os.environ["ZENBOTS_ROBOT"], cfg
 
 

@@ -39,7 +39,7 @@ from transport import (
 from transport.auth import write_credentials
 from transport.channels import radio_key
 from transport.config import EXTERNAL_RUN_ID
-from transport.liveliness import Peer, alive_key
+from transport.liveliness import Peer, Peers, alive_key
 from transport.steplink import ZenohStepServer
 from transport.waiting import wait_until
 from worlds.spec import World
@@ -102,6 +102,7 @@ class SupervisorEmitterReceiver(SupervisorEnv):
             self.close()
             raise
         self._received: tuple | None = None
+        self._held: list = []  # this step's packets kept for a later wait_packet(robot=...)
         self.stale = 0
 
     def _controller_refs(self, overrides: dict[str, str], external: bool | None) -> dict:
@@ -194,6 +195,7 @@ class SupervisorEmitterReceiver(SupervisorEnv):
     def _begin_episode(self) -> None:
         self.receiver.episode = self.emitter.episode = self.episode
         self._received = None
+        self._held.clear()
         self._guard(self.server.begin_episode, self.episode)
         self._round(0, "reset")
 
@@ -207,20 +209,35 @@ class SupervisorEmitterReceiver(SupervisorEnv):
     def _round(self, ms: int | None, kind: str) -> None:
         self._guard(self.server.serve, self.host.round, ms, kind, self.host.clock)
 
-    def wait_packet(self, timeout: float | None = None):
-        """The robot's packet of this episode and step (older ones are dropped)."""
+    def wait_packet(self, timeout: float | None = None, robot: str | None = None):
+        """The packet of this episode and step from ``robot`` (default: from any robot;
+        older ones are dropped). The wait ends as soon as a robot it may come from dies."""
         timeout = self.transport.timeout_s if timeout is None else timeout
-        peer = next(iter(self.peers.values()))
+        if robot is not None and robot not in self.peers:
+            raise ValueError(f"wait_packet(robot={robot!r}): world {self.world.name!r} has no "
+                             f"such robot with a controller; its robots: "
+                             f"{', '.join(self.peers)}")
+        peer = self.peers[robot] if robot is not None else Peers(self.peers.values())
         now = (self.episode, self.simulator.steps)
+        held = self._held  # packets of this step from other robots than the one asked for
 
         def current():
-            p, dropped = self.receiver.take(lambda p: (p.episode, p.step) == now)
-            self.stale += dropped
-            return p
+            for i, p in enumerate(held):
+                if robot is None or p.sender == robot:
+                    return held.pop(i)
+            while True:
+                p, dropped = self.receiver.take(lambda p: (p.episode, p.step) == now)
+                self.stale += dropped
+                if p is None or robot is None or p.sender == robot:
+                    return p
+                held.append(p)
 
+        if held and (held[0].episode, held[0].step) != now:
+            held.clear()
+        where = f"{self.receiver.key} from {robot!r}" if robot else self.receiver.key
         return self._guard(wait_until, self.bus, current, timeout, peer,
                            lambda t: f"receiver {self.receiver.name!r}: no packet on "
-                                     f"{self.receiver.key} within {t:g} s")
+                                     f"{where} within {t:g} s")
 
     def _guard(self, fn, *args):
         """Run a wait; name the controller's exit code if its process died."""
@@ -266,18 +283,23 @@ class SupervisorCSV(SupervisorEmitterReceiver):
         naming the key and the robot."""
         return self.receive_values(words=True)
 
-    def receive_values(self, words: bool) -> list:
-        """This step's message as values; without ``words`` every field must be a number."""
-        key = (self.episode, self.simulator.steps)
-        if self._received is not None and self._received[:2] == (key, words):
-            return self._received[3]
-        p = self._received[2] if self._received is not None and self._received[0] == key \
-            else self.wait_packet()
+    def receive_values(self, words: bool, robot: str | None = None) -> list:
+        """This step's message (from ``robot``, or the first to come) as values; without
+        ``words`` every field must be a number. In a world of several robots, ask each
+        by name."""
+        now = (self.episode, self.simulator.steps)
+        if self._received is None or self._received[0] != now:
+            self._received = (now, {})
+        seen = self._received[1]
+        if (robot, words) in seen:
+            return seen[robot, words][1]
+        got = next((pv for (r, _), pv in seen.items() if r == robot), None)
+        p = got[0] if got is not None else self.wait_packet(robot=robot)
         # only the robot itself may publish on its key (transport.auth): a bad message is
         # its own controller's bug, named at once rather than waited out
         values = parse_csv(p.payload, where=f"{radio_key(self.bus.prefix, p.sender)} from "
                            f"{p.sender!r} (episode {p.episode}, step {p.step})", words=words)
-        self._received = (key, words, p, values)
+        seen[robot, words] = (p, values)
         return values
 
 

@@ -75,6 +75,7 @@ class SupervisorEnv(gym.Env, abc.ABC):
             raise ValueError(f"max_episode_steps={max_episode_steps}: expected a positive int")
         self.max_episode_steps = max_episode_steps
         self.episode = 0  # 0 until the first reset; every reset starts a new episode id
+        self._ahead: tuple[str, object] | None = None  # a step begun by act_ahead
         self.episode_steps = 0
         self.metadata = {**self.metadata, "render_fps": 1000.0 / self.timestep}
         self.check = check
@@ -123,6 +124,7 @@ class SupervisorEnv(gym.Env, abc.ABC):
                                 "gymnasium.spaces object in __init__ (zenbots.deepbots' "
                                 "classes take deepbots' ints)")
         self._check_open("reset")
+        self._ahead = None
         super().reset(seed=seed)
         self.simulator.reset(seed, sense=False)
         self.randomize_episode()
@@ -132,17 +134,45 @@ class SupervisorEnv(gym.Env, abc.ABC):
         return self._checked(self.get_observations()), self._info()
 
     def step(self, action):
-        self._check_open("step")
-        if self.episode == 0:
-            raise RuntimeError(f"{type(self).__name__}.step() before reset()")
-        self._act(self._check_action(action))
-        self._advance()
+        ahead, self._ahead = self._ahead, None
+        if ahead is None:
+            self._check_stepping()
+            self._act(self._check_action(action))
+            self._advance()
+        elif ahead[1] is not action:
+            raise RuntimeError(f"{type(self).__name__}.step(): an action was sent ahead "
+                               "(act_ahead) and step() got another")
+        elif ahead[0] == "acted":
+            self._advance()
         self.episode_steps += 1
         obs = self._checked(self.get_observations())
         reward = float(self.get_reward(action))
         terminated = bool(self.is_terminated())
         truncated = not terminated and bool(self.is_truncated())
         return obs, reward, terminated, truncated, self._info()
+
+    def act_ahead(self, action) -> None:
+        """Deliver ``action`` now; the next ``step(action)``, with this very object, does
+        the rest. A vector env sends every sub-env's action first, so that their robot
+        processes work at once (:mod:`zenbots.vector`)."""
+        self._check_stepping()
+        if self._ahead is not None:
+            raise RuntimeError(f"{type(self).__name__}: an action was already sent ahead")
+        self._act(self._check_action(action))
+        self._ahead = ("acted", action)
+
+    def advance_ahead(self) -> None:
+        """After :meth:`act_ahead`: move the world its control step now."""
+        if self._ahead is None or self._ahead[0] != "acted":
+            raise RuntimeError(f"{type(self).__name__}.advance_ahead() without act_ahead()")
+        ahead, self._ahead = self._ahead, None  # a failed advance leaves no step begun
+        self._advance()
+        self._ahead = ("advanced", ahead[1])
+
+    def _check_stepping(self) -> None:
+        self._check_open("step")
+        if self.episode == 0:
+            raise RuntimeError(f"{type(self).__name__}.step() before reset()")
 
     def render(self):
         """A top-view RGB frame when ``render_mode="rgb_array"``, else None."""

@@ -37,25 +37,55 @@ def test_a_vector_env_is_n_separate_envs_bit_for_bit():
             env.close()
 
 
-def test_two_process_vector_env_and_stable_baselines3():
-    from stable_baselines3.common.vec_env import DummyVecEnv
+def test_the_lockstep_vector_env_is_sync_vector_env_bit_for_bit_in_the_two_process_scheme():
+    import gymnasium as gym
+
+    kw = {"world": "nav_all_random", "scheme": "two-process", "max_episode_steps": 25}
+    runs = []
+    for vec in (make_vec(ID, 3, **kw), gym.vector.SyncVectorEnv(env_fns(ID, 3, **kw))):
+        try:
+            assert vec.metadata["autoreset_mode"] == gym.vector.AutoresetMode.NEXT_STEP
+            obs, _ = vec.reset(seed=5)
+            rng, out = np.random.default_rng(1), [obs]
+            for _ in range(60):  # two autoresets on the way
+                o, r, te, tr, info = vec.step(rng.uniform(-1, 1, (3, 2)).astype(np.float32))
+                out.append(np.concatenate([o.ravel(), r, te, tr]))
+            runs.append(out)
+        finally:
+            vec.close()
+    assert all(np.array_equal(a, b) for a, b in zip(*runs, strict=True))
+
+
+def test_a_dead_robot_of_n_is_a_named_error():
+    from transport import PeerDiedError
 
     vec = make_vec(ID, 2, world="nav_random_empty", scheme="two-process", max_episode_steps=50)
     try:
-        obs, _ = vec.reset(seed=0)
-        assert obs.shape == (2, 10)
-        obs, *_ = vec.step(np.zeros((2, 2), np.float32))
-        assert obs.shape == (2, 10)
+        vec.reset(seed=0)
+        vec.step(np.zeros((2, 2), np.float32))
+        next(iter(vec.envs[1].unwrapped.processes.values())).popen.kill()
+        with pytest.raises(PeerDiedError, match="sub-env 1: .*EPUCK"):
+            for _ in range(5):
+                vec.step(np.zeros((2, 2), np.float32))
     finally:
         vec.close()
-    sb3 = DummyVecEnv(env_fns(ID, 2, world="nav_random_empty", scheme="single-process",
-                              max_episode_steps=50))
-    try:
-        assert sb3.reset().shape == (2, 10)
-        obs, rew, done, info = sb3.step(np.zeros((2, 2), np.float32))
-        assert obs.shape == (2, 10) and rew.shape == (2,)
-    finally:
-        sb3.close()
+
+
+def test_stable_baselines3_vec_envs_run_zenbots_envs_unmodified():
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    for cls, scheme, kw in ((DummyVecEnv, "two-process", {}),
+                            (SubprocVecEnv, "single-process", {"start_method": "spawn"})):
+        sb3 = cls(env_fns(ID, 2, world="nav_random_empty", scheme=scheme,
+                          max_episode_steps=5), **kw)
+        try:
+            assert sb3.reset().shape == (2, 10)
+            for _ in range(5):  # to the episodes' end: SB3 resets by itself
+                obs, rew, done, info = sb3.step(np.zeros((2, 2), np.float32))
+            assert obs.shape == (2, 10) and rew.shape == (2,) and done.all()
+            assert info[0]["terminal_observation"].shape == (10,)
+        finally:
+            sb3.close()
 
 
 @pytest.mark.parametrize("n", [0, -1, 2.5, True])

@@ -53,6 +53,7 @@ class TransportConfig:
     config_file: str | None = None
     timeout_s: float = 10.0  # how long a wait may last before PeerTimeoutError
     max_step_ms: int = 10_000  # the longest step a controller may ask for
+    express: bool = False  # zenoh's express puts: sent at once, never batched
     secret: str | None = field(default=None, repr=False)  # a listener's: it admits robots
     user: str | None = None  # a connector's login (its robot's)
     password: str | None = field(default=None, repr=False)

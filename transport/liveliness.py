@@ -45,3 +45,15 @@ class Peer:
         if self.dead.is_set():
             raise PeerDiedError(f"peer {self.name!r} died: its liveliness token {self.key} "
                                 "was withdrawn")
+
+
+class Peers:
+    """Several peers watched as one (for a wait that any of their deaths must end)."""
+
+    def __init__(self, peers):
+        self.peers = list(peers)
+        self.name = ", ".join(p.name for p in self.peers)
+
+    def check(self) -> None:
+        for p in self.peers:
+            p.check()
