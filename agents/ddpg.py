@@ -83,6 +83,14 @@ class DDPG:
             x = torch.from_numpy(np.asarray(obs, dtype=np.float32)).unsqueeze(0)
             return self.actor(self._in(x))[0].numpy()
 
+    def act_batch(self, obs: np.ndarray) -> np.ndarray:
+        """The deterministic actions for a batch of observations ``(n, obs_dim)``: one
+        actor call for n envs."""
+        self._mode(False)
+        with torch.inference_mode():
+            x = torch.from_numpy(np.asarray(obs, dtype=np.float32))
+            return self.actor(self._in(x)).numpy()
+
     def update(self, obs, act, rew, next_obs, terminated, horizon=None) -> dict[str, float]:
         """One gradient step of the critic(s); every ``policy_delay``-th call also one of
         the actor and a soft target update.

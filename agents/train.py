@@ -40,10 +40,15 @@ class TrainConfig:
     checkpoint_every: int = 10_000
     log_every: int = 1_000  # mean losses over this many steps
     total_episodes: int = 0  # > 0: also stop after this many episodes (the seed's budget)
+    num_envs: int = 1  # > 1: agents.vec_train.VecTrainer steps this many envs at once
+    utd: float = 0.0  # updates per env step with num_envs > 1 (0: the preset's)
 
     def __post_init__(self) -> None:
         require_ints(self, total_steps=1, total_episodes=0, seed=0, eval_every=0,
-                     eval_episodes=1, checkpoint_every=1, log_every=1)
+                     eval_episodes=1, checkpoint_every=1, log_every=1, num_envs=1)
+        if not (type(self.utd) in (int, float) and 0 <= self.utd <= 64):
+            raise ValueError(f"utd={self.utd!r}: expected updates per env step in [0, 64] "
+                             "(0: the preset's)")
 
     @classmethod
     def from_dict(cls, d: dict) -> TrainConfig:
@@ -229,9 +234,16 @@ class Trainer:
             o, a, _ = self.pending.popleft()
             self.buffer.add(o, a, ret, next_obs, terminated, horizon)
 
-    def _periodic(self, t0: float, s0: int) -> None:
+    def _due(self, every: int, prev: int) -> bool:
+        """Whether the steps since ``prev`` crossed a multiple of ``every`` (0: never)."""
+        return bool(every) and self.step // every > prev // every
+
+    def _periodic(self, t0: float, s0: int, prev: int | None = None) -> None:
+        """Log, evaluate, checkpoint and print when the last step(s), from ``prev`` (default:
+        one step back), crossed their periods."""
         tc, step = self.tc, self.step
-        if step % tc.log_every == 0 and self.losses:
+        prev = step - 1 if prev is None else prev
+        if self._due(tc.log_every, prev) and self.losses:
             self.metrics.log("train", step, **{k: float(np.mean(v))
                                                for k, v in self.losses.items()})
             self.losses = {}
@@ -239,14 +251,14 @@ class Trainer:
             if stats and any(stats.values()):  # messages the transport dropped, if any
                 self.metrics.log("transport", step, **stats)
             self.metrics.flush()
-        if tc.eval_every and step % tc.eval_every == 0:
+        if self._due(tc.eval_every, prev):
             if self.eval_env is None:
                 self.eval_env = self.eval_env_fn()
             self.last_eval = evaluate(self.agent.act, self.eval_env, tc.eval_episodes, tc.seed)
             self.metrics.log("eval", step, **self.last_eval)
-        if step % tc.checkpoint_every == 0 or self.finished():
+        if self._due(tc.checkpoint_every, prev) or self.finished():
             self.save()
-        if self.progress and (step % 200 == 0 or self.finished()):
+        if self.progress and (self._due(200, prev) or self.finished()):
             self._print_progress(t0, s0)
 
     def _print_progress(self, t0: float, s0: int) -> None:

@@ -98,10 +98,11 @@ def _recipe(name: str, preset_flag: str | None) -> dict:
 # train's flags: the TrainConfig field each sets (None: not given; its default is TrainConfig's)
 TRAIN_FLAGS = {"steps": "total_steps", "episodes": "total_episodes", "seed": "seed",
                "eval_every": "eval_every", "eval_episodes": "eval_episodes",
-               "checkpoint_every": "checkpoint_every", "log_every": "log_every"}
+               "checkpoint_every": "checkpoint_every", "log_every": "log_every",
+               "envs": "num_envs", "utd": "utd"}
 FIXED_ON_RESUME = ("world", "scheme", "preset", "recipe", "seed", "out", "eval_every",
                    "eval_episodes", "checkpoint_every", "log_every", "max_episode_steps",
-                   "reward", "warmup")
+                   "reward", "warmup", "envs", "utd")
 
 
 def _cmd_train(args: argparse.Namespace) -> int:
@@ -148,9 +149,19 @@ def _cmd_train(args: argparse.Namespace) -> int:
                                recipe=args.recipe)
         load_world(spec.world)  # fail on a bad world before anything is written
     tc = spec.train_config()  # every setting checked before anything is written
-    trainer = Trainer(spec.make_env, run_dir, spec.ddpg_config(), tc, progress=not args.quiet)
+    if tc.num_envs > 1:
+        from agents.vec_train import VecTrainer
+        from zenbots.vector import vec_of
+
+        trainer = VecTrainer(lambda: vec_of(spec.make_env, tc.num_envs), run_dir,
+                             spec.ddpg_config(), tc, spec.make_env, progress=not args.quiet)
+    else:
+        trainer = Trainer(spec.make_env, run_dir, spec.ddpg_config(), tc,
+                          progress=not args.quiet)
     budget = f"{tc.total_steps} steps" + (f" or {tc.total_episodes} episodes"
                                           if tc.total_episodes else "")
+    if tc.num_envs > 1:
+        budget += f", {tc.num_envs} envs, {trainer.utd:g} updates per env step"
     print(f"zenbots train: {spec.world} ({spec.scheme}), {spec.recipe or spec.preset}, seed "
           f"{tc.seed}, {budget} -> {run_dir}", file=sys.stderr)
     summary = trainer.run(resume=bool(args.resume), checkpoint=args.checkpoint,
@@ -249,6 +260,18 @@ def _positive_int(text: str) -> int:
     return v
 
 
+def _utd(text: str) -> float:
+    """Updates per env step, in (0, 64]."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of updates per env step, got "
+                                         f"{text!r}") from None
+    if not 0 < v <= 64:
+        raise argparse.ArgumentTypeError(f"expected updates per env step in (0, 64], got {v}")
+    return v
+
+
 def _count(text: str) -> int:
     """An int >= 0."""
     try:
@@ -306,6 +329,10 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--episodes", type=_positive_int,
                    help="also stop after this many episodes (the seed recipe: 499)")
     t.add_argument("--seed", type=_count)
+    t.add_argument("--envs", type=_positive_int, help="envs stepped at once, one batched "
+                   "actor call each step (default 1)")
+    t.add_argument("--utd", type=_utd, help="with --envs: gradient updates per env step "
+                   "(default: the preset's, 1 for DDPG)")
     t.add_argument("--out", help="the run directory to create")
     t.add_argument("--resume", metavar="DIR", help="continue the run in DIR exactly")
     t.add_argument("--checkpoint", metavar="FILE",

@@ -76,15 +76,19 @@ class LockstepVectorEnv(SyncVectorEnv):
 
     def __init__(self, env_fns: list[Callable[[], gym.Env]], **kw):
         kw.setdefault("autoreset_mode", AutoresetMode.NEXT_STEP)
-        if kw["autoreset_mode"] != AutoresetMode.NEXT_STEP:
-            raise ValueError(f"autoreset_mode={kw['autoreset_mode']}: LockstepVectorEnv "
-                             "resets in NEXT_STEP mode only")
+        if kw["autoreset_mode"] == AutoresetMode.SAME_STEP:
+            raise ValueError("autoreset_mode=SAME_STEP: LockstepVectorEnv resets in NEXT_STEP "
+                             "mode, or not at all (DISABLED: reset with options={'reset_mask'})")
         super().__init__(env_fns, **kw)
         self._ahead = [_steps_ahead(e) for e in self.envs]
 
     def step(self, actions):
         acts = list(iterate(self.action_space, actions))
         resetting = self._autoreset_envs.copy()  # NEXT_STEP: reset now, the action ignored
+        if self.autoreset_mode == AutoresetMode.DISABLED and resetting.any():
+            raise RuntimeError(f"sub-envs {np.flatnonzero(resetting).tolist()}: their "
+                               "episodes ended; reset them (options={'reset_mask': ...}) "
+                               "before stepping (AutoresetMode.DISABLED)")
         going = [i for i, ok in enumerate(self._ahead) if ok and not resetting[i]]
         for i in going:
             _named(i, self.envs[i].unwrapped.act_ahead, acts[i])
@@ -118,6 +122,14 @@ def _named(i: int, fn, *args):
         raise type(e)(f"sub-env {i}: {e}") from e
 
 
-def make_vec(env_id: str, num_envs: int, **kw) -> LockstepVectorEnv:
+def vec_of(make_env: Callable[[], gym.Env], num_envs: int,
+           autoreset_mode: AutoresetMode = AutoresetMode.DISABLED) -> LockstepVectorEnv:
+    """``num_envs`` envs from ``make_env`` (the trainer's: it resets each sub-env itself)."""
+    return LockstepVectorEnv([make_env] * check_num_envs(num_envs),
+                             autoreset_mode=autoreset_mode)
+
+
+def make_vec(env_id: str, num_envs: int, autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP,
+             **kw) -> LockstepVectorEnv:
     """``num_envs`` envs of ``env_id`` (``gymnasium.make(env_id, **kw)`` each)."""
-    return LockstepVectorEnv(env_fns(env_id, num_envs, **kw))
+    return LockstepVectorEnv(env_fns(env_id, num_envs, **kw), autoreset_mode=autoreset_mode)
