@@ -149,12 +149,22 @@ def _cmd_train(args: argparse.Namespace) -> int:
                                recipe=args.recipe)
         load_world(spec.world)  # fail on a bad world before anything is written
     tc = spec.train_config()  # every setting checked before anything is written
+    if args.ray and tc.num_envs < args.ray:
+        raise ValueError(f"--ray {args.ray}: more workers than envs ({tc.num_envs}); set "
+                         "--envs to at least the workers")
     if tc.num_envs > 1:
         from agents.vec_train import VecTrainer
         from zenbots.vector import vec_of
 
-        trainer = VecTrainer(lambda: vec_of(spec.make_env, tc.num_envs), run_dir,
-                             spec.ddpg_config(), tc, spec.make_env, progress=not args.quiet)
+        def vec_fn():
+            if args.ray:
+                from zenbots.ray_envs import RayVecEnv
+
+                return RayVecEnv(spec.make_env, tc.num_envs, args.ray)
+            return vec_of(spec.make_env, tc.num_envs)
+
+        trainer = VecTrainer(vec_fn, run_dir, spec.ddpg_config(), tc, spec.make_env,
+                             progress=not args.quiet)
     else:
         trainer = Trainer(spec.make_env, run_dir, spec.ddpg_config(), tc,
                           progress=not args.quiet)
@@ -333,6 +343,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "actor call each step (default 1)")
     t.add_argument("--utd", type=_utd, help="with --envs: gradient updates per env step "
                    "(default: the preset's, 1 for DDPG)")
+    t.add_argument("--ray", type=_positive_int, metavar="WORKERS", help="with --envs: split "
+                   "the envs over this many Ray workers (RAY_ADDRESS: a cluster; else a local "
+                   "one; pip install zenbots[ray])")
     t.add_argument("--out", help="the run directory to create")
     t.add_argument("--resume", metavar="DIR", help="continue the run in DIR exactly")
     t.add_argument("--checkpoint", metavar="FILE",
