@@ -18,6 +18,7 @@ nav:
   - SLAM: slam.md
   - Planners: planners.md
   - Performance: performance.md
+  - Many robots at once: scale-out.md
   - Migrating from deepbots: migrating.md
   - The deepbots migration guide: deepbots.md
   - API reference: api.md
@@ -32,6 +33,7 @@ nav:
       - results/deepbots_tutorials.md
       - results/slam.md
       - results/planners.md
+      - results/vector.md
 plugins:
   - search
   - mkdocstrings:

@@ -273,6 +273,34 @@ class Learners:
         self.tmp.cleanup()
 
 
+class Vectors:
+    """N two-process envs: the lockstep vector env against gymnasium's SyncVectorEnv over
+    the same envs (one after the other), env steps per second."""
+
+    def __init__(self, n: int, world: str = "nav_all_random"):
+        import gymnasium as gym
+
+        from zenbots.vector import env_fns, make_vec
+
+        kw = {"world": world, "scheme": "two-process", "max_episode_steps": 400}
+        self.n = n
+        self.lock = make_vec("zenbots/EpuckNavigation-v0", n, **kw)
+        self.sync = gym.vector.SyncVectorEnv(env_fns("zenbots/EpuckNavigation-v0", n, **kw))
+        self.lock.reset(seed=0)
+        self.sync.reset(seed=0)
+        self.rng = np.random.default_rng(0)
+
+    def rate(self, vec, steps: int) -> float:
+        t = time.perf_counter()
+        for _ in range(steps):
+            vec.step(self.rng.uniform(-1, 1, (self.n, 2)).astype(np.float32))
+        return steps * self.n / (time.perf_counter() - t)
+
+    def close(self) -> None:
+        self.lock.close()
+        self.sync.close()
+
+
 MEMORY_PROBE = """
 import resource, numpy as np
 from agents.presets import preset
@@ -385,6 +413,18 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
         lr.close()
     out.update(ddpg_update_us=_med(upd), sb3_ddpg_update_us=_med(sb3_upd),
                train_steps_per_s=_med(tr), sb3_train_steps_per_s=_med(sb3_tr))
+    n_vec = 2 if quick else 4
+    log(f"vectors: {n_vec} two-process envs, lockstep against SyncVectorEnv (interleaved)")
+    vc = Vectors(n_vec)
+    try:
+        lock, sync = [], []
+        for _ in range(reps):
+            lock.append(vc.rate(vc.lock, n_step // 4))
+            sync.append(vc.rate(vc.sync, n_step // 4))
+    finally:
+        vc.close()
+    out.update(vector_lockstep_steps_per_s=_med(lock), vector_sync_steps_per_s=_med(sync),
+               vector_envs=n_vec)
     if not quick:
         log("memory: a training process with a full 1e6 buffer")
         out["memory"] = memory()
@@ -396,6 +436,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
         "auth_cost": pair(two, two_open),
         "ddpg_speedup_vs_sb3": pair(sb3_upd, upd),
         "train_speedup_vs_sb3": pair(tr, sb3_tr),
+        "vector_lockstep_over_sync": pair(lock, sync),
     }
     out["targets"] = {
         "single_over_raw <= 1.15": out["ratios"]["single_over_raw"] <= 1.15,
