@@ -1,7 +1,9 @@
 """docs/results/planners.md from planners.jsonl, beside the tuned DDPG policies' figures
-(table2.json on Table 2's worlds, detours.jsonl on the detour worlds).
+(table2.json on Table 2's worlds, detours.jsonl on the detour worlds); with ``--slam``,
+docs/results/planners_slam.md from planners_slam.jsonl (the lidar robot: A* on the
+layout against planning on its own SLAM map).
 
-    .venv/bin/python bench/planners_table.py
+    .venv/bin/python bench/planners_table.py [--slam]
 """
 
 from __future__ import annotations
@@ -62,5 +64,35 @@ def main() -> int:
     return 0
 
 
+def slam_table() -> int:
+    rows = [json.loads(line) for line in (R / "planners_slam.jsonl").read_text().splitlines()
+            if line.strip()]
+    out = ["# Planning on the robot's own map", "",
+           "`bash experiments/planners_slam.sh 10`, then `.venv/bin/python "
+           "bench/planners_table.py --slam`: the lidar robot (16 cm across) on the first 10 "
+           "test episodes (seed 1) of the SLAM worlds (Table 2's five and the three detour "
+           "worlds, layouts x2.5). **astar** plans once on the privileged layout; **slam** "
+           "plans on the robot's own partial map, in the robot process: at every control "
+           "step Dijkstra's wavefront from the goal through its RBPF map (3 particles, 4 cm "
+           "cells; unknown cells count as free, occupied ones grown by 10 cm), and the "
+           "supervisor's follower steers at the point 12 cm along that path from the SLAM "
+           "pose alone (`planners/slam_follower.py`). Its planning time is spent in the "
+           "robot process at every step, so it has no per-episode figure.", "",
+           "| world | planner | success | collision | timeout | path / straight | "
+           "steps to target | planning ms |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        pr = "–" if r["path_ratio"] is None else f"{r['path_ratio']:.2f}"
+        st = "–" if r["mean_steps_to_target"] is None else f"{r['mean_steps_to_target']:.0f}"
+        ms = "every step" if r["plan_ms"] is None else f"{r['plan_ms']:.1f}"
+        out.append(f"| {r['world']} | {r['planner']} | {pct(r['success_rate'])} | "
+                   f"{pct(r['collision_rate'])} | {pct(r['timeout_rate'])} | {pr} | {st} | "
+                   f"{ms} |")
+    (R / "planners_slam.md").write_text("\n".join(out) + "\n")
+    print("\n".join(out))
+    return 0
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    import sys
+
+    raise SystemExit(slam_table() if "--slam" in sys.argv[1:] else main())
