@@ -33,6 +33,7 @@ nav:
       - results/deepbots_tutorials.md
       - results/slam.md
       - results/planners.md
+      - results/planners_slam.md
       - results/vector.md
 plugins:
   - search
