@@ -124,13 +124,9 @@ class ZenohBus:
     def _publisher(self, key: str) -> zenoh.Publisher:
         pub = self._publishers.get(key)
         if pub is None:
-            # remote only: a session never hears its own puts (its mailbox subscribes to
-            # the whole prefix, and local delivery would cost every put a queue push and
-            # every wait a sample to drop)
             pub = self.session.declare_publisher(
                 key, congestion_control=zenoh.CongestionControl.BLOCK,
-                reliability=zenoh.Reliability.RELIABLE,
-                allowed_destination=zenoh.Locality.REMOTE, express=self.config.express)
+                reliability=zenoh.Reliability.RELIABLE, express=self.config.express)
             self._publishers[key] = pub
         return pub
 
