@@ -302,3 +302,25 @@ def test_default_config_opens_loopback_sockets_only():
         addr, p = local.split(":")
         assert addr == "0100007F", f"socket on {local} is not 127.0.0.1"
     assert any(int(s[1].split(":")[1], 16) == port for s in listening)
+
+
+def test_express_puts_reach_the_controller_and_a_run_steps_with_them(monkeypatch):
+    from conftest import nav_two
+    from robot_controller.launch import controller_environment
+    from robot_controller.robot import config_from_environment
+
+    cfg = TransportConfig.listener(express=True)
+    env_vars = controller_environment("EPUCK", cfg.connector("EPUCK"))
+    assert env_vars["ZENBOTS_EXPRESS"] == "1"
+    for k, v in env_vars.items():
+        monkeypatch.setenv(k, v)
+    assert config_from_environment()[1].express is True
+    assert controller_environment("EPUCK", TransportConfig())["ZENBOTS_EXPRESS"] == ""
+    env = nav_two("nav_fixed_empty", transport=cfg, max_episode_steps=20)
+    try:
+        env.reset(seed=0)
+        for _ in range(5):
+            obs, *_ = env.step(np.zeros(2, np.float32))
+        assert obs.shape == (10,)
+    finally:
+        env.close()
