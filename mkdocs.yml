@@ -32,6 +32,7 @@ nav:
       - results/urdf_robots.md
       - results/deepbots_tutorials.md
       - results/slam.md
+      - results/slam_shaping.md
       - results/planners.md
       - results/planners_slam.md
       - results/vector.md
