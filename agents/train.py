@@ -77,7 +77,11 @@ class Trainer:
     # --- set-up ----------------------------------------------------------------------
     def _build(self) -> None:
         self.env = self.env_fn()
-        obs_space, act_space = self.env.observation_space, self.env.action_space
+        self._build_learner(self.env.observation_space, self.env.action_space)
+
+    def _build_learner(self, obs_space, act_space) -> None:
+        """The agent, the replay buffer, the noise and the warm-up stream, all seeded from
+        the run's seed."""
         seed = self.tc.seed
         self.agent = DDPG(obs_space, act_space, self.cfg, seed)
         self.rng = np.random.default_rng([seed, 1])  # warm-up actions
@@ -160,8 +164,9 @@ class Trainer:
                                    "the checkpoint's observation; the env is not deterministic")
             self._saved_at = self.step if ck is not None else -1
             while not self.finished():
+                prev = self.step
                 self._one_step()
-                self._periodic(t0, s0)
+                self._periodic(t0, s0, prev)
         except KeyboardInterrupt:
             interrupted = True
         finally:
@@ -238,11 +243,10 @@ class Trainer:
         """Whether the steps since ``prev`` crossed a multiple of ``every`` (0: never)."""
         return bool(every) and self.step // every > prev // every
 
-    def _periodic(self, t0: float, s0: int, prev: int | None = None) -> None:
-        """Log, evaluate, checkpoint and print when the last step(s), from ``prev`` (default:
-        one step back), crossed their periods."""
+    def _periodic(self, t0: float, s0: int, prev: int) -> None:
+        """Log, evaluate, checkpoint and print when the steps since ``prev`` crossed their
+        periods."""
         tc, step = self.tc, self.step
-        prev = step - 1 if prev is None else prev
         if self._due(tc.log_every, prev) and self.losses:
             self.metrics.log("train", step, **{k: float(np.mean(v))
                                                for k, v in self.losses.items()})

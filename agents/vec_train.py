@@ -54,24 +54,16 @@ class VecTrainer(Trainer):
         self.owed = 0.0  # updates earned by the env steps and not yet made
 
     def _build(self) -> None:
-        from agents.buffer import ReplayBuffer
-        from agents.ddpg import DDPG
-
         vec = self.env = self.env_fn()
         mode = vec.metadata.get("autoreset_mode")
         if mode != AutoresetMode.DISABLED or not hasattr(vec, "envs"):
             raise ValueError(f"VecTrainer: the vector env must be a SyncVectorEnv in "
                              f"AutoresetMode.DISABLED (got {type(vec).__name__}, {mode})")
-        obs_space, act_space = vec.single_observation_space, vec.single_action_space
-        seed, self.n = self.tc.seed, vec.num_envs
-        self.agent = DDPG(obs_space, act_space, self.cfg, seed)
-        self.rng = np.random.default_rng([seed, 1])
-        self.buffer = ReplayBuffer(obs_space.shape[0], act_space.shape[0],
-                                   self.cfg.buffer_size, np.random.default_rng([seed, 2]))
-        self.noises = [make_noise(self.cfg, act_space.shape[0],
-                                  np.random.default_rng([seed, 3, i])) for i in range(self.n)]
-        self.noise = self.noises[0]
-        self.low, self.high = act_space.low, act_space.high
+        self.n = vec.num_envs
+        self._build_learner(vec.single_observation_space, vec.single_action_space)
+        dim = vec.single_action_space.shape[0]  # sub-env 0 has the learner's own noise
+        self.noises = [self.noise] + [make_noise(self.cfg, dim, np.random.default_rng(
+            [self.tc.seed, 3, i])) for i in range(1, self.n)]
 
     # --- checkpoints -----------------------------------------------------------------
     def state_dict(self) -> dict:
@@ -142,7 +134,7 @@ class VecTrainer(Trainer):
             for nz, state in zip(self.noises, before[1], strict=True):
                 nz.load_state_dict(state)
             raise
-        prev, done = self.step, term | trunc
+        done = term | trunc
         for i, s in enumerate(self.slots):
             self.pending = s.pending
             self._store(obs[i], actions[i], float(rew[i]), next_obs[i], bool(term[i]),
@@ -170,10 +162,6 @@ class VecTrainer(Trainer):
                 self.episode += 1
             self._restart(done)
         self.obs = np.stack([s.obs for s in self.slots])
-        self._prev = prev
-
-    def _periodic(self, t0: float, s0: int, prev: int | None = None) -> None:
-        super()._periodic(t0, s0, getattr(self, "_prev", self.step - 1))
 
 
 def _info(infos: dict, key: str, i: int):

@@ -32,7 +32,7 @@ ID, WORLD = "zenbots/EpuckNavigation-v0", "nav_all_random"
 KW = {"world": WORLD, "max_episode_steps": 400}
 
 
-def env_only(vec, steps: int, n: int, sb3: bool) -> float:
+def env_only(vec, steps: int, n: int) -> float:
     rng = np.random.default_rng(0)
     t = time.perf_counter()
     for _ in range(steps // n):
@@ -127,7 +127,7 @@ def main() -> None:
                 vec.reset(seed=0) if not isinstance(vec, SubprocVecEnv) else vec.reset()
             for _ in range(3):
                 for k, vec in systems.items():
-                    rates[k].append(env_only(vec, a.steps, n, isinstance(vec, SubprocVecEnv)))
+                    rates[k].append(env_only(vec, a.steps, n))
         finally:
             for vec in systems.values():
                 vec.close()

@@ -25,8 +25,6 @@ class SlamMapPolicy:
 
     def __init__(self, env, lookahead: float = 0.1, params: DriveParams | None = None):
         self.env = env.unwrapped
-        if not hasattr(self.env.state, "waypoint") and self.env.state is not None:
-            raise ValueError("SlamMapPolicy needs the SLAM task (zenbots/SlamNavigation-v0)")
         self.p = params or drive_params(env)
         self.lookahead = lookahead
 

@@ -65,9 +65,8 @@ def distance_field(grid: OccupancyGrid, goal_xy, radius: float = 0.0,
 
 def geodesic(grid: OccupancyGrid, start_xy, goal_xy, radius: float = 0.0) -> float:
     """The path distance from ``start_xy`` to ``goal_xy`` (m; inf when walled off)."""
-    d = distance_field(grid, goal_xy, radius)
-    row, col, inside = grid.cells(np.asarray(start_xy, float)[None])
-    return float(d[row[0], col[0]]) if inside[0] else float("inf")
+    way = entry(distance_field(grid, goal_xy, radius), grid, start_xy, 0.0)
+    return way[0] if way is not None else float("inf")
 
 
 def entry(field: np.ndarray, grid: OccupancyGrid, xy, radius: float) -> tuple[

@@ -56,18 +56,15 @@ def test_the_same_seed_gives_the_same_run_and_another_seed_another(tmp_path):
 
 
 @pytest.mark.parametrize("utd", [0.5, 2.0])
-def test_the_update_to_data_ratio_sets_the_updates_per_env_step(tmp_path, utd):
-    t = TrainConfig(300, seed=0, eval_every=0, checkpoint_every=300, num_envs=3, utd=utd)
-    tr = VecTrainer(corridors(3), tmp_path, SMALL, t, Corridor, progress=False)
+def test_the_update_to_data_ratio_sets_the_updates_per_env_step(tmp_path, utd, monkeypatch):
+    from agents.ddpg import DDPG
+
     counted = []
-    tr._build()
-    original = tr.agent.update
-    tr.agent.update = lambda *a: counted.append(1) or original(*a)
-    tr.env.close()
-    tr._build = lambda: None  # keep the counting agent
-    tr.env = corridors(3)()
-    tr.run()
-    after_warmup = 300 - 51  # the first vector step past 50 warm-up steps is at 51
+    update = DDPG.update
+    monkeypatch.setattr(DDPG, "update", lambda self, *a: counted.append(1) or update(self, *a))
+    t = TrainConfig(300, seed=0, eval_every=0, checkpoint_every=300, num_envs=3, utd=utd)
+    VecTrainer(corridors(3), tmp_path, SMALL, t, Corridor, progress=False).run()
+    after_warmup = 300 - 51  # the first vector step past the 50 warm-up steps ends at 51
     assert abs(len(counted) - utd * after_warmup) <= 3 * utd + 1
 
 

@@ -30,10 +30,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode, SyncVectorEnv
 from gymnasium.vector.utils import concatenate, iterate
+from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker, TimeLimit
 
 # wrappers that hand the action to the env unchanged: a sub-env under only these may be
 # stepped ahead (its step then receives the very action object act_ahead was given)
-PASS_THROUGH = ("TimeLimit", "OrderEnforcing", "PassiveEnvChecker")
+PASS_THROUGH = (TimeLimit, OrderEnforcing, PassiveEnvChecker)
 
 
 def check_num_envs(num_envs) -> int:
@@ -64,7 +65,7 @@ def env_fns(env_id: str, num_envs: int, **kw) -> list[EnvFn]:
 def _steps_ahead(env: gym.Env) -> bool:
     """Whether ``env`` can be stepped in phases: a zenbots env under pass-through wrappers."""
     while isinstance(env, gym.Wrapper):
-        if type(env).__name__ not in PASS_THROUGH:
+        if type(env) not in PASS_THROUGH:
             return False
         env = env.env
     return hasattr(env, "act_ahead")
