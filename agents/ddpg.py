@@ -17,6 +17,7 @@ from gymnasium import spaces
 
 from agents.networks import build
 from agents.normalize import RunningNorm
+from agents.optim import adam_step
 from agents.presets import DDPGConfig
 
 
@@ -50,6 +51,7 @@ class DDPG:
         else:
             self.critic_opt = torch.optim.Adam(self.critics.parameters(), config.critic_lr,
                                                fused=True)
+        self._actor_params = list(self.actor.parameters())
         self._low_t, self._high_t = torch.from_numpy(self.low), torch.from_numpy(self.high)
         # the soft update's pairs; freeze_actor_target (an ablation) leaves the actor's out
         self._sources = _floats(self.critics)
@@ -106,23 +108,21 @@ class DDPG:
         self._mode(True)
         y = self.td_target(rew, next_obs, term, horizon)
         qs = [c(obs, act) for c in self.critics]
-        critic_loss = sum(F.mse_loss(q, y) for q in qs)
+        critic_loss = F.mse_loss(qs[0], y)
+        for q in qs[1:]:
+            critic_loss = critic_loss + F.mse_loss(q, y)
         self.critic_opt.zero_grad(set_to_none=True)
         critic_loss.backward()
-        self.critic_opt.step()
+        adam_step(self.critic_opt)
         self.updates += 1
         out = {"critic_loss": critic_loss.item(), "q": qs[0].mean().item()}
         if self.updates % cfg.policy_delay:
             return out
 
-        for p in self.critics.parameters():
-            p.requires_grad_(False)
         actor_loss = -self.critic(obs, self.actor(obs)).mean()
         self.actor_opt.zero_grad(set_to_none=True)
-        actor_loss.backward()
-        self.actor_opt.step()
-        for p in self.critics.parameters():
-            p.requires_grad_(True)
+        actor_loss.backward(inputs=self._actor_params)  # the critic's weights get no grad
+        adam_step(self.actor_opt)
 
         with torch.no_grad():
             torch._foreach_lerp_(self._targets, self._sources, cfg.tau)

@@ -85,3 +85,51 @@ def test_td3_options_change_the_target():
              np.zeros((4, 3), np.float32), np.zeros(4, np.float32)]
     assert "actor_loss" not in agent.update(*batch)  # delayed actor: every second update
     assert "actor_loss" in agent.update(*batch)
+
+
+def test_the_actor_step_leaves_the_critic_gradient_alone(monkeypatch):
+    import agents.ddpg as ddpg
+
+    agent = DDPG(OBS, ACT, SMALL, seed=0)
+    seen = {}
+    step = ddpg.adam_step
+
+    def spy(opt):
+        if opt is agent.critic_opt:
+            seen["critic"] = [p.grad.clone() for p in agent.critic.parameters()]
+        step(opt)
+    monkeypatch.setattr(ddpg, "adam_step", spy)
+    rng = np.random.default_rng(1)
+    agent.update(rng.random((8, 3), dtype=np.float32), rng.random((8, 2), dtype=np.float32),
+                 rng.random(8, dtype=np.float32), rng.random((8, 3), dtype=np.float32),
+                 np.zeros(8, np.float32))
+    after = [p.grad for p in agent.critic.parameters()]
+    assert all(torch.equal(a, b) for a, b in zip(seen["critic"], after, strict=True))
+    assert all(p.grad is not None for p in agent.actor.parameters())
+
+
+@pytest.mark.parametrize("kwargs", [{"fused": True}, {"fused": True, "amsgrad": True},
+                                    {"foreach": True}])
+def test_adam_step_is_bit_identical_to_step_and_survives_a_state_reload(kwargs):
+    from agents.optim import adam_step
+
+    torch.manual_seed(0)
+    nets = [torch.nn.Sequential(torch.nn.Linear(3, 16), torch.nn.LeakyReLU(),
+                                torch.nn.Linear(16, 2)) for _ in range(2)]
+    nets[1].load_state_dict(nets[0].state_dict())
+    opts = [torch.optim.Adam(n.parameters(), 1e-2, **kwargs) for n in nets]
+    x = torch.randn(32, 3)
+    for i in range(6):
+        for net, opt, step in zip(nets, opts, (lambda o: o.step(), adam_step), strict=True):
+            opt.zero_grad(set_to_none=True)
+            net(x).pow(2).mean().backward()
+            step(opt)
+        if i == 2:  # a checkpoint restored into fresh optimisers: new state tensors
+            state = opts[1].state_dict()
+            opts[1] = torch.optim.Adam(nets[1].parameters(), 1e-2, **kwargs)
+            opts[1].load_state_dict(state)
+    for a, b in zip(nets[0].parameters(), nets[1].parameters(), strict=True):
+        assert torch.equal(a, b)
+    assert float(opts[1].state[next(nets[1].parameters())]["step"]) == 6
+    from agents.optim import _plain
+    assert _plain(opts[1]) == (kwargs == {"fused": True})  # the kernel path, not a fallback

@@ -443,7 +443,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
         "two_process_step_us <= raw_step_us + 2 zenoh_rtt_us":
             m["two_process_step_us"] <= m["raw_step_us"] + 2 * m["zenoh_rtt_us"],
         "auth_cost <= 1.10": out["ratios"]["auth_cost"] <= 1.10,
-        "ddpg_speedup_vs_sb3 >= 1.25": out["ratios"]["ddpg_speedup_vs_sb3"] >= 1.25,
+        "ddpg_speedup_vs_sb3 >= 1.5": out["ratios"]["ddpg_speedup_vs_sb3"] >= 1.5,
         "train_speedup_vs_sb3 >= 1.2": out["ratios"]["train_speedup_vs_sb3"] >= 1.2,
     }
     out["wall_s"] = time.monotonic() - t0
