@@ -324,3 +324,20 @@ def test_express_puts_reach_the_controller_and_a_run_steps_with_them(monkeypatch
         assert obs.shape == (10,)
     finally:
         env.close()
+
+
+@pytest.mark.parametrize("preset", [None, "(rx: (worker_threads: 2))"])
+def test_zenoh_runtime_defaults_to_one_worker_unless_the_user_set_it(preset):
+    import subprocess
+    import sys
+
+    code = ("import os; from transport import TransportConfig, ZenohBus; "
+            "b = ZenohBus(TransportConfig.listener(auth=False)); b.close(); "
+            "print(os.environ['ZENOH_RUNTIME'])")
+    env = {k: v for k, v in os.environ.items() if k != "ZENOH_RUNTIME"}
+    if preset is not None:
+        env["ZENOH_RUNTIME"] = preset
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, timeout=60, check=True).stdout.strip()
+    from transport.session import ZENOH_RUNTIME
+    assert out == (preset or ZENOH_RUNTIME)

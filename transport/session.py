@@ -16,6 +16,7 @@ calls it).
 from __future__ import annotations
 
 import atexit
+import os
 import threading
 import time
 import uuid
@@ -28,6 +29,15 @@ import zenoh
 from transport.config import TransportConfig
 
 Callback = Callable[[bytes, str], None]  # (payload, key)
+
+# zenoh's tokio runtimes, read once per process at the first session: by default rx has
+# two worker threads and tx, app, acceptor and net one each, so a message crosses several
+# threads on its way. All handed over to one worker, a bare round trip on an idle 2-core
+# machine takes 169 us against 297, and a two-process env step is 1.18x faster (median of
+# 11 alternated pairs; docs/results/zenoh_runtime.txt, two_process_breakdown_runtime.txt).
+# A ZENOH_RUNTIME already in the environment wins; the robot processes inherit it.
+ZENOH_RUNTIME = ("(rx: (handover: app), tx: (handover: app), acc: (handover: app), "
+                 "net: (handover: app), app: (worker_threads: 1))")
 
 
 def _wildcard(key: str) -> str:
@@ -99,6 +109,7 @@ class ZenohBus:
         """``robots``: the robots an authenticating listener admits (each to its keys)."""
         self.config = config
         self.prefix = config.prefix
+        os.environ.setdefault("ZENOH_RUNTIME", ZENOH_RUNTIME)
         zenoh.init_log_from_env_or("error")
         cfg, cleanup = config.zenoh_config(robots)
         try:
