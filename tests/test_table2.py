@@ -103,3 +103,23 @@ def test_each_ablation_changes_one_ingredient_of_tuned():
         "tuned-linear_ir": {"ir_obs"}, "tuned-progress": {"reward"},
         "tuned+obs_norm": {"agent.obs_norm"}, "tuned+smooth": {"smooth"}}
     assert RECIPES["sb3_td3"]["env"] == RECIPES["tuned"]["env"]  # the anchor's very env
+
+
+def test_an_interrupted_run_keeps_its_wall_clock_for_the_resume(tmp_path, monkeypatch):
+    import time
+
+    from agents.train import Trainer
+    from zenbots.table2 import train_one
+
+    def stopped(self, resume=False, **kw):
+        time.sleep(0.3)  # trained a while, then Ctrl-C
+        return {"steps": 10, "episodes": 0, "interrupted": True}
+    monkeypatch.setattr(Trainer, "run", stopped)
+    run_dir = tmp_path / "run"
+    with pytest.raises(KeyboardInterrupt):
+        train_one("tuned", "nav_random_empty", 0, 200, run_dir)
+    first = json.loads((run_dir / "wall.json").read_text())["wall_s"]
+    assert first >= 0.3 and not (run_dir / "done.json").exists()
+    with pytest.raises(KeyboardInterrupt):
+        train_one("tuned", "nav_random_empty", 0, 200, run_dir)
+    assert json.loads((run_dir / "wall.json").read_text())["wall_s"] >= first + 0.3

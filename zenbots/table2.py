@@ -65,7 +65,9 @@ def train_one(recipe: str, world: str, seed: int, steps: int, run_dir: Path) -> 
                           progress=sys.stderr.isatty())
         resume = (run_dir / "checkpoints" / "latest.json").exists()
         summary = trainer.run(resume=resume)
-        if summary["interrupted"]:
+        if summary["interrupted"]:  # the time spent so far counts when it resumes
+            (run_dir / "wall.json").write_text(
+                json.dumps({"wall_s": prior + time.monotonic() - t0}) + "\n")
             raise KeyboardInterrupt
         steps_done, episodes = summary["steps"], summary["episodes"]
     wall = prior + time.monotonic() - t0
