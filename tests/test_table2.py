@@ -101,7 +101,8 @@ def test_each_ablation_changes_one_ingredient_of_tuned():
         "tuned-td3": {"agent.twin_critics", "agent.target_noise", "agent.policy_delay"},
         "tuned-layer_norm": {"agent.critic_layer_norm"}, "tuned-forward_only": {"reverse"},
         "tuned-linear_ir": {"ir_obs"}, "tuned-progress": {"reward"},
-        "tuned+obs_norm": {"agent.obs_norm"}, "tuned+smooth": {"smooth"}}
+        "tuned+obs_norm": {"agent.obs_norm"}, "tuned+smooth": {"smooth"},
+        "tuned+sb3_noise": {"agent.gaussian_sigma"}, "tuned+sb3_batch": {"agent.batch_size"}}
     assert RECIPES["sb3_td3"]["env"] == RECIPES["tuned"]["env"]  # the anchor's very env
 
 

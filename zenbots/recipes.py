@@ -48,6 +48,10 @@ RECIPES: dict[str, dict] = {
     "tuned-progress": {"preset": "tuned", "env": {**TUNED_ENV, "reward": "seed"}},
     "tuned+obs_norm": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"obs_norm": True}},
     "tuned+smooth": {"preset": "tuned", "env": {**TUNED_ENV, "smooth": 0.1}},
+    # SB3 TD3's settings where they differ from tuned's, one at a time
+    "tuned+sb3_noise": {"preset": "tuned", "env": TUNED_ENV,
+                        "overrides": {"gaussian_sigma": 0.1}},
+    "tuned+sb3_batch": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"batch_size": 256}},
     # ablations of seed: the find-and-avoid code's actor-target bug, and its differences
     # from seed_literal one at a time
     "seed+frozen_actor_target": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
