@@ -48,35 +48,40 @@ def train_one(recipe: str, world: str, seed: int, steps: int, run_dir: Path) -> 
     t0 = time.monotonic()
     prior = json.loads((run_dir / "wall.json").read_text())["wall_s"] if (
         run_dir / "wall.json").exists() else 0.0
-    if "sb3" in r:
-        steps_done = _train_sb3(r, world, seed, steps, run_dir)
-    else:
-        from agents.train import Trainer
-
-        train = {**budget, "seed": seed, "eval_every": 0, "checkpoint_every": 25_000}
-        spec = RunSpec.resolve(world, "single-process", r["preset"], r.get("overrides"), train,
-                               r["env"], recipe=recipe)
-        if (run_dir / "run.json").exists():  # resuming: the run's own record decides
-            spec = RunSpec.load(run_dir)
-            spec.train.update(budget)
-        spec.save(run_dir)
-        (run_dir / "recipe.json").write_text(json.dumps(r, indent=2) + "\n")
-        trainer = Trainer(spec.make_env, run_dir, spec.ddpg_config(), spec.train_config(),
-                          progress=sys.stderr.isatty())
-        resume = (run_dir / "checkpoints" / "latest.json").exists()
-        summary = trainer.run(resume=resume)
-        if summary["interrupted"]:  # the time spent so far counts when it resumes
-            (run_dir / "wall.json").write_text(
-                json.dumps({"wall_s": prior + time.monotonic() - t0}) + "\n")
-            raise KeyboardInterrupt
-        steps_done, episodes = summary["steps"], summary["episodes"]
-    wall = prior + time.monotonic() - t0
-    (run_dir / "wall.json").write_text(json.dumps({"wall_s": wall}) + "\n")
+    try:
+        steps_done, episodes = _train(r, recipe, world, seed, steps, budget, run_dir)
+    finally:  # an interrupted run's time counts too when it resumes
+        wall = prior + time.monotonic() - t0
+        if run_dir.exists():
+            (run_dir / "wall.json").write_text(json.dumps({"wall_s": wall}) + "\n")
     out = {"steps": steps_done, "wall_s": wall, "budget": budget}
     if "sb3" not in r:
         out["train_episodes"] = episodes
     done.write_text(json.dumps(out) + "\n")
     return out
+
+
+def _train(r: dict, recipe: str, world: str, seed: int, steps: int, budget: dict,
+           run_dir: Path) -> tuple[int, int | None]:
+    """Train one run to its budget (resuming it if it has a checkpoint): (steps, episodes)."""
+    if "sb3" in r:
+        return _train_sb3(r, world, seed, steps, run_dir), None
+    from agents.train import Trainer
+
+    train = {**budget, "seed": seed, "eval_every": 0, "checkpoint_every": 25_000}
+    spec = RunSpec.resolve(world, "single-process", r["preset"], r.get("overrides"), train,
+                           r["env"], recipe=recipe)
+    if (run_dir / "run.json").exists():  # resuming: the run's own record decides
+        spec = RunSpec.load(run_dir)
+        spec.train.update(budget)
+    spec.save(run_dir)
+    (run_dir / "recipe.json").write_text(json.dumps(r, indent=2) + "\n")
+    trainer = Trainer(spec.make_env, run_dir, spec.ddpg_config(), spec.train_config(),
+                      progress=sys.stderr.isatty())
+    summary = trainer.run(resume=(run_dir / "checkpoints" / "latest.json").exists())
+    if summary["interrupted"]:
+        raise KeyboardInterrupt
+    return summary["steps"], summary["episodes"]
 
 
 def _train_sb3(r: dict, world: str, seed: int, steps: int, run_dir: Path) -> int:
