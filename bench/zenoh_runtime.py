@@ -25,18 +25,19 @@ SETTINGS = {
 }
 
 
-def ping(n: int) -> None:
+def round_trips(n: int, echo: list[str], recv=None) -> list[float]:
+    """``n`` ping-pong round trips (s) against the echo peer command ``echo`` (run with
+    the run id and endpoint appended); ``recv(sub)`` receives (default: blocking)."""
     import zenoh
 
     from robot_controller.launch import child_environment
     from transport import TransportConfig, ZenohBus
     from transport.liveliness import Peer
-    from zenbots.bench import ECHO
 
+    recv = recv or (lambda sub: sub.recv())
     cfg = TransportConfig.listener(auth=False)
     with ZenohBus(cfg) as bus:
-        echo = subprocess.Popen([sys.executable, "-c", ECHO, cfg.run_id, cfg.listen[0]],
-                                env=child_environment({}))
+        peer = subprocess.Popen([*echo, cfg.run_id, cfg.listen[0]], env=child_environment({}))
         try:
             Peer(bus, "echo").wait_alive(30)
             pong = bus.session.declare_subscriber(f"{bus.prefix}/pong",
@@ -49,15 +50,21 @@ def ping(n: int) -> None:
             for _ in range(n):
                 t = time.perf_counter()
                 pub.put(payload)
-                pong.recv()
+                recv(pong)
                 ts.append(time.perf_counter() - t)
-            print(statistics.median(ts[n // 5:]) * 1e6)
             pub.put(b"quit")
-            echo.wait(10)
+            peer.wait(10)
         finally:
-            if echo.poll() is None:
-                echo.kill()
-                echo.wait(5)
+            if peer.poll() is None:
+                peer.kill()
+                peer.wait(5)
+    return ts[n // 5:]
+
+
+def ping(n: int) -> None:
+    from zenbots.bench import ECHO
+
+    print(statistics.median(round_trips(n, [sys.executable, "-c", ECHO])) * 1e6)
 
 
 def main() -> None:

@@ -2,96 +2,65 @@
 
     .venv/bin/python bench/zenoh_spin.py [--spins 0 300 1000] [--repeats 3]
 
-Both ends (this process and an echo peer it starts) poll ``try_recv`` for up to
-``--spins`` microseconds before falling back to the blocking ``recv``: does busy-polling
-beat waking a sleeping thread? Median and p99 round trip of 2,500 pings per setting.
+Both ends (this process and an echo peer, this script with ``--echo``) poll ``try_recv``
+for up to ``--spins`` microseconds before falling back to the blocking ``recv``: does
+busy-polling beat waking a sleeping thread? Median and p99 round trip of 2,400 pings per
+setting (the first 600 of 3,000 dropped).
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
-import subprocess
 import sys
 import time
 
-import zenoh
-
-from transport import TransportConfig, ZenohBus
-from transport.liveliness import Peer
-
-ECHO = r"""
-import sys, time, zenoh
-from transport import TransportConfig, ZenohBus
-from transport.liveliness import alive_key
-spin = float(sys.argv[3]) * 1e-6
-def recv(sub):
-    end = time.perf_counter() + spin
-    while time.perf_counter() < end:
-        s = sub.try_recv()
-        if s is not None:
-            return s
-    return sub.recv()
-with ZenohBus(TransportConfig(sys.argv[1], connect=(sys.argv[2],))) as bus:
-    sub = bus.session.declare_subscriber(f"{bus.prefix}/ping", zenoh.handlers.FifoChannel(16))
-    pub = bus._publisher(f"{bus.prefix}/pong")
-    bus.token(alive_key(bus.prefix, "echo"))
-    while True:
-        data = recv(sub).payload.to_bytes()
-        if data == b"quit":
-            break
-        pub.put(data)
-"""
+from zenoh_runtime import round_trips
 
 
-def measure(spin_us: float, n: int = 3000) -> tuple[float, float]:
+def spinning(spin_us: float):
+    """A receive that polls ``try_recv`` for ``spin_us`` before it blocks."""
     spin = spin_us * 1e-6
 
     def recv(sub):
         end = time.perf_counter() + spin
         while time.perf_counter() < end:
-            s = sub.try_recv()
-            if s is not None:
-                return s
+            sample = sub.try_recv()
+            if sample is not None:
+                return sample
         return sub.recv()
+    return recv
 
-    cfg = TransportConfig.listener(auth=False)
-    with ZenohBus(cfg) as bus:
-        echo = subprocess.Popen([sys.executable, "-c", ECHO, cfg.run_id, cfg.listen[0],
-                                 str(spin_us)])
-        try:
-            Peer(bus, "echo").wait_alive(30)
-            pong = bus.session.declare_subscriber(f"{bus.prefix}/pong",
-                                                  zenoh.handlers.FifoChannel(16))
-            ping = bus._publisher(f"{bus.prefix}/ping")
-            deadline = time.monotonic() + 10
-            while not ping.matching_status.matching and time.monotonic() < deadline:
-                time.sleep(0.01)
-            ts = []
-            for _ in range(n):
-                t = time.perf_counter()
-                ping.put(b"0.1234567890123456," * 5)
-                recv(pong)
-                ts.append(time.perf_counter() - t)
-            ping.put(b"quit")
-            echo.wait(10)
-        finally:
-            if echo.poll() is None:
-                echo.kill()
-                echo.wait(5)
-    ts = ts[n // 6:]
-    return statistics.median(ts) * 1e6, statistics.quantiles(ts, n=100)[98] * 1e6
+
+def echo(spin_us: float, run_id: str, endpoint: str) -> None:
+    import zenoh
+
+    from transport import TransportConfig, ZenohBus
+    from transport.liveliness import alive_key
+
+    recv = spinning(spin_us)
+    with ZenohBus(TransportConfig(run_id, connect=(endpoint,))) as bus:
+        sub = bus.session.declare_subscriber(f"{bus.prefix}/ping", zenoh.handlers.FifoChannel(16))
+        pub = bus._publisher(f"{bus.prefix}/pong")
+        bus.token(alive_key(bus.prefix, "echo"))
+        while (data := recv(sub).payload.to_bytes()) != b"quit":
+            pub.put(data)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--spins", type=float, nargs="+", default=[0, 300, 1000])
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--echo", nargs=3, metavar=("SPIN", "RUN", "ENDPOINT"), help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.echo:
+        echo(float(args.echo[0]), args.echo[1], args.echo[2])
+        return
     for _ in range(args.repeats):
         for s in args.spins:
-            med, p99 = measure(s)
-            print(f"spin {s:6.0f} us: median {med:7.1f} us, p99 {p99:8.1f} us", flush=True)
+            ts = round_trips(3000, [sys.executable, __file__, "--echo", str(s)], spinning(s))
+            print(f"spin {s:6.0f} us: median {statistics.median(ts) * 1e6:7.1f} us, p99 "
+                  f"{statistics.quantiles(ts, n=100)[98] * 1e6:8.1f} us", flush=True)
 
 
 if __name__ == "__main__":
