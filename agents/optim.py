@@ -1,9 +1,9 @@
 """One step of a fused ``torch.optim.Adam`` without its per-call Python.
 
-``Adam(fused=True).step()`` spends about as long in Python (its hooks, state checks and
-tensor grouping) as in the fused kernel for the DDPG networks (~150 us against ~170 us a
-step on this machine). :func:`adam_step` calls the same kernel on the optimiser's own
-state, so the result is bit-identical (``tests/test_ddpg.py`` checks it against
+``Adam(fused=True).step()`` spends about a third of its time in Python (its hooks, state
+checks and tensor grouping) for the DDPG actor: 205 us a step against 140 us for the kernel
+alone here (``bench/learner_parts.py``). :func:`adam_step` calls the same kernel on the
+optimiser's own state, so the result is bit-identical (``tests/test_ddpg.py`` checks it against
 ``step()``), checkpoints are unchanged, and anything it does not cover falls back to
 ``step()``: the first step (state not yet created), a missing gradient, several
 parameter groups, AMSGrad, weight decay, or a PyTorch without the kernel.
