@@ -37,12 +37,9 @@ def play(world: str, noise_opts: dict | None, init: int, episodes: int) -> dict:
     agent = DDPG(env.observation_space, env.action_space, cfg, seed=init)
     rng = np.random.default_rng([init, 3])
     low, high = env.action_space.low, env.action_space.high
-    if noise_opts == "uniform":  # no policy at all: seed_literal's warm-up actions
-        agent.act = lambda obs: rng.uniform(low, high)  # noqa: ARG005
-        noise = None
-    else:
-        noise = None if noise_opts is None else make_noise(
-            dataclasses.replace(cfg, **noise_opts), 2, rng)
+    uniform = noise_opts == "uniform"  # no policy at all: seed_literal's warm-up actions
+    noise = None if uniform or noise_opts is None else make_noise(
+        dataclasses.replace(cfg, **noise_opts), 2, rng)
     hits, closest, collided = 0, [], 0
     try:
         for ep in range(episodes):
@@ -51,7 +48,8 @@ def play(world: str, noise_opts: dict | None, init: int, episodes: int) -> dict:
                 noise.reset()
             best, done, contact = np.inf, False, False
             while not done:
-                a = agent.act(obs) + (0 if noise is None else noise())
+                a = rng.uniform(low, high) if uniform else agent.act(obs) + (
+                    0 if noise is None else noise())
                 obs, _, term, trunc, info = env.step(np.clip(a, low, high).astype(np.float32))
                 best = min(best, float(info["distance"]))
                 contact |= bool(info.get("collision"))
