@@ -12,6 +12,8 @@ import numpy as np
 
 from slam.grid import OccupancyGrid
 
+NO_WAY_M = 10.0  # the path distance reported for a goal the map shows no way to
+
 _MOVES = [(dr, dc, float(np.hypot(dr, dc))) for dr in (-1, 0, 1) for dc in (-1, 0, 1)
           if (dr, dc) != (0, 0)]
 
@@ -50,17 +52,63 @@ def wavefront(d: np.ndarray, resolution: float, walls: np.ndarray | None = None,
     return d
 
 
-def distance_field(grid: OccupancyGrid, goal_xy, radius: float = 0.0,
-                   max_sweeps: int | None = None) -> np.ndarray:
-    """Metres from every cell to ``goal_xy`` through unblocked cells (inf: unreachable)."""
-    wall = blocked(grid, radius)
-    d = np.full(grid.shape, np.inf)
-    row, col, inside = grid.cells(np.asarray(goal_xy, float)[None])
+def _cell(grid: OccupancyGrid, xy) -> tuple[int, int]:
+    row, col, inside = grid.cells(np.asarray(xy, float)[None])
     if not inside[0]:
-        raise ValueError(f"goal {tuple(goal_xy)} is outside the map")
-    d[row[0], col[0]] = 0.0
-    wall[row[0], col[0]] = False
-    return wavefront(d, grid.resolution, wall, max_sweeps)
+        raise ValueError(f"goal {tuple(xy)} is outside the map")
+    return int(row[0]), int(col[0])
+
+
+def _seen_box(grid: OccupancyGrid, cell: tuple[int, int], radius: float) -> tuple[
+        slice, slice]:
+    """The bounding box of the seen cells and ``cell``, grown by ``radius`` and 2 cells."""
+    seen = grid.log_odds != 0
+    rows = [cell[0], *np.flatnonzero(seen.any(1))[[0, -1]]] if seen.any() else [cell[0]]
+    cols = [cell[1], *np.flatnonzero(seen.any(0))[[0, -1]]] if seen.any() else [cell[1]]
+    r0, r1, c0, c1 = min(rows), max(rows), min(cols), max(cols)
+    m = int(np.ceil(radius / grid.resolution)) + 2
+    return (slice(max(0, int(r0) - m), int(r1) + m + 1),
+            slice(max(0, int(c0) - m), int(c1) + m + 1))
+
+
+def distance_field(grid: OccupancyGrid, goal_xy, radius: float = 0.0,
+                   max_sweeps: int | None = None, crop: bool = False) -> np.ndarray:
+    """Metres from every cell to ``goal_xy`` through unblocked cells (inf: unreachable).
+
+    With ``crop`` the wavefront runs only over the bounding box of the cells the map has
+    seen and the goal, grown by the inflation and two cells (inf outside it): no way is
+    offered through space beyond all the lidar has reached. On a map whose seen part is
+    walled in, as in an arena, the field is the whole grid's, at a fraction of its cost
+    (``bench/slam_plan_cost.py``)."""
+    cell = _cell(grid, goal_xy)
+    wall = blocked(grid, radius)
+    wall[cell] = False
+    d = np.full(grid.shape, np.inf)
+    d[cell] = 0.0
+    box = _seen_box(grid, cell, radius) if crop else (slice(None), slice(None))
+    d[box] = wavefront(d[box], grid.resolution, wall[box], max_sweeps)
+    return d
+
+
+class FieldCache:
+    """:func:`distance_field`, cropped to the seen box and recomputed only when the goal,
+    the blocked cells or the box change: between two scans, and once the map has settled,
+    the field is the one already known."""
+
+    def __init__(self, radius: float = 0.0):
+        self.radius = radius
+        self._key: tuple | None = None
+        self._field: np.ndarray | None = None
+
+    def __call__(self, grid: OccupancyGrid, goal_xy) -> np.ndarray:
+        cell = _cell(grid, goal_xy)
+        box = _seen_box(grid, cell, self.radius)
+        key = (cell, box[0].start, box[0].stop, box[1].start, box[1].stop,
+               blocked(grid, self.radius).tobytes())
+        if self._field is None or key != self._key:
+            self._field = distance_field(grid, goal_xy, self.radius, crop=True)
+            self._key = key
+        return self._field
 
 
 def geodesic(grid: OccupancyGrid, start_xy, goal_xy, radius: float = 0.0) -> float:
@@ -92,6 +140,23 @@ def entry(field: np.ndarray, grid: OccupancyGrid, xy, radius: float) -> tuple[
     if not np.isfinite(cost.flat[i]):
         return None
     return float(cost.flat[i]), int(rows.flat[i]), int(cols.flat[i])
+
+
+def distance_at(field: np.ndarray, grid: OccupancyGrid, xy) -> float:
+    """The path distance from the exact point ``xy``: the best of its cell's 8 neighbours
+    and itself, each costing the straight line from ``xy`` to its centre. Unlike the
+    cell's own value it changes smoothly as the robot moves within a cell (inf: none of
+    them reached)."""
+    row, col, inside = grid.cells(np.asarray(xy, float)[None])
+    if not inside[0]:
+        return float("inf")
+    r, c = int(row[0]), int(col[0])
+    rows, cols = np.mgrid[max(0, r - 1):min(field.shape[0], r + 2),
+                          max(0, c - 1):min(field.shape[1], c + 2)]
+    res = grid.resolution
+    along = np.hypot(grid.origin[0] + (cols + 0.5) * res - xy[0],
+                     grid.origin[1] + (rows + 0.5) * res - xy[1])
+    return float(np.min(field[rows, cols] + along))
 
 
 def descend(field: np.ndarray, grid: OccupancyGrid, cell: tuple[int, int],

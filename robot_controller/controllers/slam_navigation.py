@@ -4,12 +4,15 @@ encoders and scan, in its own process, and sends the supervisor what the map say
 Message: the lidar sectors of
 :class:`~robot_controller.controllers.lidar_navigation.LidarNavigationController`, then
 its SLAM pose ``x, y, theta`` (in its start frame), the potential ``phi`` (minus the path
-distance to the goal through its map, m, joining the map's paths within its radius:
-:func:`slam.geodesic.entry`; ``-PHI_FLOOR`` when no way is known), the
-filter's ``n_eff``, and the waypoint ``WAYPOINT_M`` m along the shortest path to the goal
-through its map (Dijkstra's, replanned at every step as the map grows; the robot's own
-pose when there is no goal or no way). Command: ``[gas, wheel, goal_x, goal_y]``, the
-goal in the start frame. A world reset (the simulated time going back) starts a new map.
+distance to the goal through its map, m, from the exact pose: :func:`slam.geodesic.
+distance_at`, or joining the map's paths within its radius: :func:`slam.geodesic.entry`;
+``-NO_WAY_M`` when no way is known), ``phi_before`` (the same for the pose of the step
+before, through the map as it is now, so that their difference is the robot's progress
+and not the map's), the filter's ``n_eff``, and the waypoint ``WAYPOINT_M`` m along the
+shortest path to the goal through its map (Dijkstra's, replanned at every step as the
+map grows; the robot's own pose when there is no goal or no way). Command: ``[gas, wheel,
+goal_x, goal_y]``, the goal in the start frame. A world reset (the simulated time going
+back) starts a new map.
 """
 
 from __future__ import annotations
@@ -24,9 +27,8 @@ from robot_controller.controllers.lidar_navigation import (
     sector_minima,
 )
 from slam import RBPF, OdometryModel
-from slam.geodesic import descend, distance_field, entry
+from slam.geodesic import NO_WAY_M, FieldCache, descend, distance_at, entry
 
-PHI_FLOOR = 10.0  # m: the potential of a goal the map shows no way to
 WAYPOINT_M = 0.12  # m along the map's shortest path: the waypoint sent
 
 
@@ -43,11 +45,14 @@ class SlamNavigationController(LidarNavigationController):
         self.goal: tuple[float, float] | None = None
         self.filter: RBPF | None = None
         self._last_time = math.inf
+        self._fields = FieldCache(self.body_radius)
+        self._pose_before: tuple[float, float, float] | None = None
 
     def _restart(self) -> None:
         self.filter = RBPF(OdometryModel(self.wheel_radius, self.axle), self.map_size,
                            self.resolution, self.particles, self.lidar.getMaxRange())
         self._enc = [e.getValue() for e in self.encoders]
+        self._pose_before = None
 
     def create_message(self) -> list[float]:
         ranges = self.lidar.getRangeImage()
@@ -60,16 +65,28 @@ class SlamNavigationController(LidarNavigationController):
         self.filter.update(enc[0] - self._enc[0], enc[1] - self._enc[1], ranges, angles)
         self._enc = enc
         x, y, th = self.filter.pose()
-        phi, waypoint = -PHI_FLOOR, (x, y)
+        before = self._pose_before or (x, y, th)
+        self._pose_before = (x, y, th)
+        phi, phi_before, waypoint = -NO_WAY_M, -NO_WAY_M, (x, y)
         if self.goal is not None:
             grid = self.filter.map()
-            field = distance_field(grid, self.goal, self.body_radius)
+            field = self._fields(grid, self.goal)
             way = entry(field, grid, (x, y), self.body_radius)
             if way is not None:
-                phi = -min(way[0], PHI_FLOOR)
+                phi = -min(self._distance(field, grid, (x, y), way), NO_WAY_M)
                 waypoint = descend(field, grid, way[1:], WAYPOINT_M)
+            way = entry(field, grid, before[:2], self.body_radius)
+            if way is not None:
+                phi_before = -min(self._distance(field, grid, before[:2], way), NO_WAY_M)
         return [*sector_minima(ranges, SECTORS, self.lidar.getMaxRange()),
-                float(x), float(y), float(th), phi, self.filter.n_eff, *map(float, waypoint)]
+                float(x), float(y), float(th), phi, phi_before, self.filter.n_eff,
+                *map(float, waypoint)]
+
+    @staticmethod
+    def _distance(field, grid, xy, way) -> float:
+        """From the exact pose where the field reaches it (smooth), else via ``entry``."""
+        d = distance_at(field, grid, xy)
+        return d if np.isfinite(d) else way[0]
 
     def use_message_data(self, message: list[float]) -> None:
         gas, wheel, gx, gy = message

@@ -2,10 +2,16 @@
 reward, and optionally its SLAM pose replaces the privileged distance and bearing.
 
 The robot (:class:`~robot_controller.controllers.slam_navigation.SlamNavigationController`)
-maps as it drives and sends ``phi``, minus the path distance to the goal through its map;
-the task adds ``slam_shaping * (gamma phi' - phi)`` (:mod:`supervisor_env.shaping`) to
-the reward of :class:`~supervisor_env.tasks.lidar_navigation.LidarNavigationTask`, and
-gives the robot its goal in the robot's start frame. A filter whose ``n_eff`` falls
+maps as it drives and sends ``phi``, minus the path distance to the goal through its map,
+for its pose now and for its pose a step before (both through today's map). The reward of
+:class:`~supervisor_env.tasks.lidar_navigation.LidarNavigationTask` pays 100 per metre of
+progress along the straight line to the target, which points into a wall standing in the
+way; ``slam_shaping = w`` pays the share ``w`` of that progress along the map's path
+instead: ``100 (gamma phi - phi_before)`` (:mod:`supervisor_env.shaping`), which points
+round what the robot has mapped. Both are potential-based, so every ``w`` in [0, 1]
+keeps the optimal policy; as for the straight line, a collision forfeits the step's
+progress, and so does a step on which the map shows no way. The task gives the robot its
+goal in the robot's start frame. A filter whose ``n_eff`` falls
 below 1.5 is reported in ``info["slam_diverged"]`` and logged.
 """
 
@@ -17,11 +23,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from slam.geodesic import NO_WAY_M
 from supervisor_env.shaping import shaping
 from supervisor_env.tasks.lidar_navigation import SECTORS, LidarNavigationTask
-from supervisor_env.tasks.navigation import StepState
+from supervisor_env.tasks.navigation import PROGRESS, StepState
 
-SLAM_FIELDS = 7  # x, y, theta, phi, n_eff, waypoint x, y
+SLAM_FIELDS = 8  # x, y, theta, phi, phi_before, n_eff, waypoint x, y
 DIVERGED_N_EFF = 1.5
 log = logging.getLogger("zenbots.slam")
 
@@ -30,7 +37,7 @@ log = logging.getLogger("zenbots.slam")
 class SlamStepState:
     nav: StepState
     phi: float
-    previous_phi: float
+    phi_before: float  # the pose of the step before, through the map of this step
     pose: tuple[float, float, float]  # the robot's SLAM estimate, in its start frame
     n_eff: float
     goal: tuple[float, float]
@@ -41,11 +48,20 @@ class SlamNavigationTask(LidarNavigationTask):
     controller = "robot_controller.controllers.slam_navigation:SlamNavigationController"
     default_world = "slam_room"
 
-    def __init__(self, *, slam_shaping: float = 1.0, gamma: float = 0.99,
+    def __init__(self, *, slam_shaping: float = 1.0, gamma: float = 1.0,
                  slam_observation: bool = False, **kw):
-        if not (math.isfinite(slam_shaping) and slam_shaping >= 0):
-            raise ValueError(f"slam_shaping={slam_shaping}: expected a weight >= 0 (0: off)")
+        """``slam_shaping``: the share of the progress reward paid along the map's path
+        (1: all of it, 0: the straight line only); ``gamma``: the shaping's discount
+        (1, as the straight-line progress is undiscounted)."""
+        if not (math.isfinite(slam_shaping) and 0 <= slam_shaping <= 1):
+            raise ValueError(f"slam_shaping={slam_shaping}: expected a share in [0, 1] of "
+                             "the progress reward (0: off)")
+        if not 0 < gamma <= 1:
+            raise ValueError(f"gamma={gamma}: expected 0 < gamma <= 1")
         super().__init__(**kw)
+        if slam_shaping and self.reward_name not in ("progress", "progress_time"):
+            raise ValueError(f"slam_shaping={slam_shaping} shares out the progress reward; "
+                             f"reward={self.reward_name!r} has none (use 'progress_time')")
         self.slam_shaping, self.gamma = float(slam_shaping), float(gamma)
         self.slam_observation = slam_observation
 
@@ -54,7 +70,8 @@ class SlamNavigationTask(LidarNavigationTask):
             raise ValueError(f"robot sent {len(message)} values, expected {SECTORS} lidar "
                              f"sectors and {SLAM_FIELDS} SLAM values (is its controller "
                              "SlamNavigationController?)")
-        sectors, (x, y, th, phi, n_eff, wx, wy) = message[:SECTORS], message[SECTORS:]
+        sectors, (x, y, th, phi, phi_before, n_eff, wx, wy) = (message[:SECTORS],
+                                                               message[SECTORS:])
         obs, nav = super().observe(env, sectors, None if previous is None else previous.nav,
                                    action)
         goal = self._goal(env, nav) if previous is None else previous.goal
@@ -66,7 +83,7 @@ class SlamNavigationTask(LidarNavigationTask):
             obs[SECTORS:SECTORS + 2] = [min(d / self.diagonal, 1.0), b / math.pi]
         if n_eff < DIVERGED_N_EFF:
             log.warning("SLAM filter degenerate: n_eff %.2f at step %d", n_eff, nav.steps)
-        state = SlamStepState(nav, float(phi), float(phi) if previous is None else previous.phi,
+        state = SlamStepState(nav, float(phi), float(phi_before),
                               (float(x), float(y), float(th)), float(n_eff), goal,
                               (float(wx), float(wy)))
         return obs.astype(np.float32), state
@@ -83,9 +100,11 @@ class SlamNavigationTask(LidarNavigationTask):
 
     def reward(self, s: SlamStepState) -> float:
         r = super().reward(s.nav)
-        if self.slam_shaping and s.nav.steps > 0:
-            r += self.slam_shaping * shaping(s.previous_phi, s.phi, self.gamma,
-                                             self.terminated(s))
+        known = min(s.phi, s.phi_before) > -NO_WAY_M
+        if self.slam_shaping and s.nav.steps > 0 and not s.nav.collided and known:
+            line = PROGRESS * (s.nav.previous_distance - s.nav.distance)
+            path = PROGRESS * shaping(s.phi_before, s.phi, self.gamma)
+            r += self.slam_shaping * (path - line)
         return float(r)
 
     def terminated(self, s: SlamStepState) -> bool:
