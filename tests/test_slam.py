@@ -195,6 +195,82 @@ def test_geodesic_distance_goes_round_a_wall():
         geodesic(g, (0, 0), (5, 5))
 
 
+def _walled_room_map() -> OccupancyGrid:
+    """A 4 x 4 m map whose seen part is a 1.6 m room (walls occupied, inside free) with a
+    wall across it and one gap: the rest of the map was never seen."""
+    g = OccupancyGrid((4.0, 4.0), 0.04)
+    xs = np.arange(-0.8, 0.8, 0.01)
+    inside = np.stack(np.meshgrid(xs, xs), -1).reshape(-1, 2)
+    r, c, _ = g.cells(inside)
+    g.log_odds[r, c] = -2.0
+    ring = np.concatenate([np.stack([xs, np.full_like(xs, e)], -1) for e in (-0.8, 0.8)]
+                          + [np.stack([np.full_like(xs, e), xs], -1) for e in (-0.8, 0.8)])
+    across = np.stack([np.zeros(120), np.linspace(-0.8, 0.4, 120)], -1)
+    r, c, _ = g.cells(np.concatenate([ring, across]))
+    g.log_odds[r, c] = 3.0
+    return g
+
+
+def test_the_cropped_field_is_the_whole_grids_on_a_walled_in_map_and_the_cache_keeps_it():
+    from slam.geodesic import FieldCache, distance_field
+
+    g = _walled_room_map()
+    full = distance_field(g, (0.5, -0.5), radius=0.08)
+    cropped = distance_field(g, (0.5, -0.5), radius=0.08, crop=True)
+    np.testing.assert_array_equal(np.isfinite(full), np.isfinite(cropped))
+    np.testing.assert_allclose(cropped[np.isfinite(full)], full[np.isfinite(full)])
+    cache = FieldCache(radius=0.08)
+    first = cache(g, (0.5, -0.5))
+    assert cache(g, (0.5, -0.5)) is first  # nothing changed: no new wavefront
+    g.log_odds[g.cells(np.array([[0.0, 0.6]]))[:2]] = 3.0  # the gap is seen to close
+    closed = cache(g, (0.5, -0.5))
+    assert closed is not first
+    r, c, _ = g.cells(np.array([[-0.5, -0.5]]))
+    assert np.isfinite(first[r[0], c[0]]) and not np.isfinite(closed[r[0], c[0]])
+    assert cache(g, (0.5, -0.4)) is not closed  # a new goal: a new field
+
+
+def test_distance_at_changes_smoothly_within_a_cell():
+    from slam.geodesic import distance_at, distance_field
+
+    g = OccupancyGrid((2.0, 2.0), 0.04)
+    field = distance_field(g, (0.5, 0.02))
+    xs = np.arange(-0.5, -0.3, 0.005)  # 5 mm steps along the line to the goal
+    d = np.array([distance_at(field, g, (x, 0.02)) for x in xs])
+    assert np.all(np.diff(d) < 0)  # every 5 mm closer reads closer (a cell is 40 mm)
+    np.testing.assert_allclose(-np.diff(d), 0.005, atol=0.002)
+    assert distance_at(field, g, (5.0, 5.0)) == math.inf
+
+
+def _slam_state(**nav):
+    from supervisor_env.tasks.navigation import StepState
+    from supervisor_env.tasks.slam_navigation import SlamStepState
+
+    phi, phi_before = nav.pop("phi", -1.9), nav.pop("phi_before", -2.0)
+    base = dict(distance=1.01, previous_distance=1.0, collided=False, reached=False, steps=5)
+    return SlamStepState(StepState(**{**base, **nav}), phi, phi_before, (0, 0, 0), 30.0,
+                         (1, 0), (0, 0))
+
+
+def test_slam_shaping_pays_the_progress_along_the_map_path_instead_of_the_line():
+    from supervisor_env.tasks.slam_navigation import SlamNavigationTask
+
+    line, path = SlamNavigationTask(slam_shaping=0.0), SlamNavigationTask(slam_shaping=1.0)
+    half = SlamNavigationTask(slam_shaping=0.5)
+    # along a wall towards its gap: 1 cm further from the target in a straight line,
+    # 10 cm nearer along the map's way round
+    s = _slam_state()
+    assert line.reward(s) == pytest.approx(-1.0 - 0.01)  # 100 per metre, less the time
+    assert path.reward(s) == pytest.approx(10.0 - 0.01)
+    assert half.reward(s) == pytest.approx((line.reward(s) + path.reward(s)) / 2)
+    for same in (_slam_state(collided=True), _slam_state(phi=-10.0), _slam_state(steps=0)):
+        assert path.reward(same) == line.reward(same)  # forfeited, or no way known
+    with pytest.raises(ValueError, match="share in \\[0, 1\\]"):
+        SlamNavigationTask(slam_shaping=2.0)
+    with pytest.raises(ValueError, match="reward='seed' has none"):
+        SlamNavigationTask(slam_shaping=1.0, reward="seed")
+
+
 def test_potential_shaping_telescopes_on_a_closed_loop():
     from supervisor_env.shaping import shaping
 
