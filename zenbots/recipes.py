@@ -67,6 +67,10 @@ RECIPES: dict[str, dict] = {
     "seed-networks": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
                       "overrides": {"networks": "mlp", "actor_output": "sigmoid",
                                     "critic_optimizer": "adam"}},
+    # the one ingredient of tuned that seed lacks most: the progress reward (100 per metre
+    # gained, +10 at the target) in place of the report's -d per step and +500
+    "seed+progress": {"preset": "seed", "env": {**SEED_ENV, "reward": "progress_time"},
+                      "train": SEED_TRAIN},
     "seed-unscaled_actions": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
                               "overrides": {"actor_output": "sigmoid"}},
 }
