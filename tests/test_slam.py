@@ -309,3 +309,27 @@ def test_the_slam_task_runs_the_robots_own_filter_in_both_schemes():
             assert not any(i["slam_diverged"] for i in infos)
         finally:
             env.close()
+
+
+def test_the_path_observation_points_round_the_wall_to_its_gap():
+    from supervisor_env.registration import make
+    from supervisor_env.tasks.lidar_navigation import SECTORS
+    from supervisor_env.tasks.slam_navigation import SlamNavigationTask
+
+    seen = {}
+    for mode in ("simulator", "path"):
+        env = make(SlamNavigationTask, "slam_nav_detour_wall", "single-process",
+                   max_episode_steps=600, slam_observation=mode)
+        try:
+            env.reset(seed=0)
+            for _ in range(3):  # the robot has the goal and a map from its first scans
+                obs, *_ = env.step(np.zeros(2, np.float32))
+            seen[mode] = obs[SECTORS:SECTORS + 2].astype(float)
+        finally:
+            env.close()
+    (line_d, line_b), (path_d, path_b) = seen["simulator"], seen["path"]
+    assert path_d > 1.2 * line_d  # the way through the gap is longer than the line
+    turn = abs(math.remainder((path_b - line_b) * math.pi, math.tau))
+    assert turn > math.radians(20), (seen, math.degrees(turn))  # towards the gap
+    with pytest.raises(ValueError, match="slam_observation='map'"):
+        SlamNavigationTask(slam_observation="map")

@@ -35,6 +35,12 @@ RECIPES: dict[str, dict] = {
     # tuned's task options): the map's potential shapes the reward, or does not
     "slam": {"preset": "tuned", "env": {"slam_shaping": 1.0}},
     "slam-shaping": {"preset": "tuned", "env": {"slam_shaping": 0.0}},
+    # the same two, observing the map's way to the goal (its length and the bearing of
+    # its waypoint, from the SLAM pose) instead of the simulator's straight line
+    "slam+path_obs": {"preset": "tuned", "env": {"slam_shaping": 1.0,
+                                                 "slam_observation": "path"}},
+    "slam-shaping+path_obs": {"preset": "tuned", "env": {"slam_shaping": 0.0,
+                                                         "slam_observation": "path"}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},

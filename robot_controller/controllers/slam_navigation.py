@@ -53,6 +53,7 @@ class SlamNavigationController(LidarNavigationController):
                            self.resolution, self.particles, self.lidar.getMaxRange())
         self._enc = [e.getValue() for e in self.encoders]
         self._pose_before = None
+        self.goal = None  # the last episode's, in the last start frame: the next command's
 
     def create_message(self) -> list[float]:
         ranges = self.lidar.getRangeImage()

@@ -29,6 +29,7 @@ from supervisor_env.tasks.lidar_navigation import SECTORS, LidarNavigationTask
 from supervisor_env.tasks.navigation import PROGRESS, StepState
 
 SLAM_FIELDS = 8  # x, y, theta, phi, phi_before, n_eff, waypoint x, y
+SLAM_OBSERVATIONS = ("simulator", "pose", "path")
 DIVERGED_N_EFF = 1.5
 log = logging.getLogger("zenbots.slam")
 
@@ -49,10 +50,19 @@ class SlamNavigationTask(LidarNavigationTask):
     default_world = "slam_room"
 
     def __init__(self, *, slam_shaping: float = 1.0, gamma: float = 1.0,
-                 slam_observation: bool = False, **kw):
+                 slam_observation: str | bool = "simulator", **kw):
         """``slam_shaping``: the share of the progress reward paid along the map's path
         (1: all of it, 0: the straight line only); ``gamma``: the shaping's discount
-        (1, as the straight-line progress is undiscounted)."""
+        (1, as the straight-line progress is undiscounted); ``slam_observation``: what
+        the distance and bearing in the observation are of: ``"simulator"`` the target
+        from the true pose (privileged), ``"pose"`` (or True) the goal from the SLAM pose
+        in a straight line, ``"path"`` the map's way to the goal from the SLAM pose (its
+        length, and the bearing of its waypoint)."""
+        slam_observation = {True: "pose", False: "simulator"}.get(slam_observation,
+                                                                   slam_observation)
+        if slam_observation not in SLAM_OBSERVATIONS:
+            raise ValueError(f"slam_observation={slam_observation!r}: expected one of "
+                             f"{', '.join(SLAM_OBSERVATIONS)}")
         if not (math.isfinite(slam_shaping) and 0 <= slam_shaping <= 1):
             raise ValueError(f"slam_shaping={slam_shaping}: expected a share in [0, 1] of "
                              "the progress reward (0: off)")
@@ -76,9 +86,16 @@ class SlamNavigationTask(LidarNavigationTask):
                                    action)
         goal = self._goal(env, nav) if previous is None else previous.goal
         self.goal_now = goal  # the next command carries it to the robot
-        if self.slam_observation:  # where the map puts the goal, not the simulator
-            d = math.hypot(goal[0] - x, goal[1] - y)
-            b = math.remainder(math.atan2(goal[1] - y, goal[0] - x) - th, math.tau)
+        if self.slam_observation != "simulator":  # where the map puts the goal
+            if self.slam_observation == "pose":
+                d = math.hypot(goal[0] - x, goal[1] - y)
+                b = math.atan2(goal[1] - y, goal[0] - x) - th
+            else:  # the way round what is mapped; none known: the straight line
+                known = phi > -NO_WAY_M and (wx, wy) != (x, y)
+                d = -phi if known else math.hypot(goal[0] - x, goal[1] - y)
+                b = math.atan2(wy - y, wx - x) - th if known else \
+                    math.atan2(goal[1] - y, goal[0] - x) - th
+            b = math.remainder(b, math.tau)
             obs = obs.copy()
             obs[SECTORS:SECTORS + 2] = [min(d / self.diagonal, 1.0), b / math.pi]
         if n_eff < DIVERGED_N_EFF:
