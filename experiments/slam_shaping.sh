@@ -12,6 +12,7 @@ run() {  # run RECIPE SEED
   .venv/bin/zenbots time-to-success --world "$world" --recipe "$1" --seed "$2" \
     --eval-every 5000 --eval-episodes 10 --max-steps "${MAX_STEPS:-60000}" --out "$out"
 }
-(run slam 0; run slam-shaping 1) &
-(run slam-shaping 0; run slam 1) &
+on=${SHAPED:-slam} off=${UNSHAPED:-slam-shaping}  # or slam+path_obs, slam-shaping+path_obs
+(run "$on" 0; run "$off" 1) &
+(run "$off" 0; run "$on" 1) &
 wait
