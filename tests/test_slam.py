@@ -252,6 +252,19 @@ def _slam_state(**nav):
                          (1, 0), (0, 0))
 
 
+def test_a_collapsed_filter_or_a_jumping_pose_is_reported_as_diverged():
+    from dataclasses import replace
+
+    from supervisor_env.tasks.slam_navigation import SlamNavigationTask
+
+    task, s = SlamNavigationTask(), _slam_state()
+    assert not task.info(s)["slam_diverged"]
+    for bad in (replace(s, n_eff=1.2), replace(s, jump=(0.08, 0.0)),
+                replace(s, jump=(0.0, 0.9))):
+        info = task.info(bad)
+        assert info["slam_diverged"] and info["slam_jump"] == bad.jump
+
+
 def test_slam_shaping_pays_the_progress_along_the_map_path_instead_of_the_line():
     from supervisor_env.tasks.slam_navigation import SlamNavigationTask
 

@@ -11,8 +11,10 @@ instead: ``100 (gamma phi - phi_before)`` (:mod:`supervisor_env.shaping`), which
 round what the robot has mapped. Both are potential-based, so every ``w`` in [0, 1]
 keeps the optimal policy; as for the straight line, a collision forfeits the step's
 progress, and so does a step on which the map shows no way. The task gives the robot its
-goal in the robot's start frame. A filter whose ``n_eff`` falls
-below 1.5 is reported in ``info["slam_diverged"]`` and logged.
+goal in the robot's start frame. A filter whose ``n_eff`` falls below 1.5, or whose pose
+jumps further in one step than the robot can drive (5 cm or 0.5 rad: the bundled diffbot
+covers at most 1 cm and 0.14 rad in 32 ms), is reported in ``info["slam_diverged"]``
+(with ``info["slam_jump"]``, the step's pose change) and logged.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from supervisor_env.tasks.navigation import PROGRESS, StepState
 SLAM_FIELDS = 8  # x, y, theta, phi, phi_before, n_eff, waypoint x, y
 SLAM_OBSERVATIONS = ("simulator", "pose", "path")
 DIVERGED_N_EFF = 1.5
+JUMP_M, JUMP_RAD = 0.05, 0.5  # a SLAM pose change in one step no drive can make
 log = logging.getLogger("zenbots.slam")
 
 
@@ -43,6 +46,11 @@ class SlamStepState:
     n_eff: float
     goal: tuple[float, float]
     waypoint: tuple[float, float]  # on the robot's shortest path through its map
+    jump: tuple[float, float] = (0.0, 0.0)  # the SLAM pose's change since the step before
+
+    @property
+    def diverged(self) -> bool:
+        return self.n_eff < DIVERGED_N_EFF or self.jump[0] > JUMP_M or self.jump[1] > JUMP_RAD
 
 
 class SlamNavigationTask(LidarNavigationTask):
@@ -98,11 +106,15 @@ class SlamNavigationTask(LidarNavigationTask):
             b = math.remainder(b, math.tau)
             obs = obs.copy()
             obs[SECTORS:SECTORS + 2] = [min(d / self.diagonal, 1.0), b / math.pi]
-        if n_eff < DIVERGED_N_EFF:
-            log.warning("SLAM filter degenerate: n_eff %.2f at step %d", n_eff, nav.steps)
+        jump = (0.0, 0.0) if previous is None else (
+            math.hypot(x - previous.pose[0], y - previous.pose[1]),
+            abs(math.remainder(th - previous.pose[2], math.tau)))
         state = SlamStepState(nav, float(phi), float(phi_before),
                               (float(x), float(y), float(th)), float(n_eff), goal,
-                              (float(wx), float(wy)))
+                              (float(wx), float(wy)), jump)
+        if state.diverged:
+            log.warning("SLAM filter diverging at step %d: n_eff %.2f, pose jumped %.3f m, "
+                        "%.2f rad", nav.steps, n_eff, *jump)
         return obs.astype(np.float32), state
 
     def _goal(self, env, nav: StepState) -> tuple[float, float]:
@@ -129,5 +141,5 @@ class SlamNavigationTask(LidarNavigationTask):
 
     def info(self, s: SlamStepState) -> dict:
         return {**super().info(s.nav), "slam_pose": s.pose, "slam_phi": s.phi,
-                "slam_n_eff": s.n_eff, "slam_diverged": s.n_eff < DIVERGED_N_EFF,
+                "slam_n_eff": s.n_eff, "slam_diverged": s.diverged, "slam_jump": s.jump,
                 "slam_waypoint": s.waypoint}
