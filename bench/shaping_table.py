@@ -1,21 +1,63 @@
 """docs/results/slam_shaping.md's tables from a JSONL file of ``zenbots time-to-success``
 lines of the recipes ``slam`` and ``slam-shaping`` (experiments/slam_shaping.sh).
 
-    .venv/bin/python bench/shaping_table.py [docs/results/slam_shaping_path.jsonl]
+    .venv/bin/python bench/shaping_table.py [FILE.jsonl ...] [--png curves.png]
+
+With ``--png`` it also draws the learning curves: validation success against env steps,
+one line per run (the recipe its colour, the seed its line style), one panel per file.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
-import sys
 from pathlib import Path
 
 R = Path(__file__).resolve().parents[1] / "docs" / "results"
 
 
+def _read(path: Path) -> list[dict]:
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def curves(paths: list[Path], out: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(paths), figsize=(6 * len(paths), 4.2), squeeze=False,
+                             constrained_layout=True)
+    for ax, path in zip(axes[0], paths, strict=True):
+        rows = sorted(_read(path), key=lambda r: (r["recipe"], r["seed"]))
+        colours = {rec: f"C{i}" for i, rec in enumerate(sorted({r["recipe"] for r in rows}))}
+        for r in rows:
+            ax.plot([p["steps"] for p in r["curve"]],
+                    [100 * p["success_rate"] for p in r["curve"]], marker="o", ms=3,
+                    color=colours[r["recipe"]], ls="-" if r["seed"] == 0 else "--",
+                    label=f"{r['recipe']} seed {r['seed']}")
+        ax.set(title=f"{rows[0]['world']} ({path.name})", xlabel="env steps",
+               ylabel=f"validation success, % of {rows[0]['eval_episodes']} episodes",
+               ylim=(-5, 105))
+        ax.legend(fontsize=8)
+    fig.savefig(out, dpi=90)
+    print(f"wrote {out}")
+
+
 def main() -> int:
-    path = Path(sys.argv[1]) if len(sys.argv) > 1 else R / "slam_shaping_path.jsonl"
-    rows = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("files", nargs="*", type=Path, default=[R / "slam_shaping_path.jsonl"])
+    ap.add_argument("--png", help="also draw the learning curves into this file")
+    a = ap.parse_args()
+    paths = a.files
+    if a.png:
+        curves(paths, a.png)
+    for path in paths:
+        table(_read(path))
+    return 0
+
+
+def table(rows: list[dict]) -> None:
     out = ["| recipe | seed | success >= 90 % twice running at | last evaluation: steps, "
            "success, collision |", "|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: (r["recipe"], r["seed"])):
@@ -37,7 +79,6 @@ def main() -> int:
                          f"({p['collision_rate']:.0%} coll.)")
         out.append(f"| {s} | " + " | ".join(cells) + " |")
     print("\n".join(out))
-    return 0
 
 
 if __name__ == "__main__":
