@@ -21,11 +21,11 @@ from slam.geodesic import distance_field
 class _Uncached:
     """The field on the whole grid, recomputed at every step."""
 
-    def __init__(self, radius: float = 0.0):
-        self.radius = radius
+    def __init__(self, radius: float = 0.0, margin: float = 0.0):
+        self.radius, self.margin = radius, margin
 
     def __call__(self, grid, goal_xy):
-        return distance_field(grid, goal_xy, self.radius)
+        return distance_field(grid, goal_xy, self.radius, margin=self.margin)
 
 
 def _episode(world: str, seed: int) -> tuple[dict, list[float]]:

@@ -34,16 +34,24 @@ def blocked(grid: OccupancyGrid, radius: float = 0.0) -> np.ndarray:
 
 
 def wavefront(d: np.ndarray, resolution: float, walls: np.ndarray | None = None,
-              max_sweeps: int | None = None) -> np.ndarray:
+              max_sweeps: int | None = None, cell_cost: np.ndarray | None = None
+              ) -> np.ndarray:
     """Relax ``d`` (0 at the sources, inf elsewhere) until every cell holds its 8-connected
-    path distance in metres to the nearest source, never through ``walls``."""
+    path distance in metres to the nearest source, never through ``walls``. With
+    ``cell_cost`` (>= 1 per cell) a move costs its length times the mean of its two
+    cells' costs."""
     h, w = d.shape
+    moves = []
+    for dr, dc, cost in _MOVES:
+        a = (slice(max(0, -dr), h - max(0, dr)), slice(max(0, -dc), w - max(0, dc)))
+        b = (slice(max(0, dr), h - max(0, -dr)), slice(max(0, dc), w - max(0, -dc)))
+        step = cost * resolution if cell_cost is None else \
+            cost * resolution * 0.5 * (cell_cost[a] + cell_cost[b])
+        moves.append((a, b, step))
     for _ in range(max_sweeps or (h + w) * 2):
         new = d.copy()
-        for dr, dc, cost in _MOVES:
-            src = d[max(0, -dr):h - max(0, dr), max(0, -dc):w - max(0, dc)]
-            dst = new[max(0, dr):h - max(0, -dr), max(0, dc):w - max(0, -dc)]
-            np.minimum(dst, src + cost * resolution, out=dst)
+        for a, b, step in moves:
+            np.minimum(new[b], d[a] + step, out=new[b])
         if walls is not None:
             new[walls] = np.inf
         if np.array_equal(new, d):
@@ -71,9 +79,23 @@ def _seen_box(grid: OccupancyGrid, cell: tuple[int, int], radius: float) -> tupl
             slice(max(0, int(c0) - m), int(c1) + m + 1))
 
 
+MARGIN_GAIN = 2.0  # a cell touching the blocked ones costs this much more than open space
+
+
+def margin_cost(wall: np.ndarray, resolution: float, margin: float) -> np.ndarray:
+    """Per-cell cost ``1 + MARGIN_GAIN (1 - gap / margin)`` for free cells within
+    ``margin`` m of a blocked one (1 beyond): paths keep off obstacles where they can,
+    through the middle of a gap, round a corner with room, as a costmap's inflation."""
+    k = int(np.ceil(margin / resolution))
+    gap = wavefront(np.where(wall, 0.0, np.inf), resolution, max_sweeps=k + 1)
+    return 1.0 + MARGIN_GAIN * np.clip(1.0 - gap / margin, 0.0, 1.0)
+
+
 def distance_field(grid: OccupancyGrid, goal_xy, radius: float = 0.0,
-                   max_sweeps: int | None = None, crop: bool = False) -> np.ndarray:
-    """Metres from every cell to ``goal_xy`` through unblocked cells (inf: unreachable).
+                   max_sweeps: int | None = None, crop: bool = False,
+                   margin: float = 0.0) -> np.ndarray:
+    """Metres from every cell to ``goal_xy`` through unblocked cells (inf: unreachable);
+    with ``margin``, paths near obstacles cost more (:func:`margin_cost`).
 
     With ``crop`` the wavefront runs only over the bounding box of the cells the map has
     seen and the goal, grown by the inflation and two cells (inf outside it): no way is
@@ -86,7 +108,8 @@ def distance_field(grid: OccupancyGrid, goal_xy, radius: float = 0.0,
     d = np.full(grid.shape, np.inf)
     d[cell] = 0.0
     box = _seen_box(grid, cell, radius) if crop else (slice(None), slice(None))
-    d[box] = wavefront(d[box], grid.resolution, wall[box], max_sweeps)
+    cost = margin_cost(wall[box], grid.resolution, margin) if margin > 0 else None
+    d[box] = wavefront(d[box], grid.resolution, wall[box], max_sweeps, cost)
     return d
 
 
@@ -95,8 +118,8 @@ class FieldCache:
     the blocked cells or the box change: between two scans, and once the map has settled,
     the field is the one already known."""
 
-    def __init__(self, radius: float = 0.0):
-        self.radius = radius
+    def __init__(self, radius: float = 0.0, margin: float = 0.0):
+        self.radius, self.margin = radius, margin
         self._key: tuple | None = None
         self._field: np.ndarray | None = None
 
@@ -106,7 +129,8 @@ class FieldCache:
         key = (cell, box[0].start, box[0].stop, box[1].start, box[1].stop,
                blocked(grid, self.radius).tobytes())
         if self._field is None or key != self._key:
-            self._field = distance_field(grid, goal_xy, self.radius, crop=True)
+            self._field = distance_field(grid, goal_xy, self.radius, crop=True,
+                                         margin=self.margin)
             self._key = key
         return self._field
 

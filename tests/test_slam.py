@@ -230,6 +230,26 @@ def test_the_cropped_field_is_the_whole_grids_on_a_walled_in_map_and_the_cache_k
     assert cache(g, (0.5, -0.4)) is not closed  # a new goal: a new field
 
 
+def test_a_margin_cost_keeps_the_path_off_the_corners_of_a_gap():
+    from slam.geodesic import descend, distance_field, entry
+
+    g = OccupancyGrid((2.0, 2.0), 0.04)
+    ys = np.arange(-1, 1, 0.01)
+    wall = np.stack([np.zeros(ys.size), ys], -1)[(ys < 0.3) | (ys > 0.6)]  # a 30 cm gap
+    r, c, _ = g.cells(wall)
+    g.log_odds[r, c] = 3.0
+    closest = {}
+    for margin in (0.0, 0.1):
+        field = distance_field(g, (0.5, -0.5), 0.1, margin=margin)
+        x, y, gaps = -0.5, -0.5, []
+        for _ in range(80):  # walk the path 4 cm at a time
+            x, y = descend(field, g, entry(field, g, (x, y), 0.1)[1:], 0.04)
+            gaps.append(np.hypot(*(wall - (x, y)).T).min())
+        closest[margin] = min(gaps)
+        assert math.dist((x, y), (0.5, -0.5)) < 0.05  # through the gap to the goal
+    assert closest[0.0] < 0.12 < 0.14 < closest[0.1], closest  # 15 cm: the gap's middle
+
+
 def test_distance_at_changes_smoothly_within_a_cell():
     from slam.geodesic import distance_at, distance_field
 

@@ -35,6 +35,7 @@ WAYPOINT_M = 0.12  # m along the map's shortest path: the waypoint sent
 class SlamNavigationController(LidarNavigationController):
     wheel_radius, axle, body_radius = 0.03, 0.14, 0.1  # the bundled diffbot's (m)
     map_size, resolution, particles = (5.0, 5.0), 0.04, 3
+    path_margin = 0.1  # m: paths within it of an obstacle cost more (slam.geodesic)
 
     def __init__(self):
         super().__init__()
@@ -45,7 +46,7 @@ class SlamNavigationController(LidarNavigationController):
         self.goal: tuple[float, float] | None = None
         self.filter: RBPF | None = None
         self._last_time = math.inf
-        self._fields = FieldCache(self.body_radius)
+        self._fields = FieldCache(self.body_radius, self.path_margin)
         self._pose_before: tuple[float, float, float] | None = None
 
     def _restart(self) -> None:
