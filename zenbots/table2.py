@@ -204,8 +204,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--recipes", nargs="+", default=["seed", "tuned"], choices=list(RECIPES))
     ap.add_argument("--worlds", nargs="+", default=list(WORLDS))
     ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1])
-    ap.add_argument("--steps", type=int, default=100_000)
-    ap.add_argument("--episodes", type=int, default=100)
+    ap.add_argument("--steps", type=int, default=100_000,
+                    help="training env steps per run (a recipe with its own budget, as "
+                         "seed's 499 episodes, keeps it)")
+    ap.add_argument("--episodes", type=int, default=100,
+                    help="evaluation episodes per policy (not training episodes)")
     ap.add_argument("--out", default="runs/table2")
     ap.add_argument("--results", default="docs/results")
     ap.add_argument("--eval-set", choices=list(EVAL_SETS), default="test",
