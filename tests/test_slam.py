@@ -366,3 +366,23 @@ def test_the_path_observation_points_round_the_wall_to_its_gap():
     assert turn > math.radians(20), (seen, math.degrees(turn))  # towards the gap
     with pytest.raises(ValueError, match="slam_observation='map'"):
         SlamNavigationTask(slam_observation="map")
+
+
+def test_steering_by_the_path_observation_alone_goes_through_the_gap():
+    from supervisor_env.registration import make
+    from supervisor_env.tasks.lidar_navigation import SECTORS
+    from supervisor_env.tasks.slam_navigation import SlamNavigationTask
+
+    env = make(SlamNavigationTask, "slam_nav_detour_wall", "single-process",
+               max_episode_steps=800, slam_observation="path")
+    try:
+        obs, _ = env.reset(seed=100)
+        for _ in range(800):  # turn towards the observed bearing, drive when facing it
+            b = float(obs[SECTORS + 1])
+            obs, _, term, trunc, info = env.step(np.array(
+                [0.5 if abs(b) < 0.25 else 0.0, np.clip(3 * b, -1, 1)], np.float32))
+            if term or trunc:
+                break
+        assert info["success"] and not info["collision"], info
+    finally:
+        env.close()
