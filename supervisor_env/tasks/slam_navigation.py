@@ -3,7 +3,7 @@ reward, and optionally its SLAM pose replaces the privileged distance and bearin
 
 The robot (:class:`~robot_controller.controllers.slam_navigation.SlamNavigationController`)
 maps as it drives and sends ``phi``, minus the path distance to the goal through its map,
-for its pose now and for its pose a step before (both through today's map). The reward of
+for its pose now and for its pose a step before (both through the current map). The reward of
 :class:`~supervisor_env.tasks.lidar_navigation.LidarNavigationTask` pays 100 per metre of
 progress along the straight line to the target, which points into a wall standing in the
 way; ``slam_shaping = w`` pays the share ``w`` of that progress along the map's path
