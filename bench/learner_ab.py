@@ -11,11 +11,11 @@ from __future__ import annotations
 import argparse
 import statistics
 import subprocess
-import time
 
 import numpy as np
 import torch
 from gymnasium import spaces
+from timing import median_update_us
 
 from agents.ddpg import DDPG
 from agents.presets import preset
@@ -52,18 +52,10 @@ def main() -> None:
     same = all(torch.equal(x, y) for x, y in zip(new.actor.parameters(),
                                                    old.actor.parameters(), strict=True))
 
-    def block(agent) -> float:
-        ts = []
-        for b in batches:
-            t = time.perf_counter()
-            agent.update(*b)
-            ts.append(time.perf_counter() - t)
-        return statistics.median(ts) * 1e6
-
     now, before = [], []
     for _ in range(args.blocks):
-        now.append(block(new))
-        before.append(block(old))
+        now.append(median_update_us(new, batches))
+        before.append(median_update_us(old, batches))
     print(f"{args.preset}, batch {cfg.batch_size}, one thread; bit-identical weights: {same}")
     print(f"  update at {args.rev}: {statistics.median(before):8.1f} us")
     print(f"  update now:        {statistics.median(now):8.1f} us")

@@ -12,26 +12,15 @@ from __future__ import annotations
 
 import copy
 import statistics
-import time
 
 import numpy as np
 import torch
 from gymnasium import spaces
+from timing import median_update_us, median_us
 
 from agents.ddpg import DDPG
 from agents.optim import adam_step
 from agents.presets import preset
-
-
-def median_us(fn, n: int = 500) -> float:
-    for _ in range(50):
-        fn()
-    ts = []
-    for _ in range(n):
-        t = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t)
-    return statistics.median(ts) * 1e6
 
 
 def main() -> None:
@@ -54,8 +43,8 @@ def main() -> None:
     opts = [torch.optim.Adam(net.parameters(), 1e-4, fused=True) for net in nets]
     for opt in opts:
         opt.step()
-    print(f"actor's Adam step: step() {median_us(opts[0].step):.0f} us, "
-          f"adam_step {median_us(lambda: adam_step(opts[1])):.0f} us")
+    print(f"actor's Adam step: step() {median_us(opts[0].step, warmup=50):.0f} us, "
+          f"adam_step {median_us(lambda: adam_step(opts[1]), warmup=50):.0f} us")
 
     for b in batches[:30]:
         agent.update(*b)
@@ -77,18 +66,10 @@ def main() -> None:
         if plain.update(*b) != inplace.update(*b):
             raise SystemExit("in-place activations changed the update")
 
-    def block(ag) -> float:
-        ts = []
-        for b in batches:
-            t = time.perf_counter()
-            ag.update(*b)
-            ts.append(time.perf_counter() - t)
-        return statistics.median(ts)
-
     x, y = [], []
     for _ in range(7):
-        x.append(block(plain))
-        y.append(block(inplace))
+        x.append(median_update_us(plain, batches))
+        y.append(median_update_us(inplace, batches))
     print(f"activations in place: {statistics.median(p / q for p, q in zip(x, y, strict=True)):.3f}"
           "x (median of block ratios; results equal)")
 

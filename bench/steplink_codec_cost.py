@@ -6,21 +6,11 @@ typical e-puck command and reply, beside msgpack's pack and unpack of the same r
 
 from __future__ import annotations
 
-import statistics
-import time
+from timing import median_us
 
 from supervisor_env.world_host import WorldHost
 from transport.steplink import check_command, check_reply, decode_message, encode_message
 from worlds import Simulator, load_world
-
-
-def median_us(fn, n: int = 5000) -> float:
-    ts = []
-    for _ in range(n):
-        t = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t)
-    return statistics.median(ts) * 1e6
 
 
 def main() -> None:
@@ -35,12 +25,12 @@ def main() -> None:
     cmd = {"e": 3, "s": 1234, "ms": 32, "cmd": {"motors": motors}}
     rb, cb = encode_message(reply), encode_message(cmd)
     parts = {
-        "encode reply": median_us(lambda: encode_message(reply)),
+        "encode reply": median_us(lambda: encode_message(reply), n=5000),
         "decode + check reply": median_us(lambda: check_reply(
-            decode_message(rb, "k", ("e", "s", "kind")), "k")),
-        "encode command": median_us(lambda: encode_message(cmd)),
+            decode_message(rb, "k", ("e", "s", "kind")), "k"), n=5000),
+        "encode command": median_us(lambda: encode_message(cmd), n=5000),
         "decode + check command": median_us(lambda: check_command(
-            decode_message(cb, "k", ("e", "s")), "k", 32, 10_000)),
+            decode_message(cb, "k", ("e", "s")), "k", 32, 10_000), n=5000),
     }
     print(f"reply {len(rb)} bytes, command {len(cb)} bytes (JSON)")
     for k, v in parts.items():
@@ -51,8 +41,10 @@ def main() -> None:
     except ImportError:
         return
     packed = msgpack.packb(reply)
-    print(f"  msgpack pack reply       {median_us(lambda: msgpack.packb(reply)):6.1f} us")
-    print(f"  msgpack unpack reply     {median_us(lambda: msgpack.unpackb(packed)):6.1f} us")
+    pack, unpack = (median_us(lambda: msgpack.packb(reply), n=5000),
+                    median_us(lambda: msgpack.unpackb(packed), n=5000))
+    print(f"  msgpack pack reply       {pack:6.1f} us")
+    print(f"  msgpack unpack reply     {unpack:6.1f} us")
     sim.close()
 
 
