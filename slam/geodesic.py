@@ -103,11 +103,17 @@ def distance_field(grid: OccupancyGrid, goal_xy, radius: float = 0.0,
     walled in, as in an arena, the field is the whole grid's, at a fraction of its cost
     (``bench/slam_plan_cost.py``)."""
     cell = _cell(grid, goal_xy)
-    wall = blocked(grid, radius)
+    box = _seen_box(grid, cell, radius) if crop else (slice(None), slice(None))
+    return _field(grid, cell, blocked(grid, radius), box, margin, max_sweeps)
+
+
+def _field(grid: OccupancyGrid, cell: tuple[int, int], wall: np.ndarray,
+           box: tuple[slice, slice], margin: float, max_sweeps: int | None = None
+           ) -> np.ndarray:
+    wall = wall.copy()
     wall[cell] = False
     d = np.full(grid.shape, np.inf)
     d[cell] = 0.0
-    box = _seen_box(grid, cell, radius) if crop else (slice(None), slice(None))
     cost = margin_cost(wall[box], grid.resolution, margin) if margin > 0 else None
     d[box] = wavefront(d[box], grid.resolution, wall[box], max_sweeps, cost)
     return d
@@ -126,11 +132,10 @@ class FieldCache:
     def __call__(self, grid: OccupancyGrid, goal_xy) -> np.ndarray:
         cell = _cell(grid, goal_xy)
         box = _seen_box(grid, cell, self.radius)
-        key = (cell, box[0].start, box[0].stop, box[1].start, box[1].stop,
-               blocked(grid, self.radius).tobytes())
+        wall = blocked(grid, self.radius)
+        key = (cell, box[0].start, box[0].stop, box[1].start, box[1].stop, wall.tobytes())
         if self._field is None or key != self._key:
-            self._field = distance_field(grid, goal_xy, self.radius, crop=True,
-                                         margin=self.margin)
+            self._field = _field(grid, cell, wall, box, self.margin)
             self._key = key
         return self._field
 

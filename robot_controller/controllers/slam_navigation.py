@@ -75,20 +75,21 @@ class SlamNavigationController(LidarNavigationController):
             field = self._fields(grid, self.goal)
             way = entry(field, grid, (x, y), self.body_radius)
             if way is not None:
-                phi = -min(self._distance(field, grid, (x, y), way), NO_WAY_M)
                 waypoint = descend(field, grid, way[1:], WAYPOINT_M)
-            way = entry(field, grid, before[:2], self.body_radius)
-            if way is not None:
-                phi_before = -min(self._distance(field, grid, before[:2], way), NO_WAY_M)
+            phi, phi_before = (-min(self._path_distance(field, grid, xy), NO_WAY_M)
+                               for xy in ((x, y), before[:2]))
         return [*sector_minima(ranges, SECTORS, self.lidar.getMaxRange()),
                 float(x), float(y), float(th), phi, phi_before, self.filter.n_eff,
                 *map(float, waypoint)]
 
-    @staticmethod
-    def _distance(field, grid, xy, way) -> float:
-        """From the exact pose where the field reaches it (smooth), else via ``entry``."""
+    def _path_distance(self, field, grid, xy) -> float:
+        """From the exact pose where the field reaches it (smooth), else joining the
+        map's paths within the robot's radius (:func:`slam.geodesic.entry`); inf: no way."""
         d = distance_at(field, grid, xy)
-        return d if np.isfinite(d) else way[0]
+        if np.isfinite(d):
+            return d
+        way = entry(field, grid, xy, self.body_radius)
+        return math.inf if way is None else way[0]
 
     def use_message_data(self, message: list[float]) -> None:
         gas, wheel, gx, gy = message
