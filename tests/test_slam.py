@@ -373,16 +373,20 @@ def test_steering_by_the_path_observation_alone_goes_through_the_gap():
     from supervisor_env.tasks.lidar_navigation import SECTORS
     from supervisor_env.tasks.slam_navigation import SlamNavigationTask
 
-    env = make(SlamNavigationTask, "slam_nav_detour_wall", "single-process",
-               max_episode_steps=800, slam_observation="path")
-    try:
-        obs, _ = env.reset(seed=100)
-        for _ in range(800):  # turn towards the observed bearing, drive when facing it
-            b = float(obs[SECTORS + 1])
-            obs, _, term, trunc, info = env.step(np.array(
-                [0.5 if abs(b) < 0.25 else 0.0, np.clip(3 * b, -1, 1)], np.float32))
-            if term or trunc:
-                break
-        assert info["success"] and not info["collision"], info
-    finally:
-        env.close()
+    outcome = {}
+    for mode in ("path", "simulator"):
+        env = make(SlamNavigationTask, "slam_nav_detour_wall", "single-process",
+                   max_episode_steps=800, slam_observation=mode)
+        try:
+            obs, _ = env.reset(seed=100)
+            for _ in range(800):  # turn towards the observed bearing, drive when facing it
+                b = float(obs[SECTORS + 1])
+                obs, _, term, trunc, info = env.step(np.array(
+                    [0.5 if abs(b) < 0.25 else 0.0, np.clip(3 * b, -1, 1)], np.float32))
+                if term or trunc:
+                    break
+            outcome[mode] = info
+        finally:
+            env.close()
+    assert outcome["path"]["success"] and not outcome["path"]["collision"], outcome["path"]
+    assert not outcome["simulator"]["success"]  # the straight line leads into the wall
