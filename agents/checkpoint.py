@@ -3,7 +3,8 @@
 ``<dir>/checkpoints/step_<N>.pt`` is written to a temporary file, flushed to disk and
 renamed into place; only then is ``latest.json`` (also replaced atomically) pointed at
 it. The newest ``keep`` checkpoints are kept. :func:`resume_point` falls back to the
-newest loadable one when the latest is damaged, and says so.
+newest loadable one when the latest is damaged, and says so. ``best.pt`` holds the policy
+of the best periodic evaluation so far (networks only: it evaluates, it does not resume).
 """
 
 from __future__ import annotations
@@ -43,6 +44,18 @@ def save_checkpoint(run_dir: Path, step: int, state: dict, keep: int = 2) -> Pat
                   lambda f: f.write(json.dumps({"file": path.name, "step": step}).encode()))
     for old in sorted(ckdir.glob("step_*.pt"))[:-keep]:
         old.unlink(missing_ok=True)
+    return path
+
+
+BEST = "best.pt"
+
+
+def save_best(run_dir: Path, state: dict) -> Path:
+    """Write ``state`` (a policy and the evaluation that chose it) as the run's best."""
+    ckdir = Path(run_dir) / "checkpoints"
+    ckdir.mkdir(parents=True, exist_ok=True)
+    path = ckdir / BEST
+    _atomic_write(path, lambda f: torch.save(state, f))
     return path
 
 

@@ -22,7 +22,7 @@ import numpy as np
 import torch
 
 from agents.buffer import ReplayBuffer
-from agents.checkpoint import clean_stale, resume_point, save_checkpoint
+from agents.checkpoint import clean_stale, resume_point, save_best, save_checkpoint
 from agents.ddpg import DDPG
 from agents.evaluate import evaluate, train_seed
 from agents.lock import RunLock
@@ -58,6 +58,15 @@ class TrainConfig:
         return cls(**d)
 
 
+def _better(ev: dict, best: dict | None) -> bool:
+    """Whether evaluation ``ev`` beats ``best``: more successes, then fewer collisions, then
+    a higher mean return (SB3's EvalCallback keeps the best mean return alone; here the
+    outcome a user asks for comes first)."""
+    def key(e: dict) -> tuple:
+        return e["success_rate"], -e["collision_rate"], e["mean_return"]
+    return best is None or key(ev) > key(best)
+
+
 class Trainer:
     def __init__(self, env_fn: Callable, run_dir: Path, ddpg: DDPGConfig, train: TrainConfig,
                  eval_env_fn: Callable | None = None, progress: bool = True):
@@ -73,6 +82,7 @@ class Trainer:
         self.recent = deque(maxlen=20)  # (return, success) of the last episodes
         self.losses: dict[str, list[float]] = {}
         self.last_eval: dict | None = None
+        self.best_eval: dict | None = None  # the evaluation whose policy is in best.pt
 
     # --- set-up ----------------------------------------------------------------------
     def _build(self) -> None:
@@ -99,6 +109,7 @@ class Trainer:
                 "ep_actions": np.array(self.ep_actions, np.float32), "obs": self.obs,
                 "pending": [(o, a, r) for o, a, r in self.pending],
                 "recent": list(self.recent), "last_eval": self.last_eval,
+                "best_eval": self.best_eval,
                 "losses": {k: list(v) for k, v in self.losses.items()}}
 
     def _load(self, ck: dict) -> None:
@@ -112,6 +123,7 @@ class Trainer:
         self.pending = deque(tuple(p) for p in ck.get("pending", ()))
         self.recent.extend(tuple(r) for r in ck["recent"])
         self.last_eval = ck["last_eval"]
+        self.best_eval = ck.get("best_eval")
         self.losses = {k: list(v) for k, v in ck["losses"].items()}
 
     def _start_episode(self, replay: list | None = None) -> None:
@@ -179,7 +191,8 @@ class Trainer:
         if self.progress:
             print(file=sys.stderr)
         return {"steps": self.step, "episodes": self.episode, "interrupted": interrupted,
-                "wall_s": time.monotonic() - t0, "last_eval": self.last_eval}
+                "wall_s": time.monotonic() - t0, "last_eval": self.last_eval,
+                "best_eval": self.best_eval}
 
     def finished(self) -> bool:
         tc = self.tc
@@ -260,6 +273,11 @@ class Trainer:
                 self.eval_env = self.eval_env_fn()
             self.last_eval = evaluate(self.agent.act, self.eval_env, tc.eval_episodes, tc.seed)
             self.metrics.log("eval", step, **self.last_eval)
+            if _better(self.last_eval, self.best_eval):
+                self.best_eval = {**self.last_eval, "step": step}
+                save_best(self.run_dir, {"format": 1, "step": step, "eval": self.best_eval,
+                                         "ddpg": dataclasses.asdict(self.cfg),
+                                         "agent": self.agent.state_dict()})
         if self._due(tc.checkpoint_every, prev) or self.finished():
             self.save()
         if self.progress and (self._due(200, prev) or self.finished()):

@@ -86,3 +86,57 @@ def test_a_run_killed_after_a_checkpoint_resumes_with_every_metrics_row(tmp_path
     Trainer(Corridor, tmp_path / "cut", cfg, tc, progress=False).run(resume=True)
     assert read_metrics(tmp_path / "cut") == read_metrics(tmp_path / "whole")
     assert any(r["kind"] == "eval" and r["step"] == 200 for r in read_metrics(tmp_path / "cut"))
+
+
+class Graded(Corridor):
+    """The corridor with a return that grades every policy: minus the distance to x = 0.5."""
+
+    def step(self, action):
+        obs, _, done, trunc, info = super().step(action)
+        return obs, -abs(self.x - 0.5), done, trunc, info
+
+
+def test_better_evaluation_ranks_success_then_collision_then_return():
+    from agents.train import _better
+
+    def ev(s, c, r):
+        return {"success_rate": s, "collision_rate": c, "mean_return": r}
+    assert _better(ev(0, 1, -9), None)
+    assert _better(ev(0.5, 0.5, -9), ev(0.4, 0, 9))
+    assert _better(ev(0.5, 0.1, -9), ev(0.5, 0.2, 9))
+    assert _better(ev(0.5, 0.1, 2), ev(0.5, 0.1, 1))
+    assert not _better(ev(0.5, 0.1, 1), ev(0.5, 0.1, 1))  # the earlier of equals stays
+
+
+def test_best_checkpoint_holds_the_policy_of_the_best_evaluation(tmp_path):
+    """best.pt is written at the evaluation with the most successes, then the fewest
+    collisions, then the highest mean return (the earliest of equals); it survives a
+    resume, and its policy evaluates to the same figures."""
+    from agents.checkpoint import BEST
+    from agents.ddpg import DDPG
+    from agents.evaluate import evaluate
+
+    cfg = SMALL.replace(warmup_steps=60)
+    tc = TrainConfig(1200, seed=1, eval_every=100, eval_episodes=4, checkpoint_every=100)
+    summary = Trainer(Graded, tmp_path / "whole", cfg, tc, progress=False).run()
+    evals = [r for r in read_metrics(tmp_path / "whole") if r["kind"] == "eval"]
+    keys = [(r["success_rate"], -r["collision_rate"], r["mean_return"]) for r in evals]
+    assert keys.index(max(keys)) not in (0, len(keys) - 1), keys  # not the first or last
+    first_best = evals[keys.index(max(keys))]
+    ck = load_checkpoint(tmp_path / "whole" / "checkpoints" / BEST)
+    assert ck["step"] == first_best["step"] == summary["best_eval"]["step"]
+    assert ck["eval"]["mean_return"] == first_best["mean_return"]
+    agent = DDPG(Graded.observation_space, Graded.action_space, cfg)
+    agent.load_state_dict(ck["agent"])
+    again = evaluate(agent.act, Graded(), tc.eval_episodes, tc.seed)
+    assert again["success_rate"] == first_best["success_rate"]
+    assert again["mean_return"] == pytest.approx(first_best["mean_return"])
+
+    Trainer(Graded, tmp_path / "split", cfg, TrainConfig(
+        650, seed=1, eval_every=100, eval_episodes=4, checkpoint_every=100),
+        progress=False).run()
+    Trainer(Graded, tmp_path / "split", cfg, tc, progress=False).run(resume=True)
+    ck2 = load_checkpoint(tmp_path / "split" / "checkpoints" / BEST)
+    assert ck2["step"] == ck["step"]
+    for k in ck["agent"]["actor"]:
+        assert torch.equal(ck["agent"]["actor"][k], ck2["agent"]["actor"][k]), k

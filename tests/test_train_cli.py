@@ -63,6 +63,22 @@ def test_eval_json_keys(run, capsys):
         "timeout_rate"] <= 1.0 + 1e-9
 
 
+def test_eval_of_the_best_checkpoint(run, tmp_path, capsys):
+    """``--checkpoint best``: the policy of the best periodic evaluation, or a clear error
+    for a run that had none."""
+    assert main(["eval", "--run", str(run), "--checkpoint", "best", "--episodes", "1",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["checkpoint"].endswith("best.pt") and out["trained_steps"] in (200, 400)
+    bare = tmp_path / "bare"
+    assert main(["train", "--world", "nav_random_empty", "--steps", "60", "--warmup", "60",
+                 "--eval-every", "0", "--scheme", "single-process", "--quiet",
+                 "--out", str(bare)]) == 0
+    capsys.readouterr()
+    assert main(["eval", "--run", str(bare), "--checkpoint", "best"]) == 2
+    assert "no best.pt" in capsys.readouterr().err
+
+
 def test_plot_and_render(run, tmp_path):
     png, gif = tmp_path / "curves.png", tmp_path / "episode.gif"
     assert main(["plot", "--run", str(run), "--out", str(png)]) == 0

@@ -181,6 +181,11 @@ def _cmd_train(args: argparse.Namespace) -> int:
     print(f"zenbots train: {state} at step {summary['steps']} ({summary['episodes']} "
           f"episodes, {summary['wall_s']:.0f} s); resume with: zenbots train --resume "
           f"{run_dir}", file=sys.stderr)
+    best = summary.get("best_eval")
+    if best:
+        print(f"zenbots train: best evaluation {best['success_rate']:.0%} success, "
+              f"{best['collision_rate']:.0%} collision at step {best['step']}; evaluate it "
+              f"with: zenbots eval --run {run_dir} --checkpoint best", file=sys.stderr)
     return 130 if summary["interrupted"] else 0
 
 
@@ -371,7 +376,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the env's step limit (default: the run's)")
     e.add_argument("--world", help="evaluate in another world")
     e.add_argument("--scheme", choices=("two-process", "single-process"))
-    e.add_argument("--checkpoint", help="a checkpoint file (default: the latest)")
+    e.add_argument("--checkpoint", help="a checkpoint file, or 'best' for the policy of "
+                   "the best periodic evaluation (default: the latest)")
     e.add_argument("--json", action="store_true")
     e.set_defaults(func=_cmd_eval)
 
@@ -380,7 +386,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--out", required=True, help="the .gif to write")
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--world")
-    g.add_argument("--checkpoint")
+    g.add_argument("--checkpoint", help="as for eval: a file, or 'best'")
     g.set_defaults(func=_cmd_render)
 
     q = sub.add_parser("plot", help="learning curves of a run as a PNG")

@@ -96,13 +96,20 @@ class RunSpec:
 
 
 def load_agent(run_dir: Path, env, checkpoint: str | Path | None = None):
-    """The run's DDPG agent at ``checkpoint`` (default: the latest): ``(agent, path,
-    step)``. Its settings come from run.json; a checkpoint that disagrees is refused."""
-    from agents.checkpoint import latest_checkpoint, load_checkpoint
+    """The run's DDPG agent at ``checkpoint`` (default: the latest; ``"best"``: the best
+    periodic evaluation's): ``(agent, path, step)``. Its settings come from run.json; a
+    checkpoint that disagrees is refused."""
+    from agents.checkpoint import BEST, latest_checkpoint, load_checkpoint
     from agents.ddpg import DDPG
 
     spec = RunSpec.load(run_dir)
-    path = Path(checkpoint) if checkpoint else latest_checkpoint(run_dir)
+    if checkpoint == "best":
+        path = Path(run_dir) / "checkpoints" / BEST
+        if not path.is_file():
+            raise FileNotFoundError(f"{run_dir}: no {BEST} (it is written by the periodic "
+                                    "evaluations of a run trained with --eval-every > 0)")
+    else:
+        path = Path(checkpoint) if checkpoint else latest_checkpoint(run_dir)
     ck = load_checkpoint(path)
     cfg = spec.ddpg_config()
     if dataclasses.asdict(cfg) != dataclasses.asdict(type(cfg).from_dict(ck["ddpg"])):
