@@ -109,6 +109,25 @@ def test_collision_terminates_with_minus_ten():
     assert terminated and info["collision"] and r == -10.0
 
 
+def test_collision_cost_sets_the_reward_of_a_crash():
+    rewards = {}
+    for cost in (None, 100.0, 0):
+        env = nav_single("nav_fixed_obstacles", reward="progress_time", clearance=0.4,
+                         **({} if cost is None else {"collision_cost": cost}))
+        env.reset(seed=0)
+        for _ in range(600):
+            _, r, terminated, truncated, info = env.step(np.array([1.0, 0.0], np.float32))
+            if terminated or truncated:
+                break
+        env.close()
+        assert info["collision"]
+        rewards[cost] = r
+    assert rewards == {None: -10.0, 100.0: -100.0, 0: 0.0}
+    for bad in (-1.0, float("nan"), "high"):
+        with pytest.raises(ValueError, match="collision_cost=.*expected a cost >= 0"):
+            nav_single("nav_fixed_empty", collision_cost=bad)
+
+
 def test_truncation_at_the_step_limit():
     env = nav_single("nav_fixed_empty", max_episode_steps=5)
     env.reset(seed=0)

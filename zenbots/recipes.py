@@ -35,6 +35,9 @@ RECIPES: dict[str, dict] = {
     # tuned's task options): the map's potential shapes the reward, or does not
     "slam": {"preset": "tuned", "env": {"slam_shaping": 1.0}},
     "slam-shaping": {"preset": "tuned", "env": {"slam_shaping": 0.0}},
+    # slam with a crash costing 100 instead of 10: about the progress a detour risks
+    "slam+collision_cost": {"preset": "tuned", "env": {"slam_shaping": 1.0,
+                                                       "collision_cost": 100.0}},
     # the same two, observing the map's way to the goal (its length and the bearing of
     # its waypoint, from the SLAM pose) instead of the simulator's straight line
     "slam+path_obs": {"preset": "tuned", "env": {"slam_shaping": 1.0,

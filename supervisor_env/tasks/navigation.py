@@ -158,7 +158,12 @@ class NavigationTask(Task):
     def __init__(self, *, threshold: float = 0.05, reward: str = "seed",
                  clearance: float = 0.0, ir_obs: str = "raw", clearance_from: str = "ir",
                  smooth: float = 0.0, terminate_on_collision: bool = True,
-                 reverse: bool = True, drive: str = "gas_wheel", target_obs: str = "zenbots"):
+                 reverse: bool = True, drive: str = "gas_wheel", target_obs: str = "zenbots",
+                 collision_cost: float | None = None):
+        """``collision_cost``: the reward of a step in collision is minus this (default:
+        the reward preset's, 10; a larger one makes a crash on the way cost more than
+        the progress it risked). The other options are described in the module
+        docstring."""
         if reward not in REWARDS:
             raise ValueError(f"reward={reward!r}: expected one of {', '.join(REWARDS)}")
         if ir_obs not in IR_OBS:
@@ -177,6 +182,12 @@ class NavigationTask(Task):
                              f"{', '.join(CLEARANCE_FROM)}")
         if not (math.isfinite(smooth) and smooth >= 0):
             raise ValueError(f"smooth={smooth}: expected a weight >= 0 (0: off)")
+        if collision_cost is not None and not (
+                isinstance(collision_cost, (int, float)) and math.isfinite(collision_cost)
+                and collision_cost >= 0):
+            raise ValueError(f"collision_cost={collision_cost!r}: expected a cost >= 0 "
+                             "(the reward of a step in collision is minus it)")
+        self.collision_cost = None if collision_cost is None else float(collision_cost)
         self.threshold, self.reward_name = float(threshold), reward
         self.reward_fn, self.ir_obs = REWARDS[reward], IR_OBS[ir_obs]
         self.clearance, self.clearance_from = float(clearance), clearance_from
@@ -255,7 +266,9 @@ class NavigationTask(Task):
     def reward(self, s: StepState) -> float:
         """The reward preset's value, minus ``clearance * proximity`` (the clearance
         term: a cost per step for running inside the safety margin of an obstacle) and the
-        smoothness term."""
+        smoothness term; a step in collision is worth ``-collision_cost`` if set."""
+        if s.collided and self.collision_cost is not None:
+            return -self.collision_cost
         r = self.reward_fn(s)
         if self.clearance and not s.collided:
             r -= self.clearance * s.proximity
