@@ -304,6 +304,35 @@ def test_slam_shaping_pays_the_progress_along_the_map_path_instead_of_the_line()
         SlamNavigationTask(slam_shaping=1.0, reward="seed")
 
 
+def test_the_detour_potential_pays_the_true_target_where_the_map_goal_is_off():
+    """The SLAM frame a few cm off: at the map's goal the path potential pays the robot
+    for staying there, the detour potential for the last centimetres to the true target;
+    at a wall both pay the way round."""
+    from dataclasses import replace
+
+    from supervisor_env.tasks.navigation import StepState
+    from supervisor_env.tasks.slam_navigation import SlamNavigationTask, SlamStepState
+
+    path = SlamNavigationTask(slam_shaping=1.0)
+    detour = SlamNavigationTask(slam_shaping=1.0, slam_potential="detour")
+    # the map's goal at (1, 0); the robot there by its SLAM pose, 8 cm short by the truth;
+    # it drives 1 cm on: past the map's goal, nearer the target
+    nav = StepState(0.07, 0.08, False, False, steps=40)
+    s = SlamStepState(nav, -0.01, 0.0, (1.01, 0.0, 0.0), 30.0, (1.0, 0.0), (1.0, 0.0),
+                      pose_before=(1.0, 0.0, 0.0))
+    assert path.reward(s) == pytest.approx(-1.0 - 0.01)
+    assert detour.reward(s) == pytest.approx(1.0 - 0.01)
+    # at the wall, no SLAM error: 1 cm further in a line, 10 cm nearer round the wall
+    wall = SlamStepState(replace(nav, distance=1.01, previous_distance=1.0), -1.9, -2.0,
+                         (0.0, -0.01, 0.0), 30.0, (1.0, 0.0), (0.0, 0.0),
+                         pose_before=(0.0, 0.0, 0.0))
+    wall = replace(wall, nav=replace(wall.nav, distance=math.hypot(1.0, 0.01)))
+    assert detour.reward(wall) == pytest.approx(path.reward(wall)) == pytest.approx(
+        10.0 - 0.01)
+    with pytest.raises(ValueError, match="slam_potential='map'"):
+        SlamNavigationTask(slam_potential="map")
+
+
 def test_potential_shaping_telescopes_on_a_closed_loop():
     from supervisor_env.shaping import shaping
 

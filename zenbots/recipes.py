@@ -35,6 +35,10 @@ RECIPES: dict[str, dict] = {
     # tuned's task options): the map's potential shapes the reward, or does not
     "slam": {"preset": "tuned", "env": {"slam_shaping": 1.0}},
     "slam-shaping": {"preset": "tuned", "env": {"slam_shaping": 0.0}},
+    # the map's detour added to the true straight line (slam_potential="detour"), so an
+    # offset between the SLAM frame and the world does not move the goal near the target
+    "slam_detour": {"preset": "tuned", "env": {"slam_shaping": 1.0,
+                                               "slam_potential": "detour"}},
     # slam with a crash costing 100 instead of 10: about the progress a detour risks
     "slam+collision_cost": {"preset": "tuned", "env": {"slam_shaping": 1.0,
                                                        "collision_cost": 100.0}},
