@@ -98,28 +98,29 @@ def test_driving_straight_reaches_the_target_with_the_seed_reward(nav):
     assert 200 < info["episode_steps"] < 320  # ~0.94 m at 0.128 m/s = 230 steps
 
 
-def test_collision_terminates_with_minus_ten():
-    env = nav_single("nav_fixed_obstacles")
+def _drive_into_the_box(**options):
+    """Full gas straight ahead on row 3 until the episode ends: its last reward, whether it
+    terminated, its info."""
+    env = nav_single("nav_fixed_obstacles", **options)
     env.reset(seed=0)
     for _ in range(600):
         _, r, terminated, truncated, info = env.step(np.array([1.0, 0.0], np.float32))
         if terminated or truncated:
             break
     env.close()
+    return r, terminated, info
+
+
+def test_collision_terminates_with_minus_ten():
+    r, terminated, info = _drive_into_the_box()
     assert terminated and info["collision"] and r == -10.0
 
 
 def test_collision_cost_sets_the_reward_of_a_crash():
     rewards = {}
     for cost in (None, 100.0, 0):
-        env = nav_single("nav_fixed_obstacles", reward="progress_time", clearance=0.4,
-                         **({} if cost is None else {"collision_cost": cost}))
-        env.reset(seed=0)
-        for _ in range(600):
-            _, r, terminated, truncated, info = env.step(np.array([1.0, 0.0], np.float32))
-            if terminated or truncated:
-                break
-        env.close()
+        r, _, info = _drive_into_the_box(reward="progress_time", clearance=0.4, **(
+            {} if cost is None else {"collision_cost": cost}))
         assert info["collision"]
         rewards[cost] = r
     assert rewards == {None: -10.0, 100.0: -100.0, 0: 0.0}
