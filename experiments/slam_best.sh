@@ -2,7 +2,8 @@
 # The SLAM-shaped policies on the test episodes (issue 18): each run trains 60,000 steps
 # (tuned preset), evaluates 20 validation episodes every 5,000 steps and keeps the best
 # evaluation's policy (checkpoints/best.pt); then the best and the final policy each play
-# the 100 test episodes (eval seed 1). One lane, runs one after the other.
+# the 100 test episodes (eval seed 1; POLICIES=best: the best alone). One lane, one run
+# after the other.
 # Usage: experiments/slam_best.sh WORLD:RECIPE:SEED ...
 # Results: docs/results/slam_best.jsonl, one line per policy; runs in runs/slam_best.
 set -euo pipefail
@@ -20,7 +21,7 @@ for spec in "$@"; do
         --eval-every 5000 --eval-episodes 20 --scheme single-process --quiet --out "$run"
     fi
   fi
-  for ck in best latest; do
+  for ck in ${POLICIES:-best latest}; do
     arg=(); [ "$ck" = best ] && arg=(--checkpoint best)
     $z eval --run "$run" "${arg[@]}" --episodes ${EPISODES:-100} --seed 1 --scheme single-process \
       --json | .venv/bin/python -c "import json, sys; print(json.dumps({'world': '$world', \
