@@ -5,7 +5,8 @@
 # the 100 test episodes (eval seed 1; POLICIES=best: the best alone). One lane, one run
 # after the other.
 # Usage: experiments/slam_best.sh WORLD:RECIPE:SEED ...
-# Results: docs/results/slam_best.jsonl, one line per policy; runs in runs/slam_best.
+# Results: docs/results/slam_best.jsonl, one line per policy with the run's validation curve
+# ([step, success, collision, timeout] per evaluation); runs in runs/slam_best.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 z=.venv/bin/zenbots
@@ -24,7 +25,11 @@ for spec in "$@"; do
   for ck in ${POLICIES:-best latest}; do
     arg=(); [ "$ck" = best ] && arg=(--checkpoint best)
     $z eval --run "$run" "${arg[@]}" --episodes ${EPISODES:-100} --seed 1 --scheme single-process \
-      --json | .venv/bin/python -c "import json, sys; print(json.dumps({'world': '$world', \
-'recipe': '$recipe', 'seed': $seed, 'policy': '$ck', **json.load(sys.stdin)}))" >> "$out"
+      --json | .venv/bin/python -c "import json, sys
+from agents.metrics import read_metrics
+curve = [[r['step'], r['success_rate'], r['collision_rate'], r['timeout_rate']]
+         for r in read_metrics('$run') if r['kind'] == 'eval']  # the validation curve
+print(json.dumps({'world': '$world', 'recipe': '$recipe', 'seed': $seed, 'policy': '$ck',
+                  **json.load(sys.stdin), 'validation': curve}))" >> "$out"
   done
 done
