@@ -117,7 +117,10 @@ def test_train_with_a_recipe_records_its_task_options(tmp_path, capsys):
     assert "--recipe 'sb3_td3': expected one of seed, seed_literal, tuned," in err
 
 
-def test_ctrl_c_saves_stops_the_robot_and_resumes(tmp_path):
+@pytest.mark.parametrize("how", ["ctrl-c", "kill"])
+def test_ctrl_c_saves_stops_the_robot_and_resumes(tmp_path, how):
+    """Ctrl-C (SIGINT to the whole group) or ``kill PID`` (SIGTERM to the trainer alone)
+    saves a checkpoint, stops the robot's process and resumes from it."""
     out = tmp_path / "interrupted"
     cmd = [sys.executable, "-m", "zenbots", "train", *SHORT[:-1], "--steps", "100000",
            "--eval-every", "0", "--out", str(out)]
@@ -126,7 +129,10 @@ def test_ctrl_c_saves_stops_the_robot_and_resumes(tmp_path):
         for line in proc.stderr:  # progress lines
             if line.startswith("step 400/"):
                 break
-        os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole group
+        if how == "ctrl-c":
+            os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the group
+        else:
+            os.kill(proc.pid, signal.SIGTERM)
         _, err = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import signal
 import sys
 import traceback
 from pathlib import Path
@@ -105,6 +107,24 @@ FIXED_ON_RESUME = ("world", "scheme", "preset", "recipe", "seed", "out", "eval_e
                    "reward", "warmup", "envs", "utd")
 
 
+@contextlib.contextmanager
+def _term_as_interrupt():
+    """Within the block, SIGTERM raises KeyboardInterrupt in the main thread, so a run
+    stopped by ``kill`` (or by a scheduler) saves its checkpoint as a Ctrl-C does; a
+    background job started by a non-interactive shell ignores SIGINT."""
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+    try:
+        old = signal.signal(signal.SIGTERM, interrupt)
+    except ValueError:  # not the main thread: leave SIGTERM alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
 def _cmd_train(args: argparse.Namespace) -> int:
     from agents.train import Trainer
     from zenbots.runs import RunSpec
@@ -174,8 +194,9 @@ def _cmd_train(args: argparse.Namespace) -> int:
         budget += f", {tc.num_envs} envs, {trainer.utd:g} updates per env step"
     print(f"zenbots train: {spec.world} ({spec.scheme}), {spec.recipe or spec.preset}, seed "
           f"{tc.seed}, {budget} -> {run_dir}", file=sys.stderr)
-    summary = trainer.run(resume=bool(args.resume), checkpoint=args.checkpoint,
-                          on_ready=lambda: spec.save(run_dir))
+    with _term_as_interrupt():  # `kill PID` saves and stops, as Ctrl-C does
+        summary = trainer.run(resume=bool(args.resume), checkpoint=args.checkpoint,
+                              on_ready=lambda: spec.save(run_dir))
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     state = "interrupted, checkpoint saved" if summary["interrupted"] else "done"
     print(f"zenbots train: {state} at step {summary['steps']} ({summary['episodes']} "
