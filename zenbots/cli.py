@@ -109,9 +109,9 @@ FIXED_ON_RESUME = ("world", "scheme", "preset", "recipe", "seed", "out", "eval_e
 
 @contextlib.contextmanager
 def _term_as_interrupt():
-    """Within the block, SIGTERM raises KeyboardInterrupt in the main thread, so a run
-    stopped by ``kill`` (or by a scheduler) saves its checkpoint as a Ctrl-C does; a
-    background job started by a non-interactive shell ignores SIGINT."""
+    """Within the block, SIGTERM raises KeyboardInterrupt in the main thread, so a command
+    stopped by ``kill`` (or by a scheduler) ends as on Ctrl-C: a training run saves its
+    checkpoint. A background job started by a non-interactive shell ignores SIGINT."""
     def interrupt(signum, frame):
         raise KeyboardInterrupt
     try:
@@ -194,9 +194,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
         budget += f", {tc.num_envs} envs, {trainer.utd:g} updates per env step"
     print(f"zenbots train: {spec.world} ({spec.scheme}), {spec.recipe or spec.preset}, seed "
           f"{tc.seed}, {budget} -> {run_dir}", file=sys.stderr)
-    with _term_as_interrupt():  # `kill PID` saves and stops, as Ctrl-C does
-        summary = trainer.run(resume=bool(args.resume), checkpoint=args.checkpoint,
-                              on_ready=lambda: spec.save(run_dir))
+    summary = trainer.run(resume=bool(args.resume), checkpoint=args.checkpoint,
+                          on_ready=lambda: spec.save(run_dir))
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     state = "interrupted, checkpoint saved" if summary["interrupted"] else "done"
     print(f"zenbots train: {state} at step {summary['steps']} ({summary['episodes']} "
@@ -452,7 +451,11 @@ OWN_PARSERS = {"table2": "zenbots.table2", "time-to-success": "zenbots.time_to_s
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
+    with _term_as_interrupt():  # `kill PID` stops every command as Ctrl-C does
+        return _main(sys.argv[1:] if argv is None else argv)
+
+
+def _main(argv: list[str]) -> int:
     own = OWN_PARSERS.get(argv[0]) if argv else None
     if own is not None:  # a command with a parser of its own (many options)
         import importlib
