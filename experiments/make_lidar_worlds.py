@@ -38,6 +38,8 @@ def scaled(d: dict, path: str = "") -> dict:
             out[k] = HEIGHT
         else:
             out[k] = v
+    if path == "obstacle" and out.get("shape") == "cylinder":
+        out["height"] = HEIGHT  # a cylinder given no height is 10 cm: under the lidar
     return out
 
 

@@ -168,3 +168,25 @@ def test_bundled_worlds_name_a_controller_a_registered_task_and_a_supervisor():
         assert hasattr(importlib.import_module(w.supervisor_controller), "main"), w.name
         assert not any(str(ref).startswith("examples") for ref in
                        (w.robots[0].controller, w.task, w.supervisor_controller)), w.name
+
+
+def test_the_bundled_lidars_see_every_wall_and_obstacle():
+    """A planar lidar only sees what reaches above its beam plane; an obstacle below it is
+    invisible to the robot's SLAM, and the map shows a way through it."""
+    checked = 0
+    for path in bundled_worlds():
+        w = load_world(path)
+        for r in w.robots:
+            mounts = [d.position[2] for d in r.devices if d.kind == "Lidar"]
+            mounts += [r.lidar.height] if r.lidar else []
+            for z in mounts:
+                checked += 1
+                tall = [(o.def_name, o.height) for o in w.obstacles]
+                if w.arena.walls:
+                    tall.append(("arena walls", w.arena.wall_height))
+                gen = w.randomization.obstacles
+                if gen is not None and gen.count is not None:
+                    tall.append(("generated obstacles", gen.height))
+                low = [(n, h) for n, h in tall if h <= z]
+                assert not low, f"{w.name}: lidar at {z} m is above {low}"
+    assert checked >= 9  # slam_room, lidar_nav and the eight slam_nav_* worlds
