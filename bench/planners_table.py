@@ -14,6 +14,14 @@ from pathlib import Path
 R = Path(__file__).resolve().parents[1] / "docs" / "results"
 
 
+def write_keeping_prose(path: Path, table: list[str]) -> None:
+    """Write the generated head and table, keeping the file's hand-written sections (from
+    its first ``## `` heading on)."""
+    old = path.read_text().splitlines() if path.exists() else []
+    rest = next((old[i:] for i, line in enumerate(old) if line.startswith("## ")), [])
+    path.write_text("\n".join(table + ([""] + rest if rest else [])) + "\n")
+
+
 def pct(v):
     return "–" if v is None else f"{100 * v:.0f} %"
 
@@ -59,7 +67,7 @@ def main() -> int:
             prs = [r["path_ratio"] for r in ref if r.get("path_ratio")]
             pr = f"{sum(prs) / len(prs):.2f}" if prs else "–"
             out.append(f"| {w} | **tuned DDPG** | {pct(s)} | {pct(c)} | {pct(t)} | {pr} | – | – |")
-    (R / "planners.md").write_text("\n".join(out) + "\n")
+    write_keeping_prose(R / "planners.md", out)
     print("\n".join(out))
     return 0
 
@@ -87,7 +95,7 @@ def slam_table() -> int:
         out.append(f"| {r['world']} | {r['planner']} | {pct(r['success_rate'])} | "
                    f"{pct(r['collision_rate'])} | {pct(r['timeout_rate'])} | {pr} | {st} | "
                    f"{ms} |")
-    (R / "planners_slam.md").write_text("\n".join(out) + "\n")
+    write_keeping_prose(R / "planners_slam.md", out)
     print("\n".join(out))
     return 0
 

@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 KEYS = ("raw_step_us", "single_process_step_us", "two_process_step_us",
         "two_process_no_auth_step_us", "zenoh_rtt_us",
@@ -28,3 +29,17 @@ def test_bench_quick_json(tmp_path):
     assert len(result["targets"]) == 5 and result["machine"]["cores"] >= 1
     # sanity between figures: a step over zenoh costs more than one without it
     assert result["two_process_step_us"]["median"] > result["single_process_step_us"]["median"]
+
+
+def test_a_regenerated_results_table_keeps_the_hand_written_sections(tmp_path):
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+    try:
+        from planners_table import write_keeping_prose
+    finally:
+        sys.path.pop(0)
+    md = tmp_path / "t.md"
+    write_keeping_prose(md, ["# T", "", "| a |", "|---|", "| 1 |"])  # a new file
+    assert md.read_text() == "# T\n\n| a |\n|---|\n| 1 |\n"
+    md.write_text(md.read_text() + "\n## Notes\n\nwritten by hand\n")
+    write_keeping_prose(md, ["# T", "", "| a |", "|---|", "| 2 |"])
+    assert md.read_text() == "# T\n\n| a |\n|---|\n| 2 |\n\n## Notes\n\nwritten by hand\n"
