@@ -52,3 +52,12 @@ def test_console_entry_point_runs():
     from worlds import bundled_worlds
 
     assert len(json.loads(out)) == len(bundled_worlds())
+
+
+@pytest.mark.parametrize("command", ["table2", "time-to-success", "plan", "slam"])
+def test_a_commands_help_gives_its_whole_first_sentence(command, capsys):
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    text = capsys.readouterr().out
+    summary = " ".join(text.split("\n\n")[1].split())  # after the usage, before options
+    assert summary.endswith("."), summary
