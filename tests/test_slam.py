@@ -171,6 +171,23 @@ def test_zenbots_slam_scores_against_the_ground_truth(tmp_path, capsys):
     assert Image.open(gif).n_frames == 6  # one frame every 25 steps
 
 
+def test_the_wanderer_keeps_turning_one_way_until_the_way_ahead_is_clear():
+    from zenbots.slam_eval import wander
+
+    n = 180  # beam k looks at pi - 2 pi k / n: ahead at n / 2, left at n / 4, right 3n / 4
+    scan = np.full(n, 2.0)
+    assert wander(scan, 0.0) == 0.0  # clear: drive on
+    scan[n // 2 - 5: n // 2 + 5] = 0.2  # a wall ahead, more room on the left
+    scan[3 * n // 4 - 10: 3 * n // 4 + 10] = 1.0
+    assert wander(scan, 0.0) == 1.0
+    turned = np.full(n, 2.0)  # part way round a corner: now the right has more room
+    turned[n // 2 - 5: n // 2 + 5] = 0.2
+    turned[n // 4 - 10: n // 4 + 10] = 1.0
+    assert wander(turned, 0.0) == -1.0  # a fresh choice would turn back
+    assert wander(turned, 1.0) == 1.0  # it keeps its side, not back and forth
+    assert wander(np.full(n, 2.0), 1.0) == 0.0  # clear again: drive, and choose afresh
+
+
 def test_slam_on_a_world_without_a_lidar_names_what_to_add(capsys):
     from zenbots.cli import main
 

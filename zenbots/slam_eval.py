@@ -4,9 +4,10 @@ simulator's ground truth.
     zenbots slam --world slam_room [--steps 1875] [--seed 0] [--particles 30] --json
         [--png map.png] [--gif growing.gif]
 
-The robot wanders (forward, turning away from what its lidar sees ahead); each control
-step the filter gets the wheel encoders' increments and the scan, nothing privileged. The
-filter's frame is the robot's start pose; the scores bring the truth into it:
+The robot wanders (forward; turning on the spot, the way with more room, while its lidar
+sees something ahead); each control step the filter gets the wheel encoders' increments
+and the scan, nothing privileged. The filter's frame is the robot's start pose; the
+scores bring the truth into it:
 
 - ``ate_m``: RMSE of the estimated positions (``odometry_ate_m``: of the wheel odometry
   alone, for comparison); ``heading_err_deg``: RMS heading error;
@@ -39,6 +40,22 @@ def _need(world, robot) -> None:
                          f"devices {', '.join(map(repr, missing))} for SLAM; add a "
                          "[[robot.device]] with type = 'lidar' (and 'position_sensor' on "
                          f"each wheel joint) in {world.path or 'the world file'}")
+
+
+def wander(ranges: np.ndarray, turn: float, near: float = 0.35) -> float:
+    """The wandering robot's next move from its scan (beam ``k`` of ``n`` looks at
+    ``pi - 2 pi k / n``): 0 to drive on, +1 to turn left on the spot, -1 right. While
+    something is nearer than ``near`` ahead it turns the way of the side with more room,
+    picked once per turn: picking again each step swaps sides as it turns, and it would
+    turn back and forth on the spot for good."""
+    n = len(ranges)
+    if np.min(ranges[5 * n // 12: 7 * n // 12]) >= near:  # clear within 30 degrees ahead
+        return 0.0
+    if turn:
+        return turn
+    left = ranges[n // 8: 3 * n // 8].mean()  # around +pi/2
+    right = ranges[5 * n // 8: 7 * n // 8].mean()  # around -pi/2
+    return 1.0 if left > right else -1.0
 
 
 def true_surfaces(world, layout, grid) -> np.ndarray:
@@ -120,18 +137,12 @@ def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
         vmax = 6.0
         spent = 0.0
         frames = []
+        turn = 0.0  # the way the robot is turning in place (0: driving), kept until clear
         for k in range(steps):
             if gif and k % 25 == 0:  # the map as it grows, 1.25 frames per simulated second
                 frames.append(_frame(f.map(), f.pose()))
-            r = np.array(robot.readings[LIDAR])  # beam k looks at pi - 2 pi k / beams
-            front = np.min(r[5 * beams // 12: 7 * beams // 12])
-            if front < 0.35:
-                left = r[beams // 8: 3 * beams // 8].mean()  # around +pi/2
-                right = r[5 * beams // 8: 7 * beams // 8].mean()  # around -pi/2
-                turn = 1.0 if left > right else -1.0
-                wl, wr = -0.5 * vmax * turn, 0.5 * vmax * turn
-            else:
-                wl = wr = vmax
+            turn = wander(np.array(robot.readings[LIDAR]), turn)
+            wl, wr = (-0.5 * vmax * turn, 0.5 * vmax * turn) if turn else (vmax, vmax)
             robot.set_motor("left wheel motor", math.inf, wl)
             robot.set_motor("right wheel motor", math.inf, wr)
             sim.step()
