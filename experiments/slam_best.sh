@@ -14,7 +14,9 @@ out=${OUT:-docs/results/slam_best.jsonl}
 for spec in "$@"; do
   IFS=: read -r world recipe seed <<< "$spec"
   run=runs/slam_best/${world#slam_nav_detour_}_${recipe}_s$seed
-  if [ ! -f "$run/summary.json" ]; then
+  if ! .venv/bin/python -c "import json, sys
+sys.exit(json.load(open('$run/summary.json')).get('interrupted', False))" 2>/dev/null; then
+    # no summary, or one of a run stopped early (Ctrl-C, kill): train on, or resume
     if [ -d "$run" ]; then
       $z train --resume "$run" --quiet
     else
