@@ -39,6 +39,11 @@ RECIPES: dict[str, dict] = {
     # offset between the SLAM frame and the world does not move the goal near the target
     "slam_detour": {"preset": "tuned", "env": {"slam_shaping": 1.0,
                                                "slam_potential": "detour"}},
+    # slam_detour with the smoothness cost (0.1 |a_t - a_(t-1)|_1 / 2 a step, the last
+    # action observed): against the stop beside the target, turning left and right in turn
+    "slam_detour+smooth": {"preset": "tuned", "env": {"slam_shaping": 1.0,
+                                                      "slam_potential": "detour",
+                                                      "smooth": 0.1}},
     # slam with a crash costing 100 instead of 10: about the progress a detour risks
     "slam+collision_cost": {"preset": "tuned", "env": {"slam_shaping": 1.0,
                                                        "collision_cost": 100.0}},
