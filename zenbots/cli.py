@@ -107,6 +107,12 @@ FIXED_ON_RESUME = ("world", "scheme", "preset", "recipe", "seed", "out", "eval_e
                    "reward", "warmup", "envs", "utd")
 
 
+def summary(doc: str) -> str:
+    """A module docstring's first paragraph as one line: the description of a command's
+    ``--help`` (its first line alone may stop mid-sentence)."""
+    return " ".join(doc.split("\n\n")[0].split())
+
+
 @contextlib.contextmanager
 def _term_as_interrupt():
     """Within the block, SIGTERM raises KeyboardInterrupt in the main thread, so a command

@@ -82,8 +82,9 @@ def run(world: str, name: str, episodes: int = 100, seed: int = 1,
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(
-        prog="zenbots plan", description=" ".join(__doc__.split("\n\n")[0].split()))
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(prog="zenbots plan", description=summary(__doc__))
     ap.add_argument("--list", action="store_true", help="print the planner names")
     ap.add_argument("--world")
     ap.add_argument("--planner")

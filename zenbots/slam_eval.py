@@ -245,8 +245,9 @@ def _picture(path: str, grid, truth, est, result: dict) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(
-        prog="zenbots slam", description=" ".join(__doc__.split("\n\n")[0].split()))
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(prog="zenbots slam", description=summary(__doc__))
     ap.add_argument("--world", required=True)
     ap.add_argument("--steps", type=int, default=1875, help="control steps (1875: 60 s)")
     ap.add_argument("--seed", type=int, default=0)

@@ -200,8 +200,9 @@ def markdown(rows: list[dict], gen: list[dict]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(
-        prog="zenbots table2", description=" ".join(__doc__.split("\n\n")[0].split()))
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(prog="zenbots table2", description=summary(__doc__))
     ap.add_argument("--recipes", nargs="+", default=["seed", "tuned"], choices=list(RECIPES))
     ap.add_argument("--worlds", nargs="+", default=list(WORLDS))
     ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1])

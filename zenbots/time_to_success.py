@@ -121,8 +121,9 @@ def measure(world: str, recipe: str, seed: int = 0, eval_every: int = 2500,
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="zenbots time-to-success", description=__doc__.split(
-        "\n\n")[0])
+    from zenbots.cli import summary
+
+    p = argparse.ArgumentParser(prog="zenbots time-to-success", description=summary(__doc__))
     p.add_argument("--world", required=True)
     p.add_argument("--recipe", required=True, help="a zenbots table2 recipe, or sb3_td3")
     p.add_argument("--seed", type=int, default=0)
