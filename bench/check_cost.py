@@ -18,9 +18,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
 def main() -> int:
+    from zenbots.cli import summary
     from zenbots.runs import make_env
 
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--blocks", type=int, default=7)
     ap.add_argument("--steps", type=int, default=400)
     args = ap.parse_args()

@@ -20,7 +20,9 @@ ROWS = {"nav_fixed_empty": "row 1: no obstacles, all fixed",
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--runs", default="runs/seed/seed")
     ap.add_argument("--out", default="docs/results/gifs/seed_figure12.png")
     args = ap.parse_args()

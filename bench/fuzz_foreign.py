@@ -23,8 +23,9 @@ def main() -> int:
     from transport.codec import Packet, encode_packet
     from transport.liveliness import Peer, alive_key
     from transport.steplink import ZenohStepServer, encode_message
+    from zenbots.cli import summary
 
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--frames", type=int, default=10_000)
     ap.add_argument("--out")
     args = ap.parse_args()

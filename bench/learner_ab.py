@@ -22,7 +22,9 @@ from agents.presets import preset
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--rev", default="81508a1", help="the commit whose agents/ddpg.py to race")
     ap.add_argument("--preset", default="seed_literal")
     ap.add_argument("--blocks", type=int, default=9)

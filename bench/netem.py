@@ -203,7 +203,9 @@ def run(delay_ms: float, steps: int) -> dict:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--delays", type=float, nargs="+", default=[1, 5, 20])
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--out")

@@ -24,7 +24,9 @@ from zenbots.runs import make_env
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--scheme", default="two-process", choices=("two-process", "single-process"))
     ap.add_argument("--preset", default="tuned")
     ap.add_argument("--world", default="nav_random_empty")

@@ -21,7 +21,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--world", default="slam_nav_detour_wall")
     ap.add_argument("--mode", default="path", choices=("path", "simulator", "pose"))
     ap.add_argument("--episodes", type=int, default=10)

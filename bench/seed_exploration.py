@@ -64,7 +64,9 @@ def play(world: str, noise_opts: dict | None, init: int, episodes: int) -> dict:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--episodes", type=int, default=20)
     ap.add_argument("--inits", type=int, default=3)
     ap.add_argument("--worlds", nargs="+", default=list(WORLDS), help="names or .toml paths")

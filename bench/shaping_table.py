@@ -45,7 +45,9 @@ def curves(paths: list[Path], out: str) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("files", nargs="*", type=Path, default=[R / "slam_shaping_path.jsonl"])
     ap.add_argument("--png", help="also draw the learning curves into this file")
     a = ap.parse_args()

@@ -57,7 +57,9 @@ def _episode(world: str, seed: int) -> tuple[dict, list[float]]:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--world", default="slam_nav_detour_wall")
     ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args()

@@ -169,7 +169,9 @@ def fuzz_trial(run: Path, frames: int, seed: int = 0, timeout: float = 900) -> d
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--robot-kills", type=int, default=20)
     ap.add_argument("--robot-stops", type=int, default=5)
     ap.add_argument("--supervisor-kills", type=int, default=10)

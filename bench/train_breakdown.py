@@ -41,10 +41,11 @@ def main() -> int:
 
     import agents.train as train_mod
     from agents.train import TrainConfig, Trainer
+    from zenbots.cli import summary
     from zenbots.recipes import RECIPES
     from zenbots.runs import RunSpec
 
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--recipe", default="tuned")
     ap.add_argument("--world", default="nav_random_empty")
     ap.add_argument("--steps", type=int, default=10_000)

@@ -75,7 +75,9 @@ def peer(cfg: TransportConfig) -> None:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--n", type=int, default=2000, help="round trips per repeat and path")
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()

@@ -35,7 +35,9 @@ STAGES = (
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--steps", type=int, default=3000)
     n = ap.parse_args().steps
     out = os.path.join(tempfile.mkdtemp(), "robot.json")

@@ -101,9 +101,10 @@ def main() -> None:
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     from zenbots.bench import machine
+    from zenbots.cli import summary
     from zenbots.vector import env_fns, make_vec
 
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--ns", type=int, nargs="+", default=[1, 2, 4, 8])
     ap.add_argument("--steps", type=int, default=1600, help="env steps per block")
     ap.add_argument("--train-steps", type=int, default=800)

@@ -68,7 +68,9 @@ def ping(n: int) -> None:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--repeats", type=int, default=4)
     ap.add_argument("--n", type=int, default=3000)
     ap.add_argument("--ping", action="store_true", help=argparse.SUPPRESS)

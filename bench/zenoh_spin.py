@@ -48,7 +48,9 @@ def echo(spin_us: float, run_id: str, endpoint: str) -> None:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--spins", type=float, nargs="+", default=[0, 300, 1000])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--echo", nargs=3, metavar=("SPIN", "RUN", "ENDPOINT"), help=argparse.SUPPRESS)

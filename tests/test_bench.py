@@ -43,3 +43,12 @@ def test_a_regenerated_results_table_keeps_the_hand_written_sections(tmp_path):
     md.write_text(md.read_text() + "\n## Notes\n\nwritten by hand\n")
     write_keeping_prose(md, ["# T", "", "| a |", "|---|", "| 2 |"])
     assert md.read_text() == "# T\n\n| a |\n|---|\n| 2 |\n\n## Notes\n\nwritten by hand\n"
+
+
+def test_every_bench_script_describes_itself_with_its_whole_first_paragraph():
+    """``--help`` shows the docstring's first paragraph; its first line alone stops mid-sentence."""
+    bench = Path(__file__).resolve().parent.parent / "bench"
+    scripts = [p for p in sorted(bench.glob("*.py")) if "ArgumentParser(" in p.read_text()]
+    assert len(scripts) >= 15
+    cut = [p.name for p in scripts if "description=summary(__doc__)" not in p.read_text()]
+    assert cut == []
