@@ -21,24 +21,35 @@ def _read(path: Path) -> list[dict]:
 
 
 def curves(paths: list[Path], out: str) -> None:
+    """One panel per file of ``zenbots time-to-success`` lines."""
+    panels = []
+    for path in paths:
+        rows = _read(path)
+        panels.append((f"{rows[0]['world']} ({path.name})", rows[0]["eval_episodes"],
+                       [(r["recipe"], r["seed"], [p["steps"] for p in r["curve"]],
+                         [p["success_rate"] for p in r["curve"]]) for r in rows]))
+    draw(panels, out)
+
+
+def draw(panels: list[tuple[str, int, list[tuple[str, int, list, list]]]], out: str) -> None:
+    """Validation success against env steps: per panel (title, evaluation episodes, runs),
+    each run (recipe, seed, steps, success rates); the recipe its colour in every panel,
+    seed 0 solid and the others dashed."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(paths), figsize=(6 * len(paths), 4.2), squeeze=False,
+    recipes = sorted({run[0] for _, _, runs in panels for run in runs})
+    fig, axes = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 4.2), squeeze=False,
                              constrained_layout=True)
-    for ax, path in zip(axes[0], paths, strict=True):
-        rows = sorted(_read(path), key=lambda r: (r["recipe"], r["seed"]))
-        colours = {rec: f"C{i}" for i, rec in enumerate(sorted({r["recipe"] for r in rows}))}
-        for r in rows:
-            ax.plot([p["steps"] for p in r["curve"]],
-                    [100 * p["success_rate"] for p in r["curve"]], marker="o", ms=3,
-                    color=colours[r["recipe"]], ls="-" if r["seed"] == 0 else "--",
-                    label=f"{r['recipe']} seed {r['seed']}")
-        ax.set(title=f"{rows[0]['world']} ({path.name})", xlabel="env steps",
-               ylabel=f"validation success, % of {rows[0]['eval_episodes']} episodes",
-               ylim=(-5, 105))
+    for ax, (title, episodes, runs) in zip(axes[0], panels, strict=True):
+        for recipe, seed, steps, success in sorted(runs, key=lambda r: (r[0], r[1])):
+            ax.plot(steps, [100 * v for v in success], marker="o", ms=3,
+                    color=f"C{recipes.index(recipe)}", ls="-" if seed == 0 else "--",
+                    label=f"{recipe} seed {seed}")
+        ax.set(title=title, xlabel="env steps",
+               ylabel=f"validation success, % of {episodes} episodes", ylim=(-5, 105))
         ax.legend(fontsize=8)
     fig.savefig(out, dpi=90)
     print(f"wrote {out}")

@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # bench/shaping_table
 R = Path(__file__).resolve().parents[1] / "docs" / "results"
 RECIPES = ("slam_detour+smooth", "slam_detour", "slam-shaping")
 
@@ -24,10 +25,7 @@ def main() -> int:
     ap.add_argument("--jsonl", default=str(R / "slam_best.jsonl"))
     ap.add_argument("--out", default=str(R / "gifs" / "slam_best_curves.png"))
     a = ap.parse_args()
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from shaping_table import draw
 
     runs: dict[tuple, list] = {}  # one curve per run: its best and last policy share it
     for line in Path(a.jsonl).read_text().splitlines():
@@ -35,19 +33,9 @@ def main() -> int:
         if r["recipe"] in RECIPES and "validation" in r:  # older lines lack the curve
             runs[(r["world"], r["recipe"], r["seed"])] = r["validation"]
     worlds = sorted({w for w, _, _ in runs})
-    fig, axes = plt.subplots(1, len(worlds), figsize=(5.5 * len(worlds), 4.2), squeeze=False,
-                             constrained_layout=True)
-    for ax, world in zip(axes[0], worlds, strict=True):
-        for (w, recipe, seed), curve in sorted(runs.items()):
-            if w == world:
-                ax.plot([c[0] for c in curve], [100 * c[1] for c in curve], marker="o", ms=3,
-                        color=f"C{RECIPES.index(recipe)}", ls="-" if seed == 0 else "--",
-                        label=f"{recipe} seed {seed}")
-        ax.set(title=world, xlabel="env steps", ylabel="validation success, % of 20 episodes",
-               ylim=(-5, 105))
-        ax.legend(fontsize=8)
-    fig.savefig(a.out, dpi=90)
-    print(f"wrote {a.out}")
+    draw([(world, 20, [(recipe, seed, [c[0] for c in curve], [c[1] for c in curve])
+                       for (w, recipe, seed), curve in runs.items() if w == world])
+          for world in worlds], a.out)
     return 0
 
 
