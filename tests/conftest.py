@@ -57,3 +57,19 @@ def cartpole(scheme="single-process", **kw):
     from supervisor_env.tasks import CartPoleTask
 
     return make(CartPoleTask, "cartpole", scheme, **{"max_episode_steps": 200, **kw})
+
+
+def recipe_changes(name: str, base: str) -> set[str]:
+    """The settings (task options, ``agent.X`` fields and the budget) in which recipe
+    ``name`` differs from recipe ``base``: an ablation's test that it changes what it says."""
+    from agents.presets import preset
+    from zenbots.recipes import RECIPES
+
+    def settings(n: str) -> dict:
+        r = RECIPES[n]
+        cfg = preset(r["preset"]).replace(**r.get("overrides", {}))
+        return {**r["env"], **{f"agent.{k}": v for k, v in vars(cfg).items()},
+                **{f"train.{k}": v for k, v in r.get("train", {}).items()}}
+
+    a, b = settings(name), settings(base)
+    return {k for k in a.keys() | b.keys() if a.get(k) != b.get(k)}

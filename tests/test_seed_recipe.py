@@ -14,7 +14,7 @@ from agents.evaluate import train_seed
 from agents.noise import OUNoise
 from agents.presets import DDPGConfig, preset
 from agents.train import TrainConfig, Trainer
-from conftest import nav_single
+from conftest import nav_single, recipe_changes
 from robot_controller.controllers.epuck_navigation import wheel_velocities
 from supervisor_env.tasks.navigation import MAX_WHEEL_SPEED, find_and_avoid_wheels
 from zenbots.recipes import RECIPES, SEED_TRAIN
@@ -39,6 +39,25 @@ def test_seed_is_table_1_with_the_find_and_avoid_code():
     assert SEED_TRAIN == {"total_episodes": 499, "total_steps": 499 * 600}
     with pytest.raises(ValueError, match="critic_optimizer='sgd': expected one of"):
         DDPGConfig(critic_optimizer="sgd")
+
+
+def test_each_ablation_of_seed_changes_what_its_name_says():
+    changed = {name: recipe_changes(name, "seed") for name in RECIPES
+               if name.startswith("seed") and name not in ("seed", "seed_literal")}
+    assert changed == {
+        "seed+frozen_actor_target": {"agent.freeze_actor_target"},
+        "seed-collision_ends": {"terminate_on_collision"}, "seed-threshold": {"threshold"},
+        "seed-ou_dt": {"agent.ou_dt"}, "seed-drive": {"drive"},
+        "seed-networks": {"agent.networks", "agent.actor_output", "agent.critic_optimizer"},
+        "seed+progress": {"reward"}, "seed-unscaled_actions": {"agent.actor_output"},
+        "seed+tuned_reward": {"reward", "clearance", "clearance_from",
+                              "terminate_on_collision"},
+        "seed+progress+tuned_agent": changed["seed+progress+tuned_agent"]}
+    # the learner swap is seed+progress with tuned's learner: TD3's fixes among its changes,
+    # and no task option or budget
+    swap = recipe_changes("seed+progress+tuned_agent", "seed+progress")
+    assert {"agent.twin_critics", "agent.n_step", "agent.networks"} <= swap
+    assert all(k.startswith("agent.") for k in swap)
 
 
 def test_find_and_avoid_networks():

@@ -4,6 +4,7 @@ import json
 
 import pytest
 
+from conftest import recipe_changes
 from zenbots.table2 import RECIPES, WORLDS, main
 
 
@@ -84,16 +85,7 @@ def test_ablations_get_their_own_table_beside_tuned(tmp_path):
 
 
 def test_each_ablation_changes_one_ingredient_of_tuned():
-    from agents.presets import preset
-
-    def settings(name: str) -> dict:
-        r = RECIPES[name]
-        cfg = preset(r["preset"]).replace(**r.get("overrides", {}))
-        return {**r["env"], **{f"agent.{k}": v for k, v in vars(cfg).items()}}
-
-    tuned = settings("tuned")
-    changed = {name: {k for k in tuned.keys() | settings(name).keys()
-                      if settings(name).get(k) != tuned.get(k)}
+    changed = {name: recipe_changes(name, "tuned")
                for name in RECIPES if name.startswith("tuned") and name != "tuned"}
     assert changed == {
         "tuned-history": {"history"}, "tuned-n_step": {"agent.n_step"},

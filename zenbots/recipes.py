@@ -89,6 +89,16 @@ RECIPES: dict[str, dict] = {
     # gained, +10 at the target) in place of the report's -d per step and +500
     "seed+progress": {"preset": "seed", "env": {**SEED_ENV, "reward": "progress_time"},
                       "train": SEED_TRAIN},
+    # row 3 (the box on the straight line to the target), from seed+progress towards tuned:
+    # tuned's whole reward (its clearance cost, and a collision ending the episode) on the
+    # report's learner; and tuned's learner on seed+progress's task
+    "seed+tuned_reward": {"preset": "seed", "env": {**SEED_ENV, "reward": "progress_time",
+                                                    "clearance": 0.4, "clearance_from": "body",
+                                                    "terminate_on_collision": True},
+                          "train": SEED_TRAIN},
+    "seed+progress+tuned_agent": {"preset": "tuned",
+                                  "env": {**SEED_ENV, "reward": "progress_time"},
+                                  "train": SEED_TRAIN},
     "seed-unscaled_actions": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
                               "overrides": {"actor_output": "sigmoid"}},
 }
