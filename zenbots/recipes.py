@@ -25,6 +25,10 @@ NO_TD3 = {"twin_critics": False, "target_noise": 0.0, "policy_delay": 1}
 SEED_ENV = {"threshold": 0.12, "drive": "find_and_avoid", "ir_obs": "find_and_avoid",
             "target_obs": "find_and_avoid", "terminate_on_collision": False}
 SEED_TRAIN = {"total_episodes": 499, "total_steps": 499 * 600}
+# seed's task with tuned's reward: its progress, its clearance cost, a crash ending the episode
+SEED_TUNED_REWARD = {**SEED_ENV, **{k: TUNED_ENV[k] for k in ("reward", "clearance",
+                                                            "clearance_from")},
+                     "terminate_on_collision": True}
 RECIPES: dict[str, dict] = {
     "seed": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN},
     # the report's text alone, ambiguities settled without its code (zenbots' first reading)
@@ -92,13 +96,26 @@ RECIPES: dict[str, dict] = {
     # row 3 (the box on the straight line to the target), from seed+progress towards tuned:
     # tuned's whole reward (its clearance cost, and a collision ending the episode) on the
     # report's learner; and tuned's learner on seed+progress's task
-    "seed+tuned_reward": {"preset": "seed", "env": {**SEED_ENV, "reward": "progress_time",
-                                                    "clearance": 0.4, "clearance_from": "body",
-                                                    "terminate_on_collision": True},
-                          "train": SEED_TRAIN},
+    "seed+tuned_reward": {"preset": "seed", "env": SEED_TUNED_REWARD, "train": SEED_TRAIN},
     "seed+progress+tuned_agent": {"preset": "tuned",
                                   "env": {**SEED_ENV, "reward": "progress_time"},
                                   "train": SEED_TRAIN},
+    # both (seed's drive, observation and threshold left); and tuned's whole task on the
+    # report's learner
+    "seed+tuned_reward+tuned_agent": {"preset": "tuned", "env": SEED_TUNED_REWARD,
+                                      "train": SEED_TRAIN},
+    "seed+tuned_task": {"preset": "seed", "env": TUNED_ENV, "train": SEED_TRAIN},
+    # seed+tuned_reward with tuned's observation (IR linear in distance, its target
+    # encoding, 3 frames), or with tuned's drive (gas and wheel, forward only)
+    "seed+tuned_reward+tuned_obs": {"preset": "seed", "env": {
+        **SEED_TUNED_REWARD, "ir_obs": "linear", "target_obs": "zenbots", "history": 3},
+        "train": SEED_TRAIN},
+    "seed+tuned_reward+tuned_drive": {"preset": "seed", "env": {
+        **SEED_TUNED_REWARD, "drive": "gas_wheel", "reverse": False}, "train": SEED_TRAIN},
+    # seed+tuned_reward with 1,000-step episodes: whether the code's drive (at most 4 rad/s)
+    # fails row 3 for want of time
+    "seed+tuned_reward+long_episodes": {"preset": "seed", "env": {
+        **SEED_TUNED_REWARD, "max_episode_steps": 1000}, "train": SEED_TRAIN},
     "seed-unscaled_actions": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
                               "overrides": {"actor_output": "sigmoid"}},
 }
