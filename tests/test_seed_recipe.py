@@ -52,12 +52,26 @@ def test_each_ablation_of_seed_changes_what_its_name_says():
         "seed+progress": {"reward"}, "seed-unscaled_actions": {"agent.actor_output"},
         "seed+tuned_reward": {"reward", "clearance", "clearance_from",
                               "terminate_on_collision"},
-        "seed+progress+tuned_agent": changed["seed+progress+tuned_agent"]}
+        "seed+progress+tuned_agent": changed["seed+progress+tuned_agent"],
+        "seed+tuned_reward+tuned_agent": changed["seed+tuned_reward+tuned_agent"],
+        "seed+tuned_task": changed["seed+tuned_task"],
+        "seed+tuned_reward+tuned_obs": {"reward", "clearance", "clearance_from",
+                                        "terminate_on_collision", "ir_obs", "target_obs",
+                                        "history"},
+        "seed+tuned_reward+tuned_drive": {"reward", "clearance", "clearance_from",
+                                          "terminate_on_collision", "drive", "reverse"},
+        "seed+tuned_reward+long_episodes": {"reward", "clearance", "clearance_from",
+                                            "terminate_on_collision", "max_episode_steps"}}
     # the learner swap is seed+progress with tuned's learner: TD3's fixes among its changes,
     # and no task option or budget
     swap = recipe_changes("seed+progress+tuned_agent", "seed+progress")
     assert {"agent.twin_critics", "agent.n_step", "agent.networks"} <= swap
     assert all(k.startswith("agent.") for k in swap)
+    assert recipe_changes("seed+tuned_reward+tuned_agent", "seed+tuned_reward") == swap
+    # tuned's whole task on the report's learner and budget
+    assert not {k for k in recipe_changes("seed+tuned_task", "tuned")
+                if not k.startswith(("agent.", "train."))}
+    assert not {k for k in changed["seed+tuned_task"] if k.startswith(("agent.", "train."))}
 
 
 def test_find_and_avoid_networks():
