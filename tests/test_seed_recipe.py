@@ -60,6 +60,8 @@ def test_each_ablation_of_seed_changes_what_its_name_says():
                                         "history"},
         "seed+tuned_reward+tuned_drive": {"reward", "clearance", "clearance_from",
                                           "terminate_on_collision", "drive", "reverse"},
+        "seed+tuned_reward-unscaled_actions": {"reward", "clearance", "clearance_from",
+                                               "terminate_on_collision", "agent.actor_output"},
         "seed+tuned_reward+long_episodes": {"reward", "clearance", "clearance_from",
                                             "terminate_on_collision", "max_episode_steps"}}
     # the learner swap is seed+progress with tuned's learner: TD3's fixes among its changes,

@@ -116,6 +116,12 @@ RECIPES: dict[str, dict] = {
     # fails row 3 for want of time
     "seed+tuned_reward+long_episodes": {"preset": "seed", "env": {
         **SEED_TUNED_REWARD, "max_episode_steps": 1000}, "train": SEED_TRAIN},
+    # seed+tuned_reward with the actor's sigmoid rescaled onto [-1, 1]: the code's drive,
+    # but a policy that can turn both ways and stop (the unscaled sigmoid only turns right
+    # and never drops below 2 rad/s of gas)
+    "seed+tuned_reward-unscaled_actions": {"preset": "seed", "env": SEED_TUNED_REWARD,
+                                           "train": SEED_TRAIN,
+                                           "overrides": {"actor_output": "sigmoid"}},
     "seed-unscaled_actions": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
                               "overrides": {"actor_output": "sigmoid"}},
 }
