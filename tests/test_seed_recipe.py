@@ -62,6 +62,7 @@ def test_each_ablation_of_seed_changes_what_its_name_says():
                                           "terminate_on_collision", "drive", "reverse"},
         "seed+tuned_reward-unscaled_actions": {"reward", "clearance", "clearance_from",
                                                "terminate_on_collision", "agent.actor_output"},
+        "seed+tuned_drive": {"drive", "reverse"},
         "seed+tuned_reward+long_episodes": {"reward", "clearance", "clearance_from",
                                             "terminate_on_collision", "max_episode_steps"}}
     # the learner swap is seed+progress with tuned's learner: TD3's fixes among its changes,

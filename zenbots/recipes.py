@@ -105,8 +105,11 @@ RECIPES: dict[str, dict] = {
     "seed+tuned_reward+tuned_agent": {"preset": "tuned", "env": SEED_TUNED_REWARD,
                                       "train": SEED_TRAIN},
     "seed+tuned_task": {"preset": "seed", "env": TUNED_ENV, "train": SEED_TRAIN},
+    # tuned's drive (gas and wheel, forward only) alone, with the report's reward; then
     # seed+tuned_reward with tuned's observation (IR linear in distance, its target
-    # encoding, 3 frames), or with tuned's drive (gas and wheel, forward only)
+    # encoding, 3 frames), or with tuned's drive
+    "seed+tuned_drive": {"preset": "seed", "env": {**SEED_ENV, "drive": "gas_wheel",
+                                                   "reverse": False}, "train": SEED_TRAIN},
     "seed+tuned_reward+tuned_obs": {"preset": "seed", "env": {
         **SEED_TUNED_REWARD, "ir_obs": "linear", "target_obs": "zenbots", "history": 3},
         "train": SEED_TRAIN},
