@@ -42,39 +42,32 @@ def test_seed_is_table_1_with_the_find_and_avoid_code():
 
 
 def test_each_ablation_of_seed_changes_what_its_name_says():
+    learner_swaps = ("seed+progress+tuned_agent", "seed+tuned_reward+tuned_agent")
     changed = {name: recipe_changes(name, "seed") for name in RECIPES
-               if name.startswith("seed") and name not in ("seed", "seed_literal")}
+               if name.startswith("seed") and name not in ("seed", "seed_literal")
+               and name not in learner_swaps}
+    reward = {"reward", "clearance", "clearance_from", "terminate_on_collision"}
     assert changed == {
         "seed+frozen_actor_target": {"agent.freeze_actor_target"},
         "seed-collision_ends": {"terminate_on_collision"}, "seed-threshold": {"threshold"},
         "seed-ou_dt": {"agent.ou_dt"}, "seed-drive": {"drive"},
         "seed-networks": {"agent.networks", "agent.actor_output", "agent.critic_optimizer"},
         "seed+progress": {"reward"}, "seed-unscaled_actions": {"agent.actor_output"},
-        "seed+tuned_reward": {"reward", "clearance", "clearance_from",
-                              "terminate_on_collision"},
-        "seed+progress+tuned_agent": changed["seed+progress+tuned_agent"],
-        "seed+tuned_reward+tuned_agent": changed["seed+tuned_reward+tuned_agent"],
-        "seed+tuned_task": changed["seed+tuned_task"],
-        "seed+tuned_reward+tuned_obs": {"reward", "clearance", "clearance_from",
-                                        "terminate_on_collision", "ir_obs", "target_obs",
-                                        "history"},
-        "seed+tuned_reward+tuned_drive": {"reward", "clearance", "clearance_from",
-                                          "terminate_on_collision", "drive", "reverse"},
-        "seed+tuned_reward-unscaled_actions": {"reward", "clearance", "clearance_from",
-                                               "terminate_on_collision", "agent.actor_output"},
-        "seed+tuned_drive": {"drive", "reverse"},
-        "seed+tuned_reward+long_episodes": {"reward", "clearance", "clearance_from",
-                                            "terminate_on_collision", "max_episode_steps"}}
-    # the learner swap is seed+progress with tuned's learner: TD3's fixes among its changes,
-    # and no task option or budget
+        "seed+tuned_reward": reward, "seed+tuned_drive": {"drive", "reverse"},
+        "seed+tuned_reward+tuned_obs": reward | {"ir_obs", "target_obs", "history"},
+        "seed+tuned_reward+tuned_drive": reward | {"drive", "reverse"},
+        "seed+tuned_reward-unscaled_actions": reward | {"agent.actor_output"},
+        "seed+tuned_reward+long_episodes": reward | {"max_episode_steps"},
+        "seed+tuned_task": reward | {"threshold", "drive", "reverse", "ir_obs", "target_obs",
+                                     "history"}}
+    # tuned's whole task on the report's learner and budget: nothing of tuned's task left out
+    assert recipe_changes("seed+tuned_task", "tuned") == {
+        k for k in recipe_changes("seed", "tuned") if k.startswith(("agent.", "train."))}
+    # the learner swaps change the learner only, to tuned's (TD3's fixes among it)
     swap = recipe_changes("seed+progress+tuned_agent", "seed+progress")
     assert {"agent.twin_critics", "agent.n_step", "agent.networks"} <= swap
-    assert all(k.startswith("agent.") for k in swap)
+    assert swap == {k for k in recipe_changes("seed", "tuned") if k.startswith("agent.")}
     assert recipe_changes("seed+tuned_reward+tuned_agent", "seed+tuned_reward") == swap
-    # tuned's whole task on the report's learner and budget
-    assert not {k for k in recipe_changes("seed+tuned_task", "tuned")
-                if not k.startswith(("agent.", "train."))}
-    assert not {k for k in changed["seed+tuned_task"] if k.startswith(("agent.", "train."))}
 
 
 def test_find_and_avoid_networks():
