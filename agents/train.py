@@ -82,6 +82,7 @@ class Trainer:
         self.recent = deque(maxlen=20)  # (return, success) of the last episodes
         self.losses: dict[str, list[float]] = {}
         self.last_eval: dict | None = None
+        self.eval_pending = False  # an evaluation due at this step has not finished
         self.best_eval: dict | None = None  # the evaluation whose policy is in best.pt
 
     # --- set-up ----------------------------------------------------------------------
@@ -109,7 +110,7 @@ class Trainer:
                 "ep_actions": np.array(self.ep_actions, np.float32), "obs": self.obs,
                 "pending": [(o, a, r) for o, a, r in self.pending],
                 "recent": list(self.recent), "last_eval": self.last_eval,
-                "best_eval": self.best_eval,
+                "best_eval": self.best_eval, "eval_pending": self.eval_pending,
                 "losses": {k: list(v) for k, v in self.losses.items()}}
 
     def _load(self, ck: dict) -> None:
@@ -124,6 +125,7 @@ class Trainer:
         self.recent.extend(tuple(r) for r in ck["recent"])
         self.last_eval = ck["last_eval"]
         self.best_eval = ck.get("best_eval")
+        self.eval_pending = ck.get("eval_pending", False)
         self.losses = {k: list(v) for k, v in ck["losses"].items()}
 
     def _start_episode(self, replay: list | None = None) -> None:
@@ -175,6 +177,8 @@ class Trainer:
                 raise RuntimeError("resume: replaying the interrupted episode did not reach "
                                    "the checkpoint's observation; the env is not deterministic")
             self._saved_at = self.step if ck is not None else -1
+            if self.eval_pending:  # stopped during its evaluation: the same policy plays it
+                self._evaluate()
             while not self.finished():
                 prev = self.step
                 self._one_step()
@@ -269,19 +273,27 @@ class Trainer:
                 self.metrics.log("transport", step, **stats)
             self.metrics.flush()
         if self._due(tc.eval_every, prev):
-            if self.eval_env is None:
-                self.eval_env = self.eval_env_fn()
-            self.last_eval = evaluate(self.agent.act, self.eval_env, tc.eval_episodes, tc.seed)
-            self.metrics.log("eval", step, **self.last_eval)
-            if _better(self.last_eval, self.best_eval):
-                self.best_eval = {**self.last_eval, "step": step}
-                save_best(self.run_dir, {"format": 1, "step": step, "eval": self.best_eval,
-                                         "ddpg": dataclasses.asdict(self.cfg),
-                                         "agent": self.agent.state_dict()})
+            self._evaluate()
         if self._due(tc.checkpoint_every, prev) or self.finished():
             self.save()
         if self.progress and (self._due(200, prev) or self.finished()):
             self._print_progress(t0, s0)
+
+    def _evaluate(self) -> None:
+        """The periodic evaluation of this step's policy, and best.pt if it is the best. A
+        checkpoint taken while it runs (a stop) marks it pending, and the resume plays it."""
+        tc, step = self.tc, self.step
+        self.eval_pending = True
+        if self.eval_env is None:
+            self.eval_env = self.eval_env_fn()
+        self.last_eval = evaluate(self.agent.act, self.eval_env, tc.eval_episodes, tc.seed)
+        self.metrics.log("eval", step, **self.last_eval)
+        if _better(self.last_eval, self.best_eval):
+            self.best_eval = {**self.last_eval, "step": step}
+            save_best(self.run_dir, {"format": 1, "step": step, "eval": self.best_eval,
+                                     "ddpg": dataclasses.asdict(self.cfg),
+                                     "agent": self.agent.state_dict()})
+        self.eval_pending = False
 
     def _print_progress(self, t0: float, s0: int) -> None:
         rate = (self.step - s0) / max(time.monotonic() - t0, 1e-9)

@@ -88,6 +88,39 @@ def test_a_run_killed_after_a_checkpoint_resumes_with_every_metrics_row(tmp_path
     assert any(r["kind"] == "eval" and r["step"] == 200 for r in read_metrics(tmp_path / "cut"))
 
 
+def test_a_run_stopped_during_an_evaluation_plays_it_on_resume(tmp_path, monkeypatch):
+    """Ctrl-C (or SIGTERM) during the step-200 evaluation: the checkpoint marks it pending,
+    and the resume plays it before training on, so the metrics and best.pt equal an
+    uninterrupted run's."""
+    import agents.train as train
+    from agents.checkpoint import BEST
+
+    tc = TrainConfig(300, seed=0, eval_every=100, eval_episodes=2, checkpoint_every=100)
+    cfg = SMALL.replace(warmup_steps=50)
+    Trainer(Graded, tmp_path / "whole", cfg, tc, progress=False).run()
+    real, calls = train.evaluate, []
+
+    def stopped_at_the_second(*a, **kw):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(*a, **kw)
+
+    monkeypatch.setattr(train, "evaluate", stopped_at_the_second)
+    summary = Trainer(Graded, tmp_path / "cut", cfg, tc, progress=False).run()
+    assert summary["interrupted"] and summary["steps"] == 200
+    assert load_checkpoint(latest_checkpoint(tmp_path / "cut"))["eval_pending"]
+    Trainer(Graded, tmp_path / "cut", cfg, tc, progress=False).run(resume=True)
+    rows = read_metrics(tmp_path / "cut")
+    assert rows == read_metrics(tmp_path / "whole")
+    assert [r["step"] for r in rows if r["kind"] == "eval"] == [100, 200, 300]
+    a, b = (load_checkpoint(d / "checkpoints" / BEST) for d in (tmp_path / "whole",
+                                                                 tmp_path / "cut"))
+    assert a["step"] == b["step"] and a["eval"] == b["eval"]
+    assert all(torch.equal(a["agent"]["actor"][k], b["agent"]["actor"][k])
+               for k in a["agent"]["actor"])
+
+
 class Graded(Corridor):
     """The corridor with a return that grades every policy: minus the distance to x = 0.5."""
 
