@@ -179,6 +179,8 @@ class Trainer:
             self._saved_at = self.step if ck is not None else -1
             if self.eval_pending:  # stopped during its evaluation: the same policy plays it
                 self._evaluate()
+                self._saved_at = -1  # and the checkpoint no longer marks it pending, so a
+                self.save()  # second stop before the next one does not play it twice
             while not self.finished():
                 prev = self.step
                 self._one_step()

@@ -92,6 +92,8 @@ def test_a_run_stopped_during_an_evaluation_plays_it_on_resume(tmp_path, monkeyp
     """Ctrl-C (or SIGTERM) during the step-200 evaluation: the checkpoint marks it pending,
     and the resume plays it before training on, so the metrics and best.pt equal an
     uninterrupted run's."""
+    import dataclasses
+
     import agents.train as train
     from agents.checkpoint import BEST
 
@@ -110,6 +112,11 @@ def test_a_run_stopped_during_an_evaluation_plays_it_on_resume(tmp_path, monkeyp
     summary = Trainer(Graded, tmp_path / "cut", cfg, tc, progress=False).run()
     assert summary["interrupted"] and summary["steps"] == 200
     assert load_checkpoint(latest_checkpoint(tmp_path / "cut"))["eval_pending"]
+    # a resume that plays the evaluation and stops again at once (as a kill before the
+    # next checkpoint would): the evaluation is played once, not at each resume
+    Trainer(Graded, tmp_path / "cut", cfg, dataclasses.replace(tc, total_steps=200),
+            progress=False).run(resume=True)
+    assert not load_checkpoint(latest_checkpoint(tmp_path / "cut"))["eval_pending"]
     Trainer(Graded, tmp_path / "cut", cfg, tc, progress=False).run(resume=True)
     rows = read_metrics(tmp_path / "cut")
     assert rows == read_metrics(tmp_path / "whole")
