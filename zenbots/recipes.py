@@ -26,6 +26,7 @@ SEED_ENV = {"threshold": 0.12, "drive": "find_and_avoid", "ir_obs": "find_and_av
             "target_obs": "find_and_avoid", "terminate_on_collision": False}
 SEED_TRAIN = {"total_episodes": 499, "total_steps": 499 * 600}
 # seed's task with tuned's reward: its progress, its clearance cost, a crash ending the episode
+TUNED_DRIVE = {"drive": "gas_wheel", "reverse": False}  # tuned's drive (the default gas_wheel)
 SEED_TUNED_REWARD = {**SEED_ENV, **{k: TUNED_ENV[k] for k in ("reward", "clearance",
                                                             "clearance_from")},
                      "terminate_on_collision": True}
@@ -108,13 +109,13 @@ RECIPES: dict[str, dict] = {
     # tuned's drive (gas and wheel, forward only) alone, with the report's reward; then
     # seed+tuned_reward with tuned's observation (IR linear in distance, its target
     # encoding, 3 frames), or with tuned's drive
-    "seed+tuned_drive": {"preset": "seed", "env": {**SEED_ENV, "drive": "gas_wheel",
-                                                   "reverse": False}, "train": SEED_TRAIN},
+    "seed+tuned_drive": {"preset": "seed", "env": {**SEED_ENV, **TUNED_DRIVE},
+                         "train": SEED_TRAIN},
     "seed+tuned_reward+tuned_obs": {"preset": "seed", "env": {
         **SEED_TUNED_REWARD, "ir_obs": "linear", "target_obs": "zenbots", "history": 3},
         "train": SEED_TRAIN},
     "seed+tuned_reward+tuned_drive": {"preset": "seed", "env": {
-        **SEED_TUNED_REWARD, "drive": "gas_wheel", "reverse": False}, "train": SEED_TRAIN},
+        **SEED_TUNED_REWARD, **TUNED_DRIVE}, "train": SEED_TRAIN},
     # seed+tuned_reward with 1,000-step episodes: whether the code's drive (at most 4 rad/s)
     # fails row 3 for want of time
     "seed+tuned_reward+long_episodes": {"preset": "seed", "env": {
