@@ -1,8 +1,13 @@
 """deepbots' robot-side classes: a controller that talks to its supervisor by radio.
 
-``run()`` keeps the lockstep without delay: each round the controller steps the
-simulation, emits what its sensors read *after* the last action, then blocks until the
-supervisor's next action (or a new episode) arrives and applies it.
+``run()`` follows the run's stepping (:attr:`Robot.stepping`, set by the supervisor):
+
+- ``"lockstep"`` (zenbots' native envs), without delay: each round the controller steps
+  the simulation, emits what its sensors read *after* the last action, then blocks until
+  the supervisor's next action (or a new episode) arrives and applies it;
+- ``"webots"`` (``zenbots.deepbots``, Webots' semantics): deepbots' own loop, ``step``,
+  ``handle_receiver``, ``handle_emitter``, which never waits for a packet: the step is the
+  barrier, and packets queue.
 """
 
 from __future__ import annotations
@@ -39,6 +44,11 @@ class RobotEmitterReceiver(abc.ABC):
 
     def run(self) -> None:
         """Step until the simulation ends (``step`` returns -1)."""
+        if self.robot.stepping == "webots":
+            while self.robot.step(self.timestep) != -1:
+                self.handle_receiver()
+                self.handle_emitter()
+            return
         while self.robot.step(self.timestep) != -1:
             self.handle_emitter()
             if self.robot.wait_for_packet(self.receiver):

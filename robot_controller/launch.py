@@ -96,9 +96,13 @@ def launcher_command(*args: str) -> list[str]:
 
 
 def _bind_paths() -> None:
-    """zenbots' packages first, then the parent's import path in front of them."""
+    """zenbots' packages first, then the parent's import path in front of them; Webots'
+    ``controller`` module is zenbots' (:mod:`robot_controller.webots`)."""
     import robot_controller.emitter_receiver  # noqa: F401
+    import robot_controller.webots
     import transport  # noqa: F401
+
+    sys.modules.setdefault("controller", robot_controller.webots)
 
     extra = [p for p in os.environ.get(PATH_VARIABLE, "").split(os.pathsep) if p]
     sys.path[:0] = [p for p in extra if p not in sys.path]

@@ -11,6 +11,11 @@ file, optional), ``ZENBOTS_TIMEOUT`` (seconds), ``ZENBOTS_USER`` / ``ZENBOTS_PAS
 (its login to an authenticated run) and ``ZENBOTS_EXPRESS`` (non-empty: express puts).
 The single-process :class:`~supervisor_env.RobotSupervisor` builds its ``Robot`` on the
 local link instead.
+
+The supervisor's hello says which stepping the run has (:attr:`Robot.stepping`):
+``"lockstep"``, zenbots' zero-delay one, where radio packets go out at once; or
+``"webots"``, Webots' own, where the emitters' packets queue until the next ``step``,
+which carries them, and the packets sent to this robot arrive when a step returns.
 """
 
 from __future__ import annotations
@@ -119,6 +124,8 @@ class Robot:
         self._devices: dict[str, object] = {}
         self._emitters: list[Emitter] = []
         self._receivers: list[Receiver] = []
+        self.stepping = self._info.get("stepping", "lockstep")
+        self._outbox: list[bytes] | None = [] if self.stepping == "webots" else None
 
     # --- Webots API ----------------------------------------------------------------
     def getName(self) -> str:
@@ -142,10 +149,11 @@ class Robot:
             if self._bus is None:
                 raise RuntimeError(f"{self._name}: no bus for the {name!r} device")
             if name.startswith("emitter"):
-                dev = Emitter(self._bus, name, node=self._name)
+                dev = Emitter(self._bus, name, node=self._name, outbox=self._outbox)
                 self._emitters.append(dev)
             else:
-                dev = Receiver(self._bus, name, node=self._name)
+                dev = Receiver(self._bus, name, node=self._name,
+                               queued=self._outbox is not None)
                 self._receivers.append(dev)
         else:
             spec = self._info.get("devices", {}).get(name)
@@ -170,7 +178,10 @@ class Robot:
         ms = int(self.getBasicTimeStep()) if duration is None else int(duration)
         cmd = {k: v for k, v in self._pending.items() if v}
         self._pending = {"motors": {}, "enable": {}}
-        obs = self._link.step(ms, cmd)
+        radio = None
+        if self._outbox:
+            radio, self._outbox[:] = list(self._outbox), []
+        obs = self._link.step(ms, cmd, radio)
         if obs is None:
             return -1
         self._readings = obs
@@ -179,6 +190,8 @@ class Robot:
             e.episode, e.step = episode, k
         for r in self._receivers:
             r.episode = episode
+            if self._link.inbound:
+                r.deliver(self._link.inbound, None, f"the step link of {self._name!r}")
         return 0
 
     # --- zenbots additions ---------------------------------------------------------------

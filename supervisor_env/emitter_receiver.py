@@ -13,6 +13,14 @@ Timing contract (no delay, nothing stale), one ``step(a)``::
 Packets carry the episode id and the simulator step they belong to, so
 ``handle_receiver`` returns the observation of this very step and nothing of an old
 episode is ever read after a reset.
+
+That is ``stepping="lockstep"``, the default. ``stepping="webots"`` is Webots' own
+semantics, which ``zenbots.deepbots`` uses: the step is a barrier of simulated time for
+every controller, and the radio is queued. Emitted packets ride on the next step of the
+step link (one round trip a step), a packet sent during step *t* is read after step
+*t + 1* returns, and neither side ever waits for a packet, so any order of emit and
+step, and any number of packets a step (none included), runs, the same for the same
+seed. Robot controllers learn which it is from the hello.
 """
 
 from __future__ import annotations
@@ -38,7 +46,9 @@ from transport import (
 )
 from transport.auth import write_credentials
 from transport.channels import radio_key
+from transport.codec import decode_packet
 from transport.config import EXTERNAL_RUN_ID
+from transport.errors import MalformedMessageError
 from transport.liveliness import Peer, Peers, alive_key
 from transport.steplink import ZenohStepServer
 from transport.waiting import wait_until
@@ -68,7 +78,11 @@ class SupervisorEmitterReceiver(SupervisorEnv):
     ``external=True``): then it waits for ``zenbots robot`` to join, on this host or
     another. ``controllers`` overrides the world's controller references by DEF name.
     Started by ``zenbots run``, it finds the controllers that command started.
+    ``stepping``: ``"lockstep"`` (zero delay) or ``"webots"`` (Webots' barrier and queued
+    radio), as the module docstring says.
     """
+
+    STEPPINGS = ("lockstep", "webots")
 
     def __init__(self, world: str | Path | World | None = None, emitter_name: str = "emitter",
                  receiver_name: str = "receiver", timestep: int | None = None, *,
@@ -76,9 +90,17 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                  controllers: dict[str, str] | None = None, external: bool | None = None,
                  join_timeout: float | None = None, seed: int | None = None,
                  render_mode: str | None = None, gui: bool = False,
-                 max_episode_steps: int | None = None, check: bool = True):
+                 max_episode_steps: int | None = None, check: bool = True,
+                 stepping: str = "lockstep"):
+        if stepping not in self.STEPPINGS:
+            raise ValueError(f"stepping={stepping!r}: expected one of "
+                             f"{', '.join(self.STEPPINGS)}")
         super().__init__(world, timestep=timestep, seed=seed, render_mode=render_mode,
                          gui=gui, max_episode_steps=max_episode_steps, check=check)
+        self.stepping = stepping
+        self._outbox: list[bytes] | None = [] if stepping == "webots" else None
+        self._radio: dict[str, Emitter | Receiver] = {}  # the supervisor's radio devices
+        self.relay_rejected = 0
         self.processes: dict[str, ControllerProcess] = {}
         self.bus = None
         self._credential_files: list[Path] = []
@@ -153,13 +175,14 @@ class SupervisorEmitterReceiver(SupervisorEnv):
 
             wait_until(self.bus, joined, timeout, None,
                        lambda t, name=name: f"robot {name!r} did not join within {t:g} s")
-            self.server.hello(name, self.host.info(name))
+            self.server.hello(name, {**self.host.info(name), "stepping": self.stepping})
 
     @property
     def transport_stats(self) -> dict[str, int]:
         """Messages dropped so far: malformed or misattributed radio frames, radio frames
         lost to a full queue, rejected step-link commands, and stale packets."""
-        return {"radio_rejected": self.receiver.rejected, "radio_dropped": self.receiver.dropped,
+        return {"radio_rejected": self.receiver.rejected + self.relay_rejected,
+                "radio_dropped": self.receiver.dropped,
                 "step_rejected": sum(i.rejected for i in self.server.inboxes.values()),
                 "stale": self.stale}
 
@@ -176,10 +199,28 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                 f"--robot {robot} --run-id {self.transport.run_id} {join}{login}")
 
     # --- deepbots API ----------------------------------------------------------------
+    def getDevice(self, name: str) -> Emitter | Receiver:
+        """The supervisor's own radio devices: any name starting with ``emitter`` or
+        ``receiver`` (Webots' supervisor node has no other devices here)."""
+        dev = self._radio.get(name)
+        if dev is None:
+            queued = self._outbox is not None
+            if name.startswith("emitter"):
+                dev = Emitter(self.bus, name, node=SUPERVISOR, outbox=self._outbox)
+            elif name.startswith("receiver"):
+                dev = Receiver(self.bus, name, node=SUPERVISOR, queued=queued)
+            else:
+                raise KeyError(f"the supervisor has no device {name!r}: its devices are its "
+                               "emitters and receivers (names starting with 'emitter' or "
+                               "'receiver'); a robot's devices are its controller's")
+            dev.episode = self.episode
+            self._radio[name] = dev
+        return dev
+
     def initialize_comms(self, emitter_name: str = "emitter",
                          receiver_name: str = "receiver") -> tuple[Emitter, Receiver]:
-        emitter = Emitter(self.bus, emitter_name, node=SUPERVISOR)
-        receiver = Receiver(self.bus, receiver_name, node=SUPERVISOR)
+        emitter = self.getDevice(emitter_name)
+        receiver = self.getDevice(receiver_name)
         receiver.enable(self.timestep)
         return emitter, receiver
 
@@ -193,9 +234,12 @@ class SupervisorEmitterReceiver(SupervisorEnv):
 
     # --- the lockstep -----------------------------------------------------------------------
     def _begin_episode(self) -> None:
-        self.receiver.episode = self.emitter.episode = self.episode
+        for dev in {*self._radio.values(), self.emitter, self.receiver}:
+            dev.episode = self.episode
         self._received = None
         self._held.clear()
+        if self._outbox:
+            self._outbox.clear()  # the old episode's packets are not carried into the new
         self._guard(self.server.begin_episode, self.episode)
         self._round(0, "reset")
 
@@ -204,10 +248,40 @@ class SupervisorEmitterReceiver(SupervisorEnv):
         self.handle_emitter(action)
 
     def _advance(self) -> None:
-        self._round(None, "step")
+        # Webots' semantics: the world advances by the supervisor's own step
+        self._round(self.timestep if self._outbox is not None else None, "step")
 
     def _round(self, ms: int | None, kind: str) -> None:
-        self._guard(self.server.serve, self.host.round, ms, kind, self.host.clock)
+        relay = self._relay if self._outbox is not None else None
+        self._guard(self.server.serve, self.host.round, ms, kind, self.host.clock, relay)
+        for dev in self._radio.values():
+            if isinstance(dev, Emitter):
+                dev.step = self.simulator.steps
+
+    def _relay(self, frames: dict[str, list[bytes]]) -> dict[str, list[bytes]]:
+        """Webots' stepping: the frames the robots' steps carried go into the supervisor's
+        receivers; each robot's reply carries the supervisor's queued frames and those of
+        the other robots (each checked to come from the robot whose step carried it)."""
+        checked: dict[str, list[bytes]] = {}
+        for robot, fs in frames.items():
+            where = f"{self.bus.prefix}/step/{robot}/cmd"
+            for dev in self._radio.values():
+                if isinstance(dev, Receiver):
+                    dev.deliver(fs, robot, where)
+            if len(frames) > 1:
+                checked[robot] = [f for f in fs if self._from(f, robot, where)]
+        out = list(self._outbox)
+        self._outbox.clear()
+        return {r: out + [f for other, fs in checked.items() if other != r for f in fs]
+                for r in frames}
+
+    def _from(self, frame: bytes, robot: str, where: str) -> bool:
+        try:
+            ok = decode_packet(frame, where).sender == robot
+        except MalformedMessageError:
+            ok = False
+        self.relay_rejected += not ok
+        return ok
 
     def wait_packet(self, timeout: float | None = None, robot: str | None = None):
         """The packet of this episode and step from ``robot`` (default: from any robot;
@@ -277,10 +351,18 @@ class SupervisorCSV(SupervisorEmitterReceiver):
     def handle_emitter(self, action) -> None:
         self.emitter.send(format_csv(action))
 
-    def handle_receiver(self) -> list[float | str]:
+    def handle_receiver(self) -> list[float | str] | None:
         """The robot's values for this step. A second call in the same step returns the
         same values; a malformed message raises :class:`~transport.MalformedMessageError`
-        naming the key and the robot."""
+        naming the key and the robot. With Webots' stepping: the oldest queued message,
+        taken off the queue, or None when none is queued (as deepbots')."""
+        if self._outbox is not None:
+            if not self.receiver.getQueueLength():
+                return None
+            p = self.receiver.getPacket()
+            self.receiver.nextPacket()
+            return parse_csv(p.payload, where=f"{self.receiver.name!r} from {p.sender!r} "
+                             f"(episode {p.episode}, step {p.step})", words=True)
         return self.receive_values(words=True)
 
     def receive_values(self, words: bool, robot: str | None = None) -> list:

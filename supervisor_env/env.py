@@ -196,7 +196,7 @@ class SupervisorEnv(gym.Env, abc.ABC):
         return f"{type(self).__name__}.get_observations()"
 
     def _checked(self, obs):
-        space = self.observation_space
+        space = getattr(self, "observation_space", None)  # deepbots code may never set it
         if not (self.check and isinstance(space, gym.spaces.Box)):
             return obs
         try:
@@ -244,7 +244,7 @@ class SupervisorEnv(gym.Env, abc.ABC):
             self.simulator.step()
 
     def _check_action(self, action):
-        space = self.action_space
+        space = getattr(self, "action_space", None)
         if isinstance(space, gym.spaces.Box):
             a = np.asarray(action, dtype=np.float64)
             if a.shape != space.shape:

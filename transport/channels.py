@@ -8,6 +8,14 @@ publish on its key (:mod:`transport.auth`), so the sender is who the session is.
 Webots, channel -1 broadcasts, a receiver on -1 hears every channel, and a node's
 receivers never hear its own emitters.
 
+Two deliveries, chosen by the owner (a robot's ``Robot``, the supervisor env):
+
+- *direct* (zenbots' zero-delay lockstep): ``send`` publishes at once;
+- *queued* (Webots' semantics): ``send`` appends the frame to the owner's ``outbox``, the
+  step link carries it with the next step, and the receiving side hands it to
+  :meth:`Receiver.deliver` when that step is over. A packet sent during step *t* is read
+  after step *t + 1* returns, whatever the order of sends and steps in user code.
+
 Receiver queue: bounded (``queue_size``, 256 by default). When it is full the *oldest*
 packet is dropped and ``dropped`` counts it. Lockstep traffic never fills it. Packets of
 an episode older than the receiver's ``episode`` are discarded on arrival and when the
@@ -38,10 +46,13 @@ def radio_key(prefix: str, node: str) -> str:
 
 
 class Emitter:
-    """Sends packets stamped with ``episode`` and ``step``, which its owner keeps current."""
+    """Sends packets stamped with ``episode`` and ``step``, which its owner keeps current.
+    With an ``outbox`` (a list) the frames queue there for the step link to carry."""
 
-    def __init__(self, bus, name: str = "emitter", channel: int = 0, node: str = ""):
+    def __init__(self, bus, name: str = "emitter", channel: int = 0, node: str = "",
+                 outbox: list[bytes] | None = None):
         self.bus, self.name, self.channel, self.node = bus, name, channel, node
+        self.outbox = outbox
         self.key = radio_key(bus.prefix, node)
         self.episode = 0
         self.step = 0
@@ -55,17 +66,23 @@ class Emitter:
     def send(self, data: bytes | str) -> int:
         """Send one packet; returns 1 as Webots does."""
         payload = data.encode("utf-8") if isinstance(data, str) else bytes(data)
-        self.bus.put(self.key, encode_packet(Packet(self.episode, self.step, self.channel,
-                                                    payload, self.node)))
+        frame = encode_packet(Packet(self.episode, self.step, self.channel, payload,
+                                     self.node))
+        if self.outbox is not None:
+            self.outbox.append(frame)
+        else:
+            self.bus.put(self.key, frame)
         return 1
 
 
 class Receiver:
-    """A bounded packet queue filled by the bus (during ``wait`` and ``getQueueLength``)."""
+    """A bounded packet queue filled by the bus (during ``wait`` and ``getQueueLength``),
+    or, when ``queued``, only by :meth:`deliver` at the end of a step."""
 
     def __init__(self, bus, name: str = "receiver", channel: int = 0, queue_size: int = 256,
-                 node: str = ""):
+                 node: str = "", queued: bool = False):
         self.bus, self.name, self.channel, self.node = bus, name, channel, node
+        self.queued = queued
         self.key = f"{bus.prefix}/radio/*"
         self.queue: collections.deque[Packet] = collections.deque()
         self.queue_size = queue_size
@@ -79,7 +96,7 @@ class Receiver:
     # --- Webots API --------------------------------------------------------------
     def enable(self, sampling_period_ms: int) -> None:
         self._period = int(sampling_period_ms)
-        if self._unsubscribe is None:
+        if self._unsubscribe is None and not self.queued:
             self._unsubscribe = self.bus.subscribe(self.key, self._on_frame)
 
     def disable(self) -> None:
@@ -98,7 +115,8 @@ class Receiver:
         return self.channel
 
     def getQueueLength(self) -> int:
-        self.bus.poll()  # deliver what has arrived
+        if not self.queued:
+            self.bus.poll()  # deliver what has arrived
         with self._cond:
             return len(self.queue)
 
@@ -179,15 +197,28 @@ class Receiver:
                 dropped += 1
         return None, dropped
 
+    def deliver(self, frames: list[bytes], sender: str | None, where: str) -> None:
+        """Queue the frames a step carried from node ``sender`` (queued delivery); a frame
+        that claims another sender is rejected, as on the bus. ``None``: the frames were
+        checked where they entered the run (the supervisor relays robots' frames)."""
+        if not self._period:
+            return  # a disabled receiver hears nothing, as in Webots
+        for data in frames:
+            self._accept(data, where, sender)
+
     def _on_frame(self, data: bytes, key: str) -> None:
         node = key.rsplit("/", 1)[-1]
+        self._accept(data, key, node if node != "_" else "")
+
+    def _accept(self, data: bytes, where: str, node: str | None) -> None:
         try:
-            p = decode_packet(data, where=key)
+            p = decode_packet(data, where=where)
         except MalformedMessageError as e:
-            self.rejects(e, key)
+            self.rejects(e, where)
             return
-        if p.sender != (node if node != "_" else ""):
-            self.rejects(f"frame on {key} claims to be from {p.sender!r}, not {node!r}", key)
+        if node is not None and p.sender != node:
+            self.rejects(f"frame on {where} claims to be from {p.sender!r}, not {node!r}",
+                         where)
             return
         if not (self.channel == -1 or p.channel == -1 or p.channel == self.channel):
             return

@@ -8,12 +8,15 @@ The simulator advances only when every controller has sent its commands.
 Messages are JSON objects with exact floats (``repr``) and no NaN or inf:
 
 - controller -> simulator on ``<prefix>/step/<robot>/cmd``:
-  ``{"e": episode, "s": seq, "ms": ms, "cmd": {...}}``
+  ``{"e": episode, "s": seq, "ms": ms, "cmd": {...}}``, with Webots' stepping also
+  ``"radio": [frame, ...]``, the radio frames its emitters queued since its last step
+  (base64 of :mod:`transport.codec` frames);
 - simulator -> controller on ``<prefix>/step/<robot>/obs``, by ``kind``:
 
   - ``hello``: ``{"info": {...}}`` once the controller is seen (its devices, time step);
   - ``step`` / ``reset``: ``{"s": seq, "k": sim step, "t": time_s, "obs": {...}}``, the
     answer to command ``seq`` after advancing (``step``) or after a world reset (``reset``);
+    with Webots' stepping also ``"radio"``, the frames the step carried to this robot;
   - ``episode``: episode ``e`` has begun; the controller's next command joins it;
   - ``end``: the simulation is over; ``step`` returns ``None`` (``Robot.step`` -1).
 
@@ -35,6 +38,8 @@ zenoh) and :class:`ZenohStepClient` / :class:`ZenohStepServer`.
 
 from __future__ import annotations
 
+import base64
+import binascii
 import collections
 import json
 import logging
@@ -53,6 +58,7 @@ SEQ_WINDOW = 1_000  # a command may skip at most this many numbers (resends afte
 MAX_SEQ = 2**53  # sequence numbers and episodes stay exact in every JSON reader
 REPLY_KINDS = ("hello", "step", "reset", "episode", "end")
 PROTOCOL = 2  # the step link's message schema; the hello carries it, a mismatch is named
+MAX_FRAMES = 256  # radio frames one step may carry each way (a receiver's queue size)
 
 
 class ControllerError(PeerDiedError):
@@ -71,6 +77,27 @@ def _number(v) -> bool:
     return type(v) in (int, float) and math.isfinite(v)
 
 
+def _radio(msg: dict, where: str) -> None:
+    """Decode a message's ``radio`` field in place: a list of base64 frames to bytes."""
+    frames = msg.get("radio")
+    if frames is None:
+        return
+    if not (isinstance(frames, list) and len(frames) <= MAX_FRAMES
+            and all(isinstance(f, str) for f in frames)):
+        raise MalformedMessageError(f"message on {where}: radio must be a list of at most "
+                                    f"{MAX_FRAMES} base64 str")
+    try:
+        msg["radio"] = [base64.b64decode(f, validate=True) for f in frames]
+    except (binascii.Error, ValueError) as e:
+        raise MalformedMessageError(f"message on {where}: a radio frame is not base64: "
+                                    f"{e}") from None
+
+
+def encode_frames(frames: list[bytes]) -> list[str]:
+    """Radio frames for a step-link message's ``radio`` field."""
+    return [base64.b64encode(f).decode("ascii") for f in frames]
+
+
 def check_command(msg: dict, where: str, basic_ms: int | None = None,
                   max_ms: int | None = None) -> dict:
     """A controller's command message, validated (the content of ``cmd`` is the
@@ -87,6 +114,7 @@ def check_command(msg: dict, where: str, basic_ms: int | None = None,
                                     f"basic time step {basic_ms} ms")
     if not isinstance(msg.get("cmd"), dict):
         raise MalformedMessageError(f"message on {where}: cmd must be an object")
+    _radio(msg, where)
     return msg
 
 
@@ -107,6 +135,7 @@ def check_reply(msg: dict, where: str) -> dict:
             raise MalformedMessageError(f"message on {where}: t must be a finite number")
     if kind == "hello" and not isinstance(msg.get("info", {}), dict):
         raise MalformedMessageError(f"message on {where}: hello info must be an object")
+    _radio(msg, where)
     return msg
 
 
@@ -146,8 +175,9 @@ class LocalStepLink:
         self.ended = False
         self.episode = self.k = 0
         self.time = 0.0
+        self.inbound: list[bytes] = []  # no radio crosses the local link
 
-    def step(self, ms: int, commands: dict) -> dict | None:
+    def step(self, ms: int, commands: dict, radio: list[bytes] | None = None) -> dict | None:
         if self.ended:
             return None
         obs = self.advance({self.robot: commands}, ms).get(self.robot)
@@ -225,6 +255,7 @@ class ZenohStepClient:
         self.episode = self.seq = self.k = self.stale = 0
         self.time = 0.0
         self.ended = False
+        self.inbound: list[bytes] = []  # the radio frames the last step brought
 
     def hello(self, timeout: float | None = None) -> dict:
         """Wait for the simulator's hello and return its ``info``."""
@@ -254,7 +285,11 @@ class ZenohStepClient:
         else:
             self.episode = msg["e"]
 
-    def step(self, ms: int, commands: dict) -> dict | None:
+    def step(self, ms: int, commands: dict, radio: list[bytes] | None = None) -> dict | None:
+        """``radio``: frames to carry to the simulator (Webots' stepping); the frames the
+        step brought back are in :attr:`inbound` afterwards."""
+        self.inbound = []
+        frames = encode_frames(radio) if radio else None
         with self.inbox.cond:  # notices that came while the controller was elsewhere
             while self.inbox.items:
                 msg = self.inbox.items.popleft()
@@ -274,13 +309,17 @@ class ZenohStepClient:
 
         while not self.ended:
             self.seq += 1
-            self.bus.put(self.cmd_key, encode_message(
-                {"e": self.episode, "s": self.seq, "ms": ms, "cmd": commands}))
+            msg = {"e": self.episode, "s": self.seq, "ms": ms, "cmd": commands}
+            if frames:
+                msg["radio"] = frames
+            self.bus.put(self.cmd_key, encode_message(msg))
             msg = self.inbox.take(accept, self.timeout, self.peer, "sensor readings")
             if self._notice(msg):
-                self._absorb(msg)  # a new episode: send the same commands in it
+                self._absorb(msg)  # a new episode: send the same commands in it; the
+                frames = None      # packets of the old one are not carried into it
                 continue
             self.episode, self.k, self.time = msg["e"], msg["k"], float(msg.get("t", 0.0))
+            self.inbound = msg.get("radio", [])
             return msg["obs"]
         return None
 
@@ -361,23 +400,33 @@ class ZenohStepServer:
         return out
 
     def reply(self, robot: str, step: int, obs: dict, time_s: float = 0.0,
-              end: bool = False, kind: str = "step", k: int = 0) -> None:
+              end: bool = False, kind: str = "step", k: int = 0,
+              radio: list[bytes] | None = None) -> None:
         if end:
             self._send(robot, {"kind": "end", "e": self.episode, "s": step})
         else:
-            self._send(robot, {"kind": kind, "e": self.episode, "s": step, "k": k,
-                               "t": time_s, "obs": obs})
+            msg = {"kind": kind, "e": self.episode, "s": step, "k": k, "t": time_s,
+                   "obs": obs}
+            if radio:
+                msg["radio"] = encode_frames(radio)
+            self._send(robot, msg)
 
     def serve(self, advance: Advance, ms: int | None = None, kind: str = "step",
-              clock: Callable[[], tuple[int, float]] | None = None) -> bool:
+              clock: Callable[[], tuple[int, float]] | None = None,
+              relay: Callable[[dict[str, list[bytes]]], dict[str, list[bytes]]] | None = None
+              ) -> bool:
         """One lockstep round: every robot's next command, ``advance`` by ``ms`` (default:
         the longest step asked for; 0 is a ``reset`` round that only senses), one reply
-        each, stamped with ``clock()`` (sim step, time). Returns False once a controller
-        has been told the end (``advance`` gave it no readings)."""
+        each, stamped with ``clock()`` (sim step, time). With Webots' stepping, ``relay``
+        takes the radio frames each robot's command carried and returns the frames for
+        each reply. Returns False once a controller has been told the end (``advance``
+        gave it no readings)."""
         msgs = self.wait_commands()
         ms = max(m["ms"] for m in msgs.values()) if ms is None else ms
         obs = advance({r: m["cmd"] for r, m in msgs.items()}, ms)
         k, t = clock() if clock is not None else (0, 0.0)
+        out = relay({r: m.get("radio", []) for r, m in msgs.items()}) if relay else {}
         for r, m in msgs.items():
-            self.reply(r, m["s"], obs.get(r, {}), t, end=obs.get(r) is None, kind=kind, k=k)
+            self.reply(r, m["s"], obs.get(r, {}), t, end=obs.get(r) is None, kind=kind, k=k,
+                       radio=out.get(r))
         return all(obs.get(r) is not None for r in msgs)

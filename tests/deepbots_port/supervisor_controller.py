@@ -49,7 +49,8 @@ for episode in range(episodes):
     env.episode_score = 0
     for _ in range(200):
         x, v, angle, w = observation
-        action = 0 if angle - 0.45 * w > 0 else 1
+        # Webots' stepping: the angle is a step old, so the cart's terms keep it balanced
+        action = 0 if angle - 0.45 * w - 0.3 * v - 0.1 * x > 0 else 1
         observation, reward, done, info = env.step([action])
         assert info is None and reward == 1.0
         env.episode_score += reward

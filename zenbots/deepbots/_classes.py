@@ -14,10 +14,15 @@ and ``gym`` into ``gymnasium``. Inside this package:
 - ``timestep`` (1.0) and ``time_step=`` (0.1), ``get_timestep()``, ``getSelf()``,
   ``simulationReset()``, ``simulationResetPhysics()`` and ``render(mode=)``.
 
-What zenbots does better stays: the observation ``step(a)`` returns reflects ``a`` (no
-delay), nothing stale is read after a reset, and the simulation ending returns instead of
-calling ``exit()``. The robot's loop emits after stepping and applies the action before the
-next step; deepbots' received first and emitted second, one step late.
+Stepping is Webots' (``stepping="webots"``): a controller's ``step(ms)`` is the barrier
+of simulated time, emitters queue packets that the next step carries, receivers hold them
+until read, and nothing ever waits for a packet. So a supervisor may step before it emits
+(``super(Supervisor, self).step(ms)``, as deepworlds' do), emit twice or not at all; the
+robots run deepbots' loop (``step``, ``handle_receiver``, ``handle_emitter``). The delay
+is Webots': a packet sent during step *t* is read after step *t + 1*.
+
+What zenbots does better stays: nothing of an old episode is read after a reset, and the
+simulation ending returns instead of calling ``exit()``.
 """
 
 from __future__ import annotations
@@ -25,7 +30,10 @@ from __future__ import annotations
 import warnings
 from collections.abc import Iterable
 
+from robot_controller import robot as _robot
 from robot_controller.emitter_receiver import RobotEmitterReceiver as _NativeRobotER
+from robot_controller.webots import Robot as _WebotsRobot
+from robot_controller.webots import Supervisor
 from supervisor_env.emitter_receiver import SupervisorEmitterReceiver as _NativeSupER
 from supervisor_env.env import SupervisorEnv as _NativeEnv
 from supervisor_env.robot_supervisor import RobotSupervisor as _NativeRobotSup
@@ -154,8 +162,12 @@ class _DeepbotsFace(_Timestep):
             self._timestep = saved
         return 0
 
+    def _webots_step(self, duration: int | None) -> int:
+        """``super(Supervisor, self).step(ms)``: Webots' Robot.step advances the world."""
+        return self._simulation_step(duration)
 
-class DeepbotsSupervisorEnv(_DeepbotsFace, _NativeEnv):
+
+class DeepbotsSupervisorEnv(_DeepbotsFace, Supervisor, _NativeEnv):
     """deepbots' base supervisor: write ``step`` (advance with ``self.supervisor.step``),
     ``get_observations``, ``get_reward``, ``is_done``, ``get_info``."""
 
@@ -170,13 +182,15 @@ class DeepbotsSupervisorEnv(_DeepbotsFace, _NativeEnv):
                                   "RobotSupervisorEnv")
 
 
-class EmitterReceiverSupervisorEnv(_DeepbotsFace, _NativeSupER):
-    """deepbots' emitter-receiver supervisor; write ``handle_emitter`` and
-    ``handle_receiver`` (or use :class:`CSVSupervisorEnv`)."""
+class EmitterReceiverSupervisorEnv(_DeepbotsFace, Supervisor, _NativeSupER):
+    """deepbots' emitter-receiver supervisor, with Webots' stepping (the module's
+    docstring); write ``handle_emitter`` and ``handle_receiver`` (or use
+    :class:`CSVSupervisorEnv`)."""
 
     def __init__(self, emitter_name: str = "emitter", receiver_name: str = "receiver",
                  timestep: int | None = None, *, time_step: int | None = None, world=None,
                  **kw):
+        kw.setdefault("stepping", "webots")
         _NativeSupER.__init__(self, world, emitter_name, receiver_name, timestep or time_step,
                               **kw)
         self._init_face()
@@ -189,7 +203,16 @@ class CSVSupervisorEnv(EmitterReceiverSupervisorEnv):
     def handle_emitter(self, action) -> None:
         self.emitter.send(_csv(action, "the action"))
 
-    def handle_receiver(self) -> list[str]:
+    def handle_receiver(self) -> list[str] | None:
+        """The oldest queued message as a list of str, taken off the queue; None when
+        none is queued (deepbots'). With ``stepping="lockstep"``: this step's message,
+        waited for, the same on a second call."""
+        if self.stepping == "webots":
+            if not self.receiver.getQueueLength():
+                return None
+            text = self.receiver.getString()
+            self.receiver.nextPacket()
+            return text.split(",")
         key = (self.episode, self.simulator.steps)
         if self._received is not None and self._received[0] == key:
             return self._received[1]
@@ -203,7 +226,7 @@ class CSVSupervisorEnv(EmitterReceiverSupervisorEnv):
         return self._received[1]
 
 
-class RobotSupervisorEnv(_DeepbotsFace, _NativeRobotSup):
+class RobotSupervisorEnv(_DeepbotsFace, Supervisor, _NativeRobotSup):
     """deepbots' robot-supervisor: one program is the robot and the supervisor; write
     ``apply_action`` and the task methods. ``self.robot`` is yours to rebind."""
 
@@ -214,19 +237,16 @@ class RobotSupervisorEnv(_DeepbotsFace, _NativeRobotSup):
 
 
 # --- the robots --------------------------------------------------------------------------
-class EmitterReceiverRobot(_Timestep, _NativeRobotER):
-    """deepbots 1.0's robot, which *is* a Webots Robot: ``self.getDevice``, ``self.step``
-    and every other Robot call are the robot's."""
+class EmitterReceiverRobot(_Timestep, _WebotsRobot, _NativeRobotER):
+    """deepbots 1.0's robot, which *is* a Webots Robot (``controller.Robot``):
+    ``self.getDevice``, ``self.step`` and every other Robot call are the robot's. ``run()``
+    is deepbots' loop under Webots' stepping."""
 
     def __init__(self, emitter_name: str = "emitter", receiver_name: str = "receiver",
                  timestep: int | None = None):
-        _NativeRobotER.__init__(self, emitter_name, receiver_name, timestep)
-
-    def __getattr__(self, name: str):
-        robot = self.__dict__.get("robot")
-        if robot is None or name.startswith("__"):
-            raise AttributeError(name)
-        return getattr(robot, name)
+        self._webots_robot = _robot.hosted() or _robot.Robot()
+        _NativeRobotER.__init__(self, emitter_name, receiver_name, timestep,
+                                robot=self._webots_robot)
 
     def initialize_comms(self, emitter_name: str, receiver_name: str):
         raise NotImplementedError

@@ -1,0 +1,144 @@
+"""Webots' stepping in zenbots.deepbots: the step is a barrier of simulated time, the radio
+is queued, and no order of emit and step in user code deadlocks (tests/webots_stepping/
+holds the echo robot, which reports its time, how many packets its last step brought and
+the last one's text)."""
+
+import pytest
+
+from robot_controller.webots import Supervisor
+from zenbots.deepbots.supervisor import CSVSupervisorEnv
+
+HERE = __import__("pathlib").Path(__file__).parent
+ECHO = str(HERE / "webots_stepping" / "world.toml")
+DT = 0.032
+
+
+class Echoed(CSVSupervisorEnv):
+    """A deepbots supervisor that never sets its spaces (deepbots never reads them)."""
+
+    def __init__(self, **kw):
+        super().__init__(world=ECHO, **kw)
+
+    def get_observations(self):
+        return self.handle_receiver()
+
+    def get_reward(self, action):
+        return 0.0
+
+    def is_done(self):
+        return False
+
+    def get_info(self):
+        return None
+
+    def step_then_emit(self, *tags):
+        """deepworlds' order: advance first (as Webots' Robot.step), then emit."""
+        assert super(Supervisor, self).step(self.timestep) == 0
+        for tag in tags:
+            self.handle_emitter([tag])
+        return self.handle_receiver()
+
+
+@pytest.fixture
+def echoed():
+    env = Echoed()
+    yield env
+    env.close()
+
+
+def seen(message):
+    """(robot time in steps, packets its last step brought, last packet's text)."""
+    return round(float(message[0]) / DT), int(message[1]), message[2]
+
+
+def test_a_supervisor_that_steps_before_it_emits_runs_with_webots_delays(echoed):
+    """The deadlock of issue 32: deepbots' step-then-emit order. Each message read after
+    step k was sent after the robot's step k-1; a tag emitted after step k reaches the
+    robot when its step k+1 returns."""
+    assert echoed.reset() is None  # no message is queued at the reset (deepbots': None)
+    got = [seen(echoed.step_then_emit(str(k))) for k in range(1, 9)]
+    for k, (time, count, last) in enumerate(got, start=1):
+        assert time == k - 1
+        if k >= 3:
+            assert (count, last) == (1, str(k - 2))
+        else:
+            assert (count, last) == (0, "none")
+    assert echoed.stale == 0 and echoed.transport_stats["radio_rejected"] == 0
+
+
+def test_two_packets_a_step_both_arrive_in_order(echoed):
+    echoed.reset()
+    got = [seen(echoed.step_then_emit(f"{k}a", f"{k}b")) for k in range(1, 6)]
+    assert [g[1:] for g in got[2:]] == [(2, f"{k}b") for k in range(1, 4)]
+
+
+def test_a_supervisor_that_never_emits_still_steps(echoed):
+    echoed.reset()
+    got = [seen(echoed.step_then_emit()) for _ in range(5)]
+    assert got == [(k, 0, "none") for k in range(5)]
+    assert echoed.getTime() == pytest.approx(5 * DT)
+
+
+def test_emit_then_step_is_deepbots_1_0_order(echoed):
+    """deepbots 1.0's own ``step``: emit, advance, read. The action sent before step k is
+    applied when the robot's step k returns; the supervisor reads that after step k+1."""
+    echoed.reset()
+    got = [seen(echoed.step([str(k)])[0]) for k in range(1, 6)]
+    assert [g[0] for g in got] == [0, 1, 2, 3, 4]
+    assert got[0][1:] == (0, "none")
+    assert [g[1:] for g in got[1:]] == [(1, str(k)) for k in range(1, 5)]
+
+
+def test_no_packet_of_an_old_episode_is_read_after_a_reset(echoed):
+    echoed.reset()
+    for k in range(4):
+        echoed.step_then_emit(str(k))
+    echoed.reset()
+    assert echoed.handle_receiver() is None  # nothing queued at the reset
+    time, count, _ = seen(echoed.step_then_emit("x"))
+    assert (time, count) == (0, 0)  # the robot's first message of the new episode, and
+    # no packet of the old one reached it (a controller keeps running across a reset, as
+    # in Webots, so its own memory of the last tag stays)
+
+
+def test_the_same_seed_gives_the_same_trajectory():
+    """Two runs of the cartpole port's robot under Webots' stepping, the same actions and
+    seed: the cart's positions are equal to the bit, for both orders of emit and step."""
+    def run(order: str) -> list:
+        env = _CartSup()
+        try:
+            env.reset(seed=3)
+            xs = []
+            for k in range(40):
+                action = [k // 5 % 2]
+                if order == "step-then-emit":
+                    env.supervisor.step(env.timestep)
+                    env.handle_emitter(action)
+                else:
+                    env.step(action)
+                xs.append(tuple(env.getFromDef("ROBOT").getPosition()))
+            return xs
+        finally:
+            env.close()
+
+    for order in ("step-then-emit", "emit-then-step"):
+        a, b = run(order), run(order)
+        assert a == b
+        assert len(set(a)) > 20  # the cart moved
+
+
+class _CartSup(CSVSupervisorEnv):
+    def __init__(self):
+        super().__init__(world=str(HERE / "deepbots_port" / "world.toml"))
+
+    def get_observations(self):
+        return self.handle_receiver()
+
+    def get_reward(self, action):
+        return 1.0
+
+    def is_done(self):
+        return False
+
+    def get_info(self):
+        return None
