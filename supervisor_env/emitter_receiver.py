@@ -28,6 +28,8 @@ from __future__ import annotations
 import abc
 import os
 import sys
+import threading
+import weakref
 from pathlib import Path
 
 from robot_controller.launch import ControllerProcess, check_ref
@@ -53,6 +55,25 @@ from transport.liveliness import Peer, Peers, alive_key
 from transport.steplink import ZenohStepServer
 from transport.waiting import wait_until
 from worlds.spec import World
+
+_UNCLOSED: weakref.WeakSet = weakref.WeakSet()  # envs whose robots have not been told the end
+
+
+def _close_unclosed() -> None:
+    """A script that ends without ``env.close()`` (deepworlds' do) still ends its run
+    cleanly: the robots are told the end and exit 0, as when Webots' supervisor returns."""
+    for env in list(_UNCLOSED):
+        env.close()
+
+
+# threading's exit hooks run last-registered first, so this runs before transport.session's
+# hook closes the zenoh sessions (registered when transport.session was imported)
+try:
+    threading._register_atexit(_close_unclosed)
+except (AttributeError, RuntimeError):  # pragma: no cover - other interpreters
+    import atexit
+
+    atexit.register(_close_unclosed)
 
 LISTEN_VARIABLE = "ZENBOTS_LISTEN"  # set by ``zenbots run``: it started the controllers
 SECRET_VARIABLE = "ZENBOTS_SECRET"  # and the run's secret (transport.auth), with it
@@ -119,6 +140,7 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                                           self.transport.max_step_ms, self.host.check)
             self.emitter, self.receiver = self.initialize_comms(emitter_name, receiver_name)
             self.bus.token(alive_key(self.bus.prefix, SUPERVISOR))
+            _UNCLOSED.add(self)
             self._join(refs, join_timeout)
         except BaseException:
             self.close()
@@ -326,6 +348,7 @@ class SupervisorEmitterReceiver(SupervisorEnv):
     def close(self) -> None:
         """End the simulation: controllers are told, joined (killed if they hang), and the
         session is closed."""
+        _UNCLOSED.discard(self)
         if self.bus is not None:
             try:
                 if hasattr(self, "server"):

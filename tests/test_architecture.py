@@ -40,8 +40,11 @@ def test_robot_side_and_world_reader_load_no_simulator_gym_or_torch():
                           for p in bundled_worlds()})
     assert len(controllers) == 5  # the SLAM one runs the filter: numpy only
     for module in (*controllers, "robot_controller", "robot_controller.launch",
-                   "worlds.loader", "transport"):
+                   "robot_controller.webots", "worlds.loader", "transport"):
         assert loaded_after_importing(module) == [], module
+    # deepbots' robots: through the zenbots package, which registers the tasks with
+    # gymnasium where it is installed, but never the simulator or the learner
+    assert loaded_after_importing("zenbots.deepbots.robots") in ([], ["gymnasium"])
 
 
 def test_reading_a_world_file_loads_no_pybullet():

@@ -142,3 +142,39 @@ class _CartSup(CSVSupervisorEnv):
 
     def get_info(self):
         return None
+
+
+def test_a_deepworlds_shaped_program_runs_under_zenbots_run_and_ends_cleanly():
+    """``from controller import Supervisor, Keyboard``, ``super(Supervisor, self).step``
+    before the emit, a KeyboardPrinter subclass reading ``self.keyboard``, the wrappers
+    imported from their package, no spaces set, and no ``env.close()``: exit 0, and no
+    process prints a traceback or blames another."""
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "zenbots", "run", ECHO, "--timeout", "120"],
+                       capture_output=True, text=True, timeout=180, cwd=HERE)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr and "Error" not in r.stderr, r.stderr
+    assert "zenbots run:" not in r.stderr, r.stderr  # nothing failed, nothing was stopped
+    lines = [x for x in r.stdout.splitlines() if x.startswith("episode")]
+    # after 10 steps: the robot's message of step 9, carrying the tag of step 8
+    assert lines == [f"episode {e}: time {9 * DT!r} count 1 last tag8" for e in (0, 1)]
+
+
+def test_zenbots_run_options_may_follow_the_world(tmp_path):
+    """``zenbots run W --timeout 1`` is zenbots' timeout, not the program's argument; after
+    ``--`` everything is the program's."""
+    import subprocess
+    import sys
+
+    world = tmp_path / "w.toml"
+    (tmp_path / "sleeper.py").write_text("import sys, time\nprint('args', sys.argv[1:], "
+                                         "flush=True)\ntime.sleep(30)\n")
+    world.write_text((HERE / "webots_stepping" / "world.toml").read_text()
+                     .replace('"echo_robot.py"', f'"{HERE / "webots_stepping" / "echo_robot.py"}"')
+                     .replace('"deepworlds_supervisor.py"', '"sleeper.py"'))
+    r = subprocess.run([sys.executable, "-m", "zenbots", "run", str(world), "--timeout", "1",
+                        "--", "--timeout", "7"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 124, r.stderr  # zenbots' timeout stopped it
+    assert "args ['--timeout', '7']" in r.stdout

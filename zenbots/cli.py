@@ -78,10 +78,15 @@ def _cmd_robot(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    """zenbots' own options may also follow the world (``zenbots run W --timeout 3``):
+    before a ``--`` they are zenbots'; the rest, and all after ``--``, are the program's."""
     from zenbots.run import run_world
 
-    extra = args.args[1:] if args.args[:1] == ["--"] else args.args
-    return run_world(args.world, extra, args.timeout)
+    cut = args.args.index("--") if "--" in args.args else len(args.args)
+    own = argparse.ArgumentParser(prog="zenbots run", add_help=False)
+    own.add_argument("--timeout", type=_positive_float, default=args.timeout)
+    ns, passed = own.parse_known_args(args.args[:cut])
+    return run_world(args.world, passed + args.args[cut + 1:], ns.timeout)
 
 
 def _recipe(name: str, preset_flag: str | None) -> dict:
@@ -357,7 +362,8 @@ def build_parser() -> argparse.ArgumentParser:
     u.add_argument("world", help="bundled world name or path")
     u.add_argument("--timeout", type=_positive_float, help="stop the run after this many s")
     u.add_argument("args", nargs=argparse.REMAINDER,
-                   help="after --: arguments of the supervisor's controller")
+                   help="arguments of the supervisor's controller (after --; zenbots run's "
+                        "own options may come before or after the world)")
     u.set_defaults(func=_cmd_run)
 
     t = sub.add_parser("train", help="train DDPG on a world (two-process by default)")

@@ -10,8 +10,10 @@ world file names runs as its own program, and they meet over zenoh.
   controller runs alone (``ZENBOTS_WORLD``, and ``ZENBOTS_ROBOT`` naming it).
 
 A ``.py`` controller runs in its own folder, as Webots runs one. The run ends when the
-physics owner's program ends; the robots are then told the end (or see it go), and any that
-lingers is killed.
+physics owner's program ends; the robots are then told the end (an env the program did not
+close is closed at its exit), and any that lingers is stopped. The exit code is the
+owner's, else 1 if a robot's own program failed; a robot zenbots had to stop is named as
+such, never as a failure.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from __future__ import annotations
 import dataclasses
 import subprocess
 import sys
+import time
 
 from robot_controller.launch import (
     ControllerProcess,
@@ -30,6 +33,7 @@ from transport import TransportConfig
 from worlds.loader import load_world
 
 JOIN_S = 60.0  # a robot started beside its supervisor waits this long for the hello
+LINGER_S = 10.0  # how long the robots may take to end once the physics owner has ended
 
 
 def program_command(ref: str, args: list[str]) -> list[str]:
@@ -49,9 +53,11 @@ def run_world(world_ref: str, args: list[str], timeout: float | None = None) -> 
     owner = next((r for r in world.robots if r.supervisor), None)
     cfg = TransportConfig.listener()
     if owner is not None:
+        program = owner.controller
         main = program_command(owner.controller, args)
         variables = {"ZENBOTS_WORLD": path, "ZENBOTS_ROBOT": owner.def_name}
     elif world.supervisor_controller is not None:
+        program = world.supervisor_controller
         main = program_command(world.supervisor_controller, args)
         variables = {"ZENBOTS_WORLD": path, "ZENBOTS_LISTEN": ",".join(cfg.listen),
                      "ZENBOTS_RUN_ID": cfg.run_id, "ZENBOTS_SECRET": cfg.secret or ""}
@@ -77,11 +83,21 @@ def run_world(world_ref: str, args: list[str], timeout: float | None = None) -> 
         if sup.poll() is None:
             sup.kill()
             sup.wait(5)
-        for p in robots.values():
-            p.join(10)
-            p.kill()
-    failed = {n: p.exitcode for n, p in robots.items() if p.exitcode != 0}
+        deadline = time.monotonic() + LINGER_S
+        stopped = []
+        for name, p in robots.items():
+            p.join(max(0.0, deadline - time.monotonic()))
+            if p.is_alive():
+                stopped.append(name)
+                p.kill()
+    failed = {n: p.exitcode for n, p in robots.items() if p.exitcode != 0 and n not in stopped}
+    if code != 0 and code != 124:
+        print(f"zenbots run: the physics owner's program {program!r} exited with code "
+              f"{code}", file=sys.stderr)
     if failed:
         print(f"zenbots run: robot controllers that failed (exit codes): {failed}",
               file=sys.stderr)
+    if stopped:
+        print(f"zenbots run: stopped robot controllers still running {LINGER_S:g} s after "
+              f"the physics owner ended: {', '.join(stopped)}", file=sys.stderr)
     return code if code != 0 or not failed else 1

@@ -1,3 +1,3 @@
-from zenbots.deepbots._classes import CSVRobot, EmitterReceiverRobot
+from zenbots.deepbots._robots import CSVRobot, EmitterReceiverRobot
 
 __all__ = ["CSVRobot", "EmitterReceiverRobot"]

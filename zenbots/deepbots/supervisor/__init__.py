@@ -4,6 +4,7 @@ from zenbots.deepbots._classes import (
     EmitterReceiverSupervisorEnv,
     RobotSupervisorEnv,
 )
+from zenbots.deepbots.supervisor.wrappers import KeyboardPrinter, TensorboardLogger
 
 __all__ = ["CSVSupervisorEnv", "DeepbotsSupervisorEnv", "EmitterReceiverSupervisorEnv",
-           "RobotSupervisorEnv"]
+           "KeyboardPrinter", "RobotSupervisorEnv", "TensorboardLogger"]

@@ -1,1 +1,1 @@
-from zenbots.deepbots._classes import CSVRobot  # noqa: F401
+from zenbots.deepbots._robots import CSVRobot  # noqa: F401

@@ -1,1 +1,1 @@
-from zenbots.deepbots._classes import EmitterReceiverRobot  # noqa: F401
+from zenbots.deepbots._robots import EmitterReceiverRobot  # noqa: F401

@@ -1,1 +1,1 @@
-from zenbots.deepbots._classes import RobotEmitterReceiver  # noqa: F401
+from zenbots.deepbots._robots import RobotEmitterReceiver  # noqa: F401

@@ -1,1 +1,1 @@
-from zenbots.deepbots._classes import RobotEmitterReceiverCSV  # noqa: F401
+from zenbots.deepbots._robots import RobotEmitterReceiverCSV  # noqa: F401
