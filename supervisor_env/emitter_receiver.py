@@ -159,10 +159,11 @@ class SupervisorEmitterReceiver(SupervisorEnv):
         refs = {}
         for r in self.world.robots:
             ref = overrides.get(r.def_name, r.controller)
-            ext = r.external if external is None else external
-            if ext:
+            if ref is None and not r.external:
+                continue  # a passive body: no controller, so it joins no lockstep
+            if r.external if external is None else external:
                 refs[r.def_name] = None
-            elif ref is not None:
+            else:
                 refs[r.def_name] = ref
         if not refs:
             raise ValueError(f"world {self.world.name!r}: no robot names a controller; set "

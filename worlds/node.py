@@ -34,6 +34,100 @@ class Field:
         self.node.setOrientation(pb.getQuaternionFromAxisAngle([x, y, z], a))
 
 
+_TYPES = {bool: "SFBool", int: "SFInt32", float: "SFFloat", str: "SFString"}
+_VECTORS = {1: "MFFloat", 2: "SFVec2f", 3: "SFVec3f", 4: "SFRotation"}
+
+
+def field_type(value) -> str:
+    """Webots' type name of a user field's value (lists by length; MFFloat otherwise)."""
+    if isinstance(value, tuple):
+        return _VECTORS.get(len(value), "MFFloat")
+    return _TYPES[type(value)]
+
+
+class UserField:
+    """A user field of a node (``fields = { pitRadius = 2.7 }`` in the world file; Webots'
+    PROTO fields). The typed calls check the type, as Webots' do; ``getSFFloat`` also reads
+    an int (TOML writes ``2`` for ``2.0``). Values written return to the world file's at
+    the next reset."""
+
+    def __init__(self, sim: Simulator, def_name: str, name: str):
+        self.sim, self.def_name, self.name = sim, def_name, name
+
+    def _value(self):
+        return self.sim.fields[self.def_name][self.name]
+
+    def getName(self) -> str:
+        return self.name
+
+    def getTypeName(self) -> str:
+        return field_type(self._value())
+
+    def _get(self, *types: str):
+        if self.getTypeName() not in types:
+            raise TypeError(f"{self.def_name}.{self.name} is an {self.getTypeName()} field, "
+                            f"not {' or '.join(types)}; use get{self.getTypeName()}()")
+        return self._value()
+
+    def _set(self, value, *types: str) -> None:
+        self._get(*types)
+        self.sim.fields[self.def_name][self.name] = value
+
+    def getSFFloat(self) -> float:
+        return float(self._get("SFFloat", "SFInt32"))
+
+    def setSFFloat(self, value: float) -> None:
+        self._set(float(value), "SFFloat", "SFInt32")
+
+    def getSFInt32(self) -> int:
+        return self._get("SFInt32")
+
+    def setSFInt32(self, value: int) -> None:
+        self._set(int(value), "SFInt32")
+
+    def getSFBool(self) -> bool:
+        return self._get("SFBool")
+
+    def setSFBool(self, value: bool) -> None:
+        self._set(bool(value), "SFBool")
+
+    def getSFString(self) -> str:
+        return self._get("SFString")
+
+    def setSFString(self, value: str) -> None:
+        self._set(str(value), "SFString")
+
+    def _vector(self, kind: str) -> list[float]:
+        return list(self._get(kind))
+
+    def _set_vector(self, value, kind: str) -> None:
+        v = tuple(float(x) for x in value)
+        if len(v) != len(self._value()):
+            raise ValueError(f"{self.def_name}.{self.name}: {kind} takes {len(self._value())} "
+                             f"values, got {len(v)}")
+        self._set(v, kind)
+
+    def getSFVec2f(self) -> list[float]:
+        return self._vector("SFVec2f")
+
+    def setSFVec2f(self, value) -> None:
+        self._set_vector(value, "SFVec2f")
+
+    def getSFVec3f(self) -> list[float]:
+        return self._vector("SFVec3f")
+
+    def setSFVec3f(self, value) -> None:
+        self._set_vector(value, "SFVec3f")
+
+    getSFColor, setSFColor = getSFVec3f, setSFVec3f
+
+    def getSFRotation(self) -> list[float]:
+        return self._vector("SFRotation")
+
+    def setSFRotation(self, value) -> None:
+        self._set_vector(value, "SFRotation")
+
+
 class Node:
     """A body in the simulator. Positions are of the node's origin (a robot's: its URDF
     base frame, for the e-puck the ground point under its axle), not of its centre of
@@ -123,11 +217,16 @@ class Node:
         next reset, as the world file declares it."""
         self.sim.remove_node(self.def_name)
 
-    def getField(self, name: str) -> Field:
-        if name not in ("translation", "rotation"):
-            raise KeyError(f"node {self.def_name} has no field {name!r}; "
-                           "available: translation, rotation")
-        return Field(self, name)
+    def getField(self, name: str) -> Field | UserField:
+        """``translation``, ``rotation``, or a user field the world file declares."""
+        if name in ("translation", "rotation"):
+            return Field(self, name)
+        fields = self.sim.fields.get(self.def_name, {})
+        if name not in fields:
+            raise KeyError(f"node {self.def_name} has no field {name!r}; available: "
+                           f"{', '.join(['translation', 'rotation', *fields])} (declare user "
+                           f"fields in the world file: fields = {{ {name} = ... }})")
+        return UserField(self.sim, self.def_name, name)
 
     def pose2d(self) -> tuple[float, float, float]:
         """(x, y, yaw) of the node."""

@@ -157,11 +157,12 @@ class SimRobot:
         (x, y, _), q = self.origin()
         return x, y, pb.getEulerFromQuaternion(q)[2]
 
-    def reset_pose(self, x: float, y: float, yaw: float) -> None:
-        """Put the robot's origin at (x, y) on the floor facing ``yaw``, at rest, every
-        joint at 0 and every motor stopped (a fixed-base robot stays where it was built)."""
+    def reset_pose(self, x: float, y: float, yaw: float, floor: float = 0.0) -> None:
+        """Put the robot's origin at (x, y) on the floor (at height ``floor``: a terrain's)
+        facing ``yaw``, at rest, every joint at 0 and every motor stopped (a fixed-base
+        robot stays where it was built)."""
         c = self.client
-        self._set_origin(x, y, self.spawn_height, yaw)
+        self._set_origin(x, y, self.spawn_height + floor, yaw)
         pb.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
         for j in self.joint_types:
             pb.resetJointState(self.body, j, 0.0, 0.0, physicsClientId=c)

@@ -23,6 +23,7 @@ import pybullet as pb
 from worlds.layout import Layout, sample_layout
 from worlds.models import model_class
 from worlds.node import Node
+from worlds.objects import build_object, floor_height
 from worlds.robots import ALL_GROUPS, PENETRATION, STATIC_GROUP, SimRobot
 from worlds.spec import Obstacle, World
 
@@ -43,6 +44,11 @@ class Simulator:
         self.robots: dict[str, SimRobot] = {}
         self.nodes: dict[str, Node] = {}
         self.layout: Layout = Layout.declared(world)
+        # the world file's user fields by DEF name (Webots' PROTO fields), restored at reset
+        self._declared_fields = {n.def_name: dict(n.fields) for n in (
+            *world.robots, *world.obstacles, *world.objects,
+            *([world.target] if world.target else [])) if n.fields}
+        self.fields = {k: dict(v) for k, v in self._declared_fields.items()}
         self._build(self.layout)
 
     # --- life cycle --------------------------------------------------------------
@@ -90,6 +96,16 @@ class Simulator:
         self.obstacle_bodies: dict[str, int] = {}
         for ob in layout.obstacles:
             self._add_obstacle(ob)
+        self.object_bodies: dict[str, int] = {}
+        self.floor_bodies: list[int] = []  # terrain: touching it is no collision
+        self._object_poses: dict[int, tuple] = {}  # as built: a reset puts each back
+        for ob in w.objects:
+            body = self.object_bodies[ob.def_name] = build_object(c, ob)
+            self._object_poses[body] = pb.getBasePositionAndOrientation(body,
+                                                                        physicsClientId=c)
+            if ob.floor:
+                self.floor_bodies.append(body)
+            self.nodes[ob.def_name] = Node(self, ob.def_name, body, "Solid")
         if w.target is not None:
             vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=w.target.radius, length=0.002,
                                        rgbaColor=(1, 0.1, 0.1, 1), physicsClientId=c)
@@ -120,16 +136,20 @@ class Simulator:
         c, h = self.client, ob.height
         if ob.shape == "box":
             body = self._static_box((ob.size[0] / 2, ob.size[1] / 2, h / 2),
-                                    (*ob.position, h / 2), ob.yaw, (0.3, 0.3, 0.8, 1))
+                                    (*ob.position, ob.center_z), ob.yaw, (0.3, 0.3, 0.8, 1))
         else:
             r = ob.size[0] / 2
             col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=r, height=h,
                                           physicsClientId=c)
             vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=r, length=h,
                                        rgbaColor=(0.3, 0.3, 0.8, 1), physicsClientId=c)
-            body = pb.createMultiBody(0, col, vis, (*ob.position, h / 2), physicsClientId=c)
+            body = pb.createMultiBody(0, col, vis, (*ob.position, ob.center_z),
+                                      physicsClientId=c)
             pb.setCollisionFilterGroupMask(body, -1, STATIC_GROUP, ALL_GROUPS,
                                            physicsClientId=c)
+        if ob.roll or ob.pitch:
+            pb.resetBasePositionAndOrientation(body, (*ob.position, ob.center_z),
+                                               _orientation(ob), physicsClientId=c)
         self.obstacle_bodies[ob.def_name] = body
         self.nodes[ob.def_name] = Node(self, ob.def_name, body, "Solid")
 
@@ -171,14 +191,16 @@ class Simulator:
         pb.performCollisionDetection(physicsClientId=c)
         for ob in layout.obstacles:
             pb.resetBasePositionAndOrientation(
-                self.obstacle_bodies[ob.def_name], (*ob.position, ob.height / 2),
-                pb.getQuaternionFromEuler([0, 0, ob.yaw]), physicsClientId=c)
+                self.obstacle_bodies[ob.def_name], (*ob.position, ob.center_z),
+                _orientation(ob), physicsClientId=c)
+        for body, pose in self._object_poses.items():  # a supervisor may have moved one
+            pb.resetBasePositionAndOrientation(body, *pose, physicsClientId=c)
         if layout.target is not None:
             node = self.nodes[self.world.target.def_name]
             pb.resetBasePositionAndOrientation(node.body, (*layout.target, 0.001),
                                                (0, 0, 0, 1), physicsClientId=c)
         for robot, (x, y, yaw) in zip(self.robots.values(), layout.robots, strict=True):
-            robot.reset_pose(x, y, yaw)
+            robot.reset_pose(x, y, yaw, floor_height(c, self.floor_bodies, x, y))
             robot.readings.clear()
             robot.apply_motors()
         self.layout = layout
@@ -211,6 +233,7 @@ class Simulator:
             for ob in layout.obstacles:
                 self._add_obstacle(ob)
         self._place(layout)
+        self.fields = {k: dict(v) for k, v in self._declared_fields.items()}
         self.steps = 0
         if sense:
             self._sense()
@@ -235,7 +258,7 @@ class Simulator:
     def in_collision(self, robot: SimRobot) -> bool:
         """True when the robot's body or wheels penetrate anything but the ground."""
         for pt in pb.getContactPoints(bodyA=robot.body, physicsClientId=self.client):
-            if pt[2] != self.ground and pt[8] < PENETRATION:
+            if pt[2] != self.ground and pt[8] < PENETRATION and pt[2] not in self.floor_bodies:
                 return True
         return False
 
@@ -244,7 +267,8 @@ class Simulator:
         access (PyBullet's closest points); ``within`` when nothing is nearer than that,
         negative when penetrating."""
         gap = within
-        for body in (*self.wall_bodies, *self.obstacle_bodies.values()):
+        solid = [b for b in self.object_bodies.values() if b not in self.floor_bodies]
+        for body in (*self.wall_bodies, *self.obstacle_bodies.values(), *solid):
             for pt in pb.getClosestPoints(robot.body, body, within, physicsClientId=self.client):
                 gap = min(gap, pt[8])
         return gap
@@ -274,6 +298,10 @@ class Simulator:
     def getFromDef(self, name: str) -> Node | None:
         """The node with this DEF name (robot, target or obstacle), or None as in Webots."""
         return self.nodes.get(name)
+
+
+def _orientation(ob: Obstacle) -> tuple[float, float, float, float]:
+    return pb.getQuaternionFromEuler([ob.roll, ob.pitch, ob.yaw])
 
 
 _SOLID = re.compile(r"^\s*DEF\s+(?P<def>[A-Za-z_]\w*)\s+Solid\s*\{(?P<body>.*)\}\s*$", re.S)

@@ -45,15 +45,28 @@ class Arena:
         return self.size[0] / 2.0, self.size[1] / 2.0
 
 
+Fields = tuple[tuple[str, object], ...]  # a node's user fields: (name, value) pairs
+
+
 @dataclass(frozen=True)
 class Obstacle:
-    """A static box or cylinder. ``size`` is (x, y, z) for a box, (2r, 2r, h) for a cylinder."""
+    """A static box or cylinder. ``size`` is (x, y, z) for a box, (2r, 2r, h) for a cylinder.
+    It stands on the floor (its centre at half its height) unless ``z`` places its centre;
+    ``roll`` and ``pitch`` tilt it (the layout treats it by its footprint all the same)."""
 
     def_name: str
     shape: str  # "box" | "cylinder"
     size: tuple[float, float, float]
     position: tuple[float, float]
     yaw: float = 0.0
+    roll: float = 0.0
+    pitch: float = 0.0
+    z: float | None = None
+    fields: Fields = ()
+
+    @property
+    def center_z(self) -> float:
+        return self.size[2] / 2.0 if self.z is None else self.z
 
     @property
     def radius(self) -> float:
@@ -72,6 +85,33 @@ class Target:
     def_name: str = "TARGET"
     position: tuple[float, float] = (0.0, 0.0)
     radius: float = 0.025
+    fields: Fields = ()
+
+
+@dataclass(frozen=True)
+class StaticObject:
+    """A static body of any shape (``[[object]]``): a fixed-base URDF prop, a mesh (OBJ;
+    concave allowed, as a static body may be), or a heightfield terrain. Robots' sensors
+    see it and robots collide with it; a terrain is floor, so touching it is no collision.
+
+    ``heights`` (metres, rows along y, columns along x) spans ``size`` (m) and is placed
+    with its zero level at ``position``'s z."""
+
+    def_name: str
+    kind: str  # "urdf" | "mesh" | "heightfield"
+    position: tuple[float, float, float]
+    orientation: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)  # quaternion xyzw
+    source: str | None = None  # the URDF (a path or a pybullet_data name) or mesh file
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    concave: bool = False
+    heights: tuple[tuple[float, ...], ...] | None = None
+    size: tuple[float, float] | None = None
+    color: tuple[float, float, float, float] = (0.55, 0.5, 0.4, 1.0)
+    fields: Fields = ()
+
+    @property
+    def floor(self) -> bool:
+        return self.kind == "heightfield"
 
 
 @dataclass(frozen=True)
@@ -118,6 +158,12 @@ class RobotSpec:
     defs: tuple[tuple[str, str], ...] = ()  # (DEF name, link): sub-bodies getFromDef finds
     supervisor: bool = False  # its controller owns the physics (the robot-supervisor scheme)
     rename: tuple[tuple[str, str], ...] = ()  # (model's device name, the world's name)
+    fields: Fields = ()
+
+    @property
+    def passive(self) -> bool:
+        """No controller and not joining from elsewhere: a body that joins no lockstep."""
+        return self.controller is None and not self.external
 
 
 @dataclass(frozen=True)
@@ -171,6 +217,7 @@ class World:
     simulation: Simulation = field(default_factory=Simulation)
     arena: Arena = field(default_factory=Arena)
     obstacles: tuple[Obstacle, ...] = ()
+    objects: tuple[StaticObject, ...] = ()
     target: Target | None = None
     robots: tuple[RobotSpec, ...] = ()
     supervisor: str | None = None  # "module:Class" of a deepbots-style two-process env

@@ -1,0 +1,222 @@
+"""World files that say what Webots worlds say: static bodies of any shape (a mesh, a
+heightfield terrain, a fixed URDF prop), tilted boxes, user fields on DEF nodes, robots
+without a controller, and modules named beside the world file."""
+
+import base64
+import math
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from worlds import Simulator, load_world
+from worlds.spec import WorldError
+
+MODELS = Path(__file__).resolve().parents[1] / "worlds" / "data" / "models"
+BOX_OBJ = """\
+v -0.05 -0.05 0
+v 0.05 -0.05 0
+v 0.05 0.05 0
+v -0.05 0.05 0
+v -0.05 -0.05 0.1
+v 0.05 -0.05 0.1
+v 0.05 0.05 0.1
+v -0.05 0.05 0.1
+f 1 3 2
+f 1 4 3
+f 5 6 7
+f 5 7 8
+f 1 2 6
+f 1 6 5
+f 2 3 7
+f 2 7 6
+f 3 4 8
+f 3 8 7
+f 4 1 5
+f 4 5 8
+"""
+EPUCK = '[[robot]]\ndef = "EPUCK"\nmodel = "epuck"\nposition = [0.0, 0.0]\n'
+BOT = f"""
+[[robot]]
+def = "BOT"
+urdf = "{MODELS / 'diffbot.urdf'}"
+position = [0.0, 0.0]
+[[robot.device]]
+name = "lidar"
+type = "lidar"
+pose = [0.0, 0.0, 0.1]
+beams = 72
+max_range = 2.0
+min_range = 0.09
+[[robot.device]]
+name = "camera"
+type = "camera"
+pose = [0.07, 0.0, 0.09]
+width = 32
+height = 24
+"""
+RIDGE = [[0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]] * 3  # a wall of terrain at column 2
+
+
+def obj(kind: str, x: float) -> str:
+    """An object of ``kind`` whose near face is about 5 cm past ``x``."""
+    return "[[object]]\ndef = \"THING\"\n" + {
+        "mesh": f'mesh = "box.obj"\nconcave = true\nscale = [1.0, 1.0, 3.0]\n'
+                f"position = [{x + 0.1}, 0.0, 0.0]",
+        "urdf": f'urdf = "cube.urdf"\nscale = 0.3\nposition = [{x + 0.2}, 0.0, 0.15]',
+        "heightfield": f"heights = {RIDGE}\nsize = [0.4, 0.1]\nposition = [{x + 0.2}, 0.0, 0.0]",
+    }[kind] + "\n"
+
+
+@pytest.fixture
+def write(tmp_path):
+    (tmp_path / "box.obj").write_text(BOX_OBJ)
+
+    def w(text: str, name: str = "w.toml") -> Path:
+        p = tmp_path / name
+        p.write_text('[arena]\nsize = [2.0, 2.0]\n' + textwrap.dedent(text))
+        return p
+    return w
+
+
+def readings(path: Path, robot: str, devices: set[str]) -> dict:
+    with Simulator(load_world(path), seed=0) as sim:
+        sim.reset(seed=0)
+        r = sim.robots[robot]
+        r.enabled.update(devices)
+        sim.sense()
+        return {**r.readings, "_collided": sim.in_collision(r),
+                "_z": sim.getFromDef(robot).getPosition()[2]}
+
+
+@pytest.mark.parametrize("kind", ["mesh", "urdf", "heightfield"])
+def test_every_object_kind_is_seen_by_ir_lidar_and_camera(write, kind):
+    ir = {f"ps{i}" for i in range(8)}
+    bare = readings(write(EPUCK, "bare.toml"), "EPUCK", ir)
+    near = readings(write(obj(kind, 0.01) + EPUCK), "EPUCK", ir)
+    assert near["ps0"] > 2 * bare["ps0"] and near["ps7"] > 2 * bare["ps7"]  # front sensors
+    assert not near["_collided"] and near["_z"] == pytest.approx(bare["_z"], abs=1e-6)
+    bare = readings(write(BOT, "bare_bot.toml"), "BOT", {"lidar", "camera"})
+    near = readings(write(obj(kind, 0.3) + BOT, "bot.toml"), "BOT", {"lidar", "camera"})
+    ahead = np.asarray(near["lidar"])[32:41]  # the beams around +x
+    assert ahead.min() == pytest.approx(0.35, abs=0.02) and min(bare["lidar"]) > 0.9
+    image = [np.frombuffer(base64.b64decode(r["camera"]), np.uint8) for r in (bare, near)]
+    assert np.abs(image[0].astype(int) - image[1]).mean() > 5  # the object is in view
+
+
+def test_a_heightfield_is_floor_robots_stand_on_it(write):
+    heights = [[0.02 * c for c in range(5)] for _ in range(5)]  # a ramp up along +x
+    path = write(f"[[object]]\ndef = \"HILL\"\nheights = {heights}\nsize = [0.4, 0.4]\n"
+                 "position = [0.0, 0.0, 0.0]\n" + EPUCK.replace("[0.0, 0.0]", "[0.1, 0.0]"))
+    with Simulator(load_world(path), seed=0) as sim:
+        sim.reset(seed=0)
+        robot = sim.robots["EPUCK"]
+        z = sim.getFromDef("EPUCK").getPosition()[2]
+        assert z == pytest.approx(0.06, abs=0.002)  # the ramp's height at x = 0.1
+        for _ in range(20):
+            sim.step()
+        assert not sim.in_collision(robot)  # standing on terrain is no collision
+
+
+def test_boxes_and_cylinders_take_a_full_orientation(write):
+    path = write('[[obstacle]]\ndef = "RAMP"\nshape = "box"\nsize = [0.3, 0.1, 0.02]\n'
+                 "position = [0.4, 0.0]\nz = 0.05\nrpy_deg = [0.0, 20.0, 90.0]\n" + EPUCK)
+    world = load_world(path)
+    with Simulator(world, seed=0) as sim:
+        sim.reset(seed=0)
+        node = sim.getFromDef("RAMP")
+        assert node.getPosition() == pytest.approx([0.4, 0.0, 0.05])
+        m = np.array(node.getOrientation()).reshape(3, 3)
+        ry = np.array([[math.cos(0.349), 0, math.sin(0.349)], [0, 1, 0],
+                       [-math.sin(0.349), 0, math.cos(0.349)]])
+        rz = np.array([[0, -1, 0], [1, 0, 0], [0, 0, 1]])
+        assert m == pytest.approx(rz @ ry, abs=1e-3)
+
+
+def test_user_fields_read_write_and_reset(write):
+    path = write('[[object]]\ndef = "PIT"\nheights = [[0.0, 0.1], [0.1, 0.0]]\n'
+                 'size = [0.2, 0.2]\nposition = [0.5, 0.5]\n'
+                 'fields = { pitRadius = 2.7, sides = 4, open = true, label = "pit", '
+                 'centre = [0.5, 0.5, 0.0] }\n' + EPUCK + "fields = { maxSpeed = 6 }\n")
+    with Simulator(load_world(path), seed=0) as sim:
+        sim.reset(seed=0)
+        pit = sim.getFromDef("PIT")
+        radius = pit.getField("pitRadius")
+        assert radius.getSFFloat() == 2.7 and radius.getTypeName() == "SFFloat"
+        radius.setSFFloat(3.0)
+        assert pit.getField("pitRadius").getSFFloat() == 3.0
+        assert pit.getField("sides").getSFInt32() == 4
+        assert pit.getField("open").getSFBool() is True
+        assert pit.getField("label").getSFString() == "pit"
+        assert pit.getField("centre").getSFVec3f() == [0.5, 0.5, 0.0]
+        assert sim.getFromDef("EPUCK").getField("maxSpeed").getSFFloat() == 6.0  # an int
+        with pytest.raises(TypeError, match="PIT.label is an SFString field, not SFFloat"):
+            pit.getField("label").getSFFloat()
+        with pytest.raises(KeyError, match="no field 'depth'; available: translation, "
+                                           "rotation, pitRadius"):
+            pit.getField("depth")
+        sim.reset(seed=0)
+        assert sim.getFromDef("PIT").getField("pitRadius").getSFFloat() == 2.7
+
+
+@pytest.mark.parametrize("text, key, expected", [
+    ('[[object]]\ndef = "X"\nmesh = "box.obj"\nheights = [[0, 1], [1, 0]]\n', "object[0]",
+     "exactly one of"),
+    ('[[object]]\ndef = "X"\nheights = [[0, 1], [1]]\nsize = [1, 1]\n', "object[0].heights",
+     "rows of equal length"),
+    ('[[object]]\ndef = "X"\nmesh = "nope.obj"\n', "object[0].mesh", "an OBJ mesh file"),
+    ('[[object]]\ndef = "X"\nurdf = "no_such_prop.urdf"\n', "object[0].urdf",
+     "pybullet_data name"),
+    ('[[object]]\ndef = "X"\nmesh = "box.obj"\nfields = { a = { b = 1 } }\n',
+     "object[0].fields.a", "a number, a bool"),
+    ('[[obstacle]]\ndef = "B"\nshape = "box"\nsize = [0.1, 0.1, 0.1]\nposition = [0.5, 0.5]\n'
+     "yaw_deg = 10\nrpy_deg = [0, 0, 10]\n", "obstacle[0].rpy_deg", "one of yaw_deg"),
+    ('[[object]]\ndef = "EPUCK"\nmesh = "box.obj"\n', "robot[0].def", "unique DEF names"),
+])
+def test_bad_objects_are_named_by_file_and_key(write, text, key, expected):
+    path = write(text + EPUCK)
+    with pytest.raises(WorldError) as e:
+        load_world(path)
+    assert str(e.value).startswith(f"{path}: {key}:") and expected in str(e.value)
+
+
+def test_reading_a_world_with_objects_loads_no_pybullet(write):
+    path = write(obj("mesh", 0.3) + obj("heightfield", 0.3).replace("THING", "HILL") + EPUCK)
+    code = (f"import sys; from worlds import load_world; w = load_world({str(path)!r}); "
+            "print(len(w.objects), 'pybullet' in sys.modules)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=60, check=True, cwd=Path(__file__).resolve().parents[1])
+    assert r.stdout.split() == ["2", "False"]
+
+
+def test_a_model_module_beside_the_world_file_imports(tmp_path):
+    (tmp_path / "my_models.py").write_text("from worlds.models import EpuckModel\n\n\n"
+                                           "class Mine(EpuckModel):\n    pass\n")
+    (tmp_path / "w.toml").write_text('[[robot]]\ndef = "R"\nmodel = "my_models:Mine"\n'
+                                     "position = [0.0, 0.0]\n")
+    code = ("from worlds import load_world; w = load_world('w.toml'); print(w.robots[0].model)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=60, cwd=tmp_path)  # no PYTHONPATH
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "my_models:Mine"
+
+
+def test_a_robot_without_a_controller_is_a_passive_body(tmp_path):
+    """It is simulated and found by getFromDef, but joins no lockstep: ``zenbots run``
+    neither waits for it nor starts a process for it."""
+    here = Path(__file__).parent / "webots_stepping"
+    text = (here / "world.toml").read_text()
+    text = text.replace('"echo_robot.py"', f'"{here / "echo_robot.py"}"')
+    text = text.replace('"deepworlds_supervisor.py"', f'"{here / "deepworlds_supervisor.py"}"')
+    text = text.replace("[supervisor]", '[[robot]]\ndef = "PROP"\nurdf = "models/deepbots_'
+                                        'cartpole.urdf"\nposition = [0.3, 0.3]\n\n[supervisor]')
+    world = tmp_path / "w.toml"
+    world.write_text(text)
+    assert [r.passive for r in load_world(world).robots] == [False, True]
+    r = subprocess.run([sys.executable, "-m", "zenbots", "run", str(world), "--timeout", "60"],
+                       capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.count("count 1 last tag8") == 2 and "did not join" not in r.stderr
