@@ -375,6 +375,19 @@ class SupervisorCSV(SupervisorEmitterReceiver):
     def handle_emitter(self, action) -> None:
         self.emitter.send(format_csv(action))
 
+    def _next_packet(self, robot: str | None):
+        """Lockstep: this step's packet, waited for. Webots' stepping: the oldest queued
+        one (one is queued each step: the robot's message of the step before)."""
+        if self.stepping != "webots":
+            return self.wait_packet(robot=robot)
+        self.receiver.getQueueLength()
+        p = self.receiver.pop(lambda p: robot is None or p.sender == robot)
+        if p is None:
+            raise RuntimeError(f"{type(self).__name__}: no message from "
+                               f"{robot or 'the robot'!r} is queued (Webots' stepping: a "
+                               "controller's message arrives with the step after it is sent)")
+        return p
+
     def handle_receiver(self) -> list[float | str] | None:
         """The robot's values for this step. A second call in the same step returns the
         same values; a malformed message raises :class:`~transport.MalformedMessageError`
@@ -400,7 +413,7 @@ class SupervisorCSV(SupervisorEmitterReceiver):
         if (robot, words) in seen:
             return seen[robot, words][1]
         got = next((pv for (r, _), pv in seen.items() if r == robot), None)
-        p = got[0] if got is not None else self.wait_packet(robot=robot)
+        p = got[0] if got is not None else self._next_packet(robot)
         # only the robot itself may publish on its key (transport.auth): a bad message is
         # its own controller's bug, named at once rather than waited out
         values = parse_csv(p.payload, where=f"{radio_key(self.bus.prefix, p.sender)} from "

@@ -27,7 +27,7 @@ from worlds.spec import World
 # every other keyword argument is the task's.
 ENV_KEYS = frozenset({"max_episode_steps", "timestep", "seed", "render_mode", "gui", "check",
                       "transport", "controllers", "external", "join_timeout", "emitter_name",
-                      "receiver_name"})
+                      "receiver_name", "stepping"})
 
 # id -> (task class, max_episode_steps)
 TASKS = {

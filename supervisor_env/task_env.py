@@ -9,10 +9,18 @@
   called directly, the messages converted exactly as the CSV codec would
   (:func:`~transport.codec.as_values`). The simulator therefore
   executes identical device calls in both schemes, and the two are bit-identical.
+
+Both take ``stepping``: ``"lockstep"`` (the default: ``step(a)`` observes the state that
+``a`` produced) or ``"webots"`` (Webots' barrier and queued radio: the command of
+``step(a)`` reaches the controller when that step's round ends, and the observation is the
+controller's message of the round before). With Webots' stepping a reset takes a second
+zero-length round, so that the first observation is the controller's own message of the
+reset state. Each semantics is bit-identical across the schemes.
 """
 
 from __future__ import annotations
 
+import collections
 from pathlib import Path
 
 from robot_controller.launch import load_controller_class
@@ -92,6 +100,11 @@ class TaskSupervisor(_TaskFace, SupervisorCSV):
         super().__init__(w, controllers=controllers, **kw)
         self._bind(task)
 
+    def _begin_episode(self) -> None:
+        super()._begin_episode()
+        if self.stepping == "webots":
+            self._round(0, "reset")  # brings the controller's message of the reset state
+
     def _act(self, action) -> None:
         self._action = action
         super()._act(self.task.command(action))
@@ -101,11 +114,23 @@ class TaskSupervisor(_TaskFace, SupervisorCSV):
 
 
 class TaskRobotSupervisor(_TaskFace, RobotSupervisor):
-    """The single-process scheme of a task: its controller runs in this process."""
+    """The single-process scheme of a task: its controller runs in this process. With
+    Webots' stepping the radio's queues are kept here, as the two-process scheme's
+    step link carries them."""
 
-    def __init__(self, task: Task, world: str | Path | World | None = None, **kw):
+    def __init__(self, task: Task, world: str | Path | World | None = None, *,
+                 stepping: str = "lockstep", **kw):
+        from supervisor_env.emitter_receiver import SupervisorEmitterReceiver
+
+        if stepping not in SupervisorEmitterReceiver.STEPPINGS:
+            raise ValueError(f"stepping={stepping!r}: expected one of "
+                             f"{', '.join(SupervisorEmitterReceiver.STEPPINGS)}")
         w = resolve_world(world, task.default_world)
         super().__init__(w, robot=w.robot(task.robot).def_name, **kw)
+        self.stepping = stepping
+        self._commands: list = []  # sent to the controller, carried by the next round
+        self._messages: list = []  # sent by the controller, carried by the next round
+        self._queued: collections.deque = collections.deque()  # arrived, not yet read
         cls = load_controller_class(_controller_ref(task, w))
         with hosting(self._local_robot):
             self.controller = cls()
@@ -113,10 +138,40 @@ class TaskRobotSupervisor(_TaskFace, RobotSupervisor):
 
     def apply_action(self, action) -> None:
         self._action = action
-        self.controller.use_message_data(as_values(self.task.command(action)))
+        command = as_values(self.task.command(action))
+        if self.stepping == "webots":
+            self._commands.append(command)
+        else:
+            self.controller.use_message_data(command)
 
     def robot_message(self) -> list[float]:
+        if self.stepping == "webots":
+            return self._queued.popleft()
         return as_values(self.controller.create_message())
+
+    def _begin_episode(self) -> None:
+        super()._begin_episode()
+        if self.stepping == "webots":
+            self._commands.clear()
+            self._queued.clear()
+            self._messages = [as_values(self.controller.create_message())]
+            self._webots_round(0)  # the second reset round, as in the two-process scheme
+
+    def _advance(self) -> None:
+        if self.stepping == "webots":
+            self._webots_round(self.timestep)
+        else:
+            super()._advance()
+
+    def _webots_round(self, ms: int) -> None:
+        """One round of the two-process scheme's step link, and then the controller's
+        deepbots loop: it receives what the round carried to it, then emits."""
+        self._local_robot.step(ms)
+        self._queued.extend(self._messages)
+        for command in self._commands:
+            self.controller.use_message_data(command)
+        self._commands.clear()
+        self._messages = [as_values(self.controller.create_message())]
 
 
 def make_task_env(task: Task, world: str | Path | World | None = None,

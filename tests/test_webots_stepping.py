@@ -178,3 +178,63 @@ def test_zenbots_run_options_may_follow_the_world(tmp_path):
                         "--", "--timeout", "7"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 124, r.stderr  # zenbots' timeout stopped it
     assert "args ['--timeout', '7']" in r.stdout
+
+
+# --- the native task envs with stepping="webots" ----------------------------------------
+def test_webots_stepping_is_bit_identical_across_schemes():
+    """The same seed and actions give the same trajectory in both schemes, over several
+    episodes with resets, and it is not the lockstep's trajectory."""
+    import numpy as np
+    from test_two_process import RESET, assert_identical, rollout
+
+    from conftest import cartpole, nav_single, nav_two
+
+    rng = np.random.default_rng(7)
+    actions = np.stack([rng.uniform(0.3, 1, 400), rng.uniform(-0.3, 0.3, 400)], 1)
+    actions = actions.astype(np.float32)
+    kw = dict(max_episode_steps=120, stepping="webots")
+    runs = {}
+    for name, make in (("single", nav_single), ("two", nav_two)):
+        env = make("nav_all_random", **kw)
+        try:
+            runs[name] = rollout(env, actions, seed=11, resets=(30, 31))
+        finally:
+            env.close()
+    assert_identical(runs["single"], runs["two"])
+    assert sum(1 for x in runs["two"] if x[0] is RESET) >= 4
+    lock = nav_single("nav_all_random", max_episode_steps=120)
+    try:
+        lockstep = rollout(lock, actions, seed=11, resets=(30, 31))
+    finally:
+        lock.close()
+    assert not np.array_equal(lockstep[5][0], runs["single"][5][0])
+    actions = np.random.default_rng(3).uniform(-1, 1, (250, 1)).astype(np.float32)
+    a, b = (rollout(env, actions, seed=2) for env in
+            (cartpole(stepping="webots"), cartpole("two-process", stepping="webots")))
+    assert_identical(a, b)
+
+
+@pytest.mark.parametrize("scheme", ["single-process", "two-process"])
+def test_webots_stepping_delays_the_action_by_one_round(scheme):
+    """Lockstep: the action of step k acts during step k. Webots: the controller gets it
+    when step k's round ends, so it acts in round k+1 (the e-puck's yaw shows it)."""
+    import numpy as np
+
+    from conftest import nav_single, nav_two
+
+    make = nav_single if scheme == "single-process" else nav_two
+    spin, stop = np.array([0.0, 1.0], np.float32), np.array([0.0, 0.0], np.float32)
+    turned = {}
+    for stepping in ("lockstep", "webots"):
+        env = make("nav_fixed_empty", stepping=stepping)
+        try:
+            env.reset(seed=0)
+            yaws = [env.unwrapped.getFromDef("EPUCK").pose2d()[2]]
+            for a in (spin, stop, stop):
+                env.step(a)
+                yaws.append(env.unwrapped.getFromDef("EPUCK").pose2d()[2])
+        finally:
+            env.close()
+        turned[stepping] = [abs(b - a) > 0.02 for a, b in zip(yaws[:-1], yaws[1:], strict=True)]
+    assert turned["lockstep"][0] and not turned["webots"][0]
+    assert turned["webots"][1]  # the spin of step 1 acted in round 2

@@ -206,6 +206,16 @@ class Receiver:
         for data in frames:
             self._accept(data, where, sender)
 
+    def pop(self, accept) -> Packet | None:
+        """Take the oldest queued packet that ``accept`` takes, leaving the others queued
+        (Webots' semantics, several senders on one receiver); None when there is none."""
+        with self._cond:
+            for i, p in enumerate(self.queue):
+                if accept(p):
+                    del self.queue[i]
+                    return p
+        return None
+
     def _on_frame(self, data: bytes, key: str) -> None:
         node = key.rsplit("/", 1)[-1]
         self._accept(data, key, node if node != "_" else "")
