@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib
+import importlib.abc
 import os
 import runpy
 import signal
@@ -95,13 +96,38 @@ def launcher_command(*args: str) -> list[str]:
     return [sys.executable, "-c", boot, *args]
 
 
+PACKAGES = ("agents", "planners", "robot_controller", "slam", "supervisor_env", "transport",
+            "worlds", "zenbots")  # zenbots' top-level packages
+
+
+class _Pinned(importlib.abc.MetaPathFinder):
+    """Finds zenbots' own top-level packages where they were before a user's folders
+    joined the import path: a Webots project's ``worlds/`` or ``controllers/`` folder, or
+    deepbots' tutorial's ``robot_controller.py``, hides none of them."""
+
+    def __init__(self, specs: dict):
+        self.specs = specs
+
+    def find_spec(self, name, path=None, target=None):
+        spec = self.specs.get(name) if path is None else None
+        if spec is None:
+            return None
+        return importlib.util.spec_from_file_location(
+            name, spec.origin, submodule_search_locations=spec.submodule_search_locations)
+
+
 def _bind_paths() -> None:
-    """zenbots' packages first, then the parent's import path in front of them; Webots'
+    """zenbots' packages pinned, then the parent's import path in front of them; Webots'
     ``controller`` module is zenbots' (:mod:`robot_controller.webots`)."""
+    import importlib.util
+
     import robot_controller.emitter_receiver  # noqa: F401
     import robot_controller.webots
     import transport  # noqa: F401
 
+    specs = {name: importlib.util.find_spec(name) for name in PACKAGES}
+    sys.meta_path.insert(0, _Pinned({n: s for n, s in specs.items()
+                                     if s is not None and s.origin}))
     sys.modules.setdefault("controller", robot_controller.webots)
 
     extra = [p for p in os.environ.get(PATH_VARIABLE, "").split(os.pathsep) if p]

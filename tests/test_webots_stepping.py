@@ -238,3 +238,29 @@ def test_webots_stepping_delays_the_action_by_one_round(scheme):
         turned[stepping] = [abs(b - a) > 0.02 for a, b in zip(yaws[:-1], yaws[1:], strict=True)]
     assert turned["lockstep"][0] and not turned["webots"][0]
     assert turned["webots"][1]  # the spin of step 1 acted in round 2
+
+
+def test_a_webots_project_layout_hides_no_zenbots_package(tmp_path):
+    """A Webots project has worlds/ and controllers/ folders (and deepworlds' have
+    utilities.py beside them); the programs still find zenbots' own packages."""
+    import shutil
+    import subprocess
+    import sys
+
+    src = HERE / "webots_stepping"
+    for name, program in (("echo", "echo_robot.py"), ("manager", "deepworlds_supervisor.py")):
+        (tmp_path / "controllers" / name).mkdir(parents=True)
+        shutil.copy(src / program, tmp_path / "controllers" / name / program)
+    (tmp_path / "worlds").mkdir()
+    (tmp_path / "worlds" / "project.wbt").write_text("#VRML_SIM R2022b utf8\n")
+    for package in ("supervisor_env", "transport", "agents"):  # folders that shadow
+        (tmp_path / "controllers" / "manager" / package).mkdir()
+    world = tmp_path / "worlds" / "world.toml"
+    world.write_text((src / "world.toml").read_text()
+                     .replace('"echo_robot.py"', '"../controllers/echo/echo_robot.py"')
+                     .replace('"deepworlds_supervisor.py"',
+                              '"../controllers/manager/deepworlds_supervisor.py"'))
+    r = subprocess.run([sys.executable, "-m", "zenbots", "run", str(world), "--timeout", "120"],
+                       capture_output=True, text=True, timeout=180, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.count("count 1 last tag8") == 2

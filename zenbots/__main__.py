@@ -1,12 +1,4 @@
-import os
-import sys
-
-# ``python -m zenbots`` puts the working directory first on the path; a file there named
-# like a zenbots package (deepbots' tutorial has a robot_controller.py) would hide it. The
-# console script ``zenbots`` has no such entry either.
-if sys.path and sys.path[0] in ("", os.getcwd()):
-    del sys.path[0]
-
-from zenbots.cli import main  # noqa: E402
+# the package's __init__ has taken the working directory off the path (see there)
+from zenbots.cli import main
 
 raise SystemExit(main())
