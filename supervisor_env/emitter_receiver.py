@@ -135,9 +135,14 @@ class SupervisorEmitterReceiver(SupervisorEnv):
         self.bus = ZenohBus(self.transport, robots=list(refs))
         try:
             self.peers = {name: Peer(self.bus, name) for name in refs}
+            hint = None if stepping == "webots" else (
+                "its controller waits for a radio packet that this supervisor has not sent: "
+                "in the zero-delay lockstep a supervisor emits before it steps (deepbots' "
+                "step-then-emit order needs stepping='webots', which zenbots.deepbots' "
+                "classes have)")
             self.server = ZenohStepServer(self.bus, list(refs), self.transport.timeout_s,
                                           self.peers, int(self.simulator.getBasicTimeStep()),
-                                          self.transport.max_step_ms, self.host.check)
+                                          self.transport.max_step_ms, self.host.check, hint)
             self.emitter, self.receiver = self.initialize_comms(emitter_name, receiver_name)
             self.bus.token(alive_key(self.bus.prefix, SUPERVISOR))
             _UNCLOSED.add(self)

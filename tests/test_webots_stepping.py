@@ -264,3 +264,32 @@ def test_a_webots_project_layout_hides_no_zenbots_package(tmp_path):
                        capture_output=True, text=True, timeout=180, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert r.stdout.count("count 1 last tag8") == 2
+
+
+def test_the_lockstep_names_the_order_when_a_supervisor_steps_before_it_emits():
+    """The native envs keep the zero-delay lockstep, where deepbots' step-then-emit order
+    cannot work: the timeout says so, instead of only blaming the robot."""
+    from supervisor_env import SupervisorCSV
+    from transport import PeerTimeoutError, TransportConfig
+
+    class Native(SupervisorCSV):
+        observation_space = action_space = None
+
+        def get_observations(self):
+            return None
+
+        def get_reward(self, action):
+            return 0.0
+
+        def get_info(self):
+            return {}
+
+    env = Native(ECHO, transport=TransportConfig.listener(timeout_s=2.0))
+    try:
+        env._begin_episode()
+        with pytest.raises(PeerTimeoutError) as e:
+            env._advance()  # steps before it emits: the robot waits for the action
+    finally:
+        env.close()
+    assert "in the zero-delay lockstep a supervisor emits before it steps" in str(e.value)
+    assert "stepping='webots'" in str(e.value)

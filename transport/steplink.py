@@ -337,8 +337,10 @@ class ZenohStepServer:
 
     def __init__(self, bus, robots: list[str], timeout: float = 10.0, peers=None,
                  basic_ms: int | None = None, max_ms: int | None = None,
-                 check_cmd: Callable[[str, dict], None] | None = None):
-        """``basic_ms`` / ``max_ms``: a command's step must be a multiple of the one and at
+                 check_cmd: Callable[[str, dict], None] | None = None,
+                 hint: str | None = None):
+        """``hint``: what a timeout waiting for a robot's commands adds to its message.
+        ``basic_ms`` / ``max_ms``: a command's step must be a multiple of the one and at
         most the other; ``check_cmd(robot, cmd)`` raises MalformedMessageError on a
         command the simulator cannot apply."""
         self.bus, self.robots, self.timeout = bus, list(robots), timeout
@@ -359,6 +361,7 @@ class ZenohStepServer:
                         for r in self.robots}
         self.episode = 0
         self.last: dict[str, int] = {}
+        self.hint = hint
 
     def _send(self, robot: str, msg: dict) -> None:
         self.bus.put(f"{self.bus.prefix}/step/{robot}/obs", encode_message(msg))
@@ -393,7 +396,8 @@ class ZenohStepServer:
                     return False
                 return m["s"] > last and (m["e"] == self.episode or "error" in m)
 
-            out[r] = inbox.take(accept, self.timeout, self.peers.get(r), f"commands from {r!r}")
+            out[r] = inbox.take(accept, self.timeout, self.peers.get(r), f"commands from {r!r}",
+                                self.hint and f"robot {r!r} hung or stopped, or {self.hint}")
             if "error" in out[r]:
                 raise ControllerError(f"robot {r!r}: its controller failed: {out[r]['error']}")
             self.last[r] = out[r]["s"]

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Run one of deepworlds' examples on zenbots, changing its import lines and nothing else.
+#
+#   bash examples/deepworlds/run.sh DEEPWORLDS EXAMPLE WORLD [TIMEOUT_S] [OUT]
+#
+# DEEPWORLDS: a copy of aidudezzz/deepworlds (not part of zenbots: GPL-3.0, never committed
+# here); EXAMPLE: the example's folder in it (examples/cartpole/cartpole_discrete); WORLD:
+# a world file of this folder, written for that example (cartpole_er.toml). The example's
+# controllers/ are copied to OUT (default runs/deepworlds/<world>), their imports changed
+# (deepbots -> zenbots.deepbots, gym -> gymnasium), the world file and models/ put beside
+# them, and `zenbots run` plays it; its output goes to OUT/log.txt, its wall clock to
+# OUT/time.txt. With STOP="a line's text" and STOP_COUNT=N the run is stopped (as Ctrl-C
+# would) once N lines of the log hold that text: deepworlds' runners end in an endless test
+# loop once solved ("Reward accumulated" once per test episode).
+set -euo pipefail
+src=$(cd "$1" && pwd); example=$2; world=$3; limit=${4:-3600}
+here=$(cd "$(dirname "$0")" && pwd)
+out=${5:-runs/deepworlds/$(basename "$world" .toml)}
+rm -rf "$out"; mkdir -p "$out"; out=$(cd "$out" && pwd)
+cp -r "$src/$example/controllers" "$out/"
+find "$out/controllers" -name '*.py' -exec sed -i -E \
+  -e 's/^(\s*)from deepbots\./\1from zenbots.deepbots./' \
+  -e 's/^(\s*)from gym\./\1from gymnasium./' \
+  -e 's/^(\s*)import gym$/\1import gymnasium as gym/' {} +
+cp "$here/$world" "$out/world.toml"
+[ -d "$here/models" ] && cp -r "$here/models" "$out/"
+cd "$out"
+start=$(date +%s)
+MPLBACKEND=Agg zenbots run world.toml --timeout "$limit" > log.txt 2>&1 &
+run=$!
+while kill -0 "$run" 2>/dev/null; do
+  sleep 5
+  if [ -n "${STOP:-}" ] && [ "$(grep -c -F "$STOP" log.txt || true)" -ge "${STOP_COUNT:-1}" ]; then
+    kill -INT "$run"
+    echo "stopped after ${STOP_COUNT:-1} lines with '$STOP'" >> log.txt
+  fi
+done
+set +e
+wait "$run"
+code=$?
+set -e
+echo "exit $code, $(( $(date +%s) - start )) s" | tee time.txt
