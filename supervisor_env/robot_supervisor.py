@@ -20,7 +20,11 @@ from worlds import World
 
 
 class RobotSupervisor(SupervisorEnv):
-    """Write ``apply_action(action)`` with the device API, and the task methods."""
+    """Write ``apply_action(action)`` with the device API, and the task methods.
+
+    Stepping: ``step(a)`` applies ``a``, then advances one control step, then observes, as
+    Webots' robot-supervisor does: with one controller and no radio, Webots' barrier and
+    the zero-delay lockstep are the same thing."""
 
     def __init__(self, world: str | Path | World | None = None, timestep: int | None = None, *,
                  robot: str | None = None, seed: int | None = None,

@@ -258,13 +258,10 @@ def _object(t: _Table) -> StaticObject:
         t.fail("scale", f"got {t.raw('scale')!r}", "a number > 0 or [x, y, z] > 0")
     kind = kinds[0]
     if kind == "urdf":
-        ref = t.string("urdf", what="a URDF path (relative to the world file) or a "
-                                    "pybullet_data name")
-        base = Path(t.source).parent if t.source.endswith(".toml") else None
-        found = resolve_urdf(ref, base)
-        if found is None and _has_pybullet_data():
-            t.fail("urdf", f"{ref!r}: no such file beside the world file nor in pybullet_data",
-                   "a URDF path relative to the world file, or a pybullet_data name")
+        if len(set(scale)) > 1:
+            t.fail("scale", f"got {t.raw('scale')!r}", "one number for a URDF prop (PyBullet "
+                   "scales a URDF uniformly)")
+        ref, found = _urdf(t)
         return StaticObject(name, "urdf", source=str(found or ref), scale=scale, **common)
     if kind == "mesh":
         path = _file(t, "mesh", "an OBJ mesh file beside the world file")
@@ -402,13 +399,7 @@ def _robot(t: _Table) -> RobotSpec:
         t.fail("model", str(e).partition(": ")[2], "an importable RobotModel subclass")
     urdf = info = None
     if has_urdf:
-        ref = t.string("urdf", what="a URDF path (relative to the world file) or a "
-                                    "pybullet_data name")
-        base = Path(t.source).parent if t.source.endswith(".toml") else None
-        found = resolve_urdf(ref, base)
-        if found is None and _has_pybullet_data():
-            t.fail("urdf", f"{ref!r}: no such file beside the world file nor in pybullet_data",
-                   "a URDF path relative to the world file, or a pybullet_data name")
+        ref, found = _urdf(t)
         if found is not None:
             try:
                 info = read_urdf(found)
@@ -478,6 +469,19 @@ def _defs(t: _Table | None, info: UrdfInfo | None) -> tuple[tuple[str, str], ...
             t.fail(name, f"got {link!r}", f"one of the URDF's links: {names}")
         out.append((name, link))
     return tuple(out)
+
+
+def _urdf(t: _Table) -> tuple[str, Path | None]:
+    """The ``urdf`` key: its text, and the file it names (None only without pybullet_data,
+    on a robot host, where the supervisor resolves it)."""
+    ref = t.string("urdf", what="a URDF path (relative to the world file) or a "
+                                "pybullet_data name")
+    base = Path(t.source).parent if t.source.endswith(".toml") else None
+    found = resolve_urdf(ref, base)
+    if found is None and _has_pybullet_data():
+        t.fail("urdf", f"{ref!r}: no such file beside the world file nor in pybullet_data",
+               "a URDF path relative to the world file, or a pybullet_data name")
+    return ref, found
 
 
 def _has_pybullet_data() -> bool:

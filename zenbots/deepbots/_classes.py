@@ -199,7 +199,9 @@ class CSVSupervisorEnv(EmitterReceiverSupervisorEnv):
 
 class RobotSupervisorEnv(_DeepbotsFace, Supervisor, _NativeRobotSup):
     """deepbots' robot-supervisor: one program is the robot and the supervisor; write
-    ``apply_action`` and the task methods. ``self.robot`` is yours to rebind."""
+    ``apply_action`` and the task methods. ``self.robot`` is yours to rebind. Stepping:
+    Webots' (one controller, no radio: ``apply_action``, then the step, then the
+    observation)."""
 
     def __init__(self, timestep: int | None = None, *, time_step: int | None = None,
                  world=None, **kw):
