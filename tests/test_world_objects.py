@@ -220,3 +220,17 @@ def test_a_robot_without_a_controller_is_a_passive_body(tmp_path):
                        capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert r.stdout.count("count 1 last tag8") == 2 and "did not join" not in r.stderr
+
+
+def test_an_object_that_is_not_solid_is_a_marker(write):
+    """``solid = false`` (Webots' Solid without a boundingObject): cameras see it, rays
+    and bodies pass through it."""
+    ir = {f"ps{i}" for i in range(8)}
+    bare = readings(write(EPUCK, "bare.toml"), "EPUCK", ir)
+    ghost = readings(write(obj("mesh", 0.01) + "solid = false\n" + EPUCK), "EPUCK", ir)
+    assert ghost["ps0"] == bare["ps0"] and ghost["ps7"] == bare["ps7"]
+    path = write(obj("mesh", -0.14) + "solid = false\n" + EPUCK, "inside.toml")
+    with Simulator(load_world(path), seed=0) as sim:  # the robot stands inside the marker
+        sim.reset(seed=0)
+        assert not sim.in_collision(sim.robots["EPUCK"])
+        assert sim.clearance(sim.robots["EPUCK"], 0.05) == 0.05

@@ -238,7 +238,7 @@ _OBJECT_KINDS = ("urdf", "mesh", "heightfield")
 def _object(t: _Table) -> StaticObject:
     t.check_keys(("def", "urdf", "mesh", "heightfield", "heights", "heightmap", "size",
                   "height", "scale", "concave", "position", "rotation", "rpy_deg", "color",
-                  "fields"))
+                  "fields", "solid"))
     name = t.string("def", pattern=_DEF, what="a DEF name (letters, digits, _)")
     kinds = [k for k in ("urdf", "mesh", "heights", "heightmap") if k in t.data]
     if len(kinds) != 1:
@@ -250,7 +250,8 @@ def _object(t: _Table) -> StaticObject:
     pos = t.vector("position", len(pos), pos)
     common = {"position": (*pos, 0.0)[:3], "orientation": _orientation(t),
               "fields": _fields(t),
-              "color": t.vector("color", 4, [0.55, 0.5, 0.4, 1.0], lo=0.0)}
+              "color": t.vector("color", 4, [0.55, 0.5, 0.4, 1.0], lo=0.0),
+              "solid": t.boolean("solid", True)}
     scale = t.raw("scale", 1.0)
     scale = (float(scale),) * 3 if isinstance(scale, (int, float)) and \
         not isinstance(scale, bool) else t.vector("scale", 3, scale, lo=0.0, lo_open=True)

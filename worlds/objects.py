@@ -2,7 +2,8 @@
 
 A fixed-base URDF prop, an OBJ mesh (a static body may be concave: PyBullet's triangle
 mesh), or a heightfield terrain. Each joins the static collision group, so every robot
-collides with it and every ray sensor and camera sees it.
+collides with it and every ray sensor and camera sees it; one that is not ``solid`` is in
+no group, so only cameras see it.
 """
 
 from __future__ import annotations
@@ -38,9 +39,9 @@ def build_object(client: int, ob: StaticObject) -> int:
                                   physicsClientId=client)
     else:
         body = _heightfield(client, ob)
-    for link in range(-1, pb.getNumJoints(body, physicsClientId=client)):
-        pb.setCollisionFilterGroupMask(body, link, STATIC_GROUP, ALL_GROUPS,
-                                       physicsClientId=client)
+    group, mask = (STATIC_GROUP, ALL_GROUPS) if ob.solid else (0, 0)  # a marker: no contact,
+    for link in range(-1, pb.getNumJoints(body, physicsClientId=client)):  # and no ray hits
+        pb.setCollisionFilterGroupMask(body, link, group, mask, physicsClientId=client)
     return body
 
 

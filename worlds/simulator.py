@@ -98,6 +98,7 @@ class Simulator:
             self._add_obstacle(ob)
         self.object_bodies: dict[str, int] = {}
         self.floor_bodies: list[int] = []  # terrain: touching it is no collision
+        self.solid_objects: list[int] = []  # props and meshes that bodies collide with
         self._object_poses: dict[int, tuple] = {}  # as built: a reset puts each back
         for ob in w.objects:
             body = self.object_bodies[ob.def_name] = build_object(c, ob)
@@ -105,6 +106,8 @@ class Simulator:
                                                                         physicsClientId=c)
             if ob.floor:
                 self.floor_bodies.append(body)
+            elif ob.solid:
+                self.solid_objects.append(body)
             self.nodes[ob.def_name] = Node(self, ob.def_name, body, "Solid")
         if w.target is not None:
             vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=w.target.radius, length=0.002,
@@ -267,8 +270,7 @@ class Simulator:
         access (PyBullet's closest points); ``within`` when nothing is nearer than that,
         negative when penetrating."""
         gap = within
-        solid = [b for b in self.object_bodies.values() if b not in self.floor_bodies]
-        for body in (*self.wall_bodies, *self.obstacle_bodies.values(), *solid):
+        for body in (*self.wall_bodies, *self.obstacle_bodies.values(), *self.solid_objects):
             for pt in pb.getClosestPoints(robot.body, body, within, physicsClientId=self.client):
                 gap = min(gap, pt[8])
         return gap

@@ -92,7 +92,8 @@ class Target:
 class StaticObject:
     """A static body of any shape (``[[object]]``): a fixed-base URDF prop, a mesh (OBJ;
     concave allowed, as a static body may be), or a heightfield terrain. Robots' sensors
-    see it and robots collide with it; a terrain is floor, so touching it is no collision.
+    see it and robots collide with it, unless it is not ``solid`` (a marker, as Webots'
+    Solid without a boundingObject); a terrain is floor, so touching it is no collision.
 
     ``heights`` (metres, rows along y, columns along x) spans ``size`` (m) and is placed
     with its zero level at ``position``'s z."""
@@ -108,10 +109,11 @@ class StaticObject:
     size: tuple[float, float] | None = None
     color: tuple[float, float, float, float] = (0.55, 0.5, 0.4, 1.0)
     fields: Fields = ()
+    solid: bool = True  # False: seen by cameras only; bodies and rays pass through it
 
     @property
     def floor(self) -> bool:
-        return self.kind == "heightfield"
+        return self.kind == "heightfield" and self.solid
 
 
 @dataclass(frozen=True)
