@@ -205,6 +205,15 @@ def run_controller(ref: str, robot: str | None = None,
         controller.robot.close()
 
 
+REACTED = 3  # the exit code of a program that stopped because its peer died or hung
+
+
+def _stop_on_sigterm() -> None:
+    """SIGTERM ends the program as an exception would, so its exit hooks run (an env it
+    did not close tells its robots the end): ``zenbots run``'s timeout sends it."""
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m robot_controller.launch",
                                 description="run a controller (module:Class or .py)")
@@ -218,7 +227,10 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.ignore_sigint:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _stop_on_sigterm()
     _bind_paths()
+    from transport import PeerDiedError, PeerTimeoutError
+
     try:
         if args.module:
             sys.argv = [args.ref, *args.args]
@@ -227,6 +239,10 @@ def main(argv: list[str] | None = None) -> int:
             run_script(args.ref, args.args)
         else:
             run_controller(args.ref)
+    except (PeerDiedError, PeerTimeoutError) as e:
+        # a reaction to the peer, whose own failure is named where it happened: one line
+        print(f"zenbots: {args.ref}: stopped, as its peer did: {e}", file=sys.stderr)
+        return REACTED
     except Exception as e:
         _robot.report_failure(e)  # the supervisor names it; the traceback still prints
         raise

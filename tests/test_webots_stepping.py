@@ -293,3 +293,34 @@ def test_the_lockstep_names_the_order_when_a_supervisor_steps_before_it_emits():
         env.close()
     assert "in the zero-delay lockstep a supervisor emits before it steps" in str(e.value)
     assert "stepping='webots'" in str(e.value)
+
+
+@pytest.mark.parametrize("how", ["raise", "kill"])
+def test_the_run_names_the_program_that_failed_first(tmp_path, how):
+    """A supervisor program that raises (or dies): its own traceback, then zenbots run's
+    line naming it; its robot prints no traceback and is not called failed."""
+    import subprocess
+    import sys
+
+    here = HERE / "webots_stepping"
+    end = "raise ValueError('boom')" if how == "raise" else \
+        "import os, signal; os.kill(os.getpid(), signal.SIGKILL)"
+    (tmp_path / "failing.py").write_text(
+        "from zenbots.deepbots.supervisor import CSVSupervisorEnv\n\n\n"
+        "class S(CSVSupervisorEnv):\n"
+        "    get_observations = get_info = lambda self, *a: None\n"
+        "    get_reward = is_done = lambda self, *a: 0\n\n\n"
+        f"env = S()\nenv.reset()\nfor _ in range(3):\n    env.step(['x'])\n{end}\n")
+    world = tmp_path / "w.toml"
+    world.write_text((here / "world.toml").read_text()
+                     .replace('"echo_robot.py"', f'"{here / "echo_robot.py"}"')
+                     .replace('"deepworlds_supervisor.py"', '"failing.py"'))
+    r = subprocess.run([sys.executable, "-m", "zenbots", "run", str(world)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode != 0
+    lines = r.stderr.splitlines()
+    assert "robot controllers that failed" not in r.stderr, r.stderr
+    assert lines[-1].startswith("zenbots run: the physics owner's program") or how == "kill"
+    assert r.stderr.count("Traceback") == (1 if how == "raise" else 0), r.stderr
+    if how == "raise":
+        assert "ValueError: boom" in r.stderr and "exited with code 1" in lines[-1]

@@ -24,6 +24,7 @@ import sys
 import time
 
 from robot_controller.launch import (
+    REACTED,
     ControllerProcess,
     child_environment,
     is_script,
@@ -34,6 +35,7 @@ from worlds.loader import load_world
 
 JOIN_S = 60.0  # a robot started beside its supervisor waits this long for the hello
 LINGER_S = 10.0  # how long the robots may take to end once the physics owner has ended
+TERM_S = 5.0  # how long a stopped physics owner may take to close its env
 
 
 def program_command(ref: str, args: list[str]) -> list[str]:
@@ -80,9 +82,13 @@ def run_world(world_ref: str, args: list[str], timeout: float | None = None) -> 
                   file=sys.stderr)
             code = 124
     finally:
-        if sup.poll() is None:
-            sup.kill()
-            sup.wait(5)
+        if sup.poll() is None:  # a timeout or Ctrl-C: let it close its env, then kill it
+            sup.terminate()
+            try:
+                sup.wait(TERM_S)
+            except subprocess.TimeoutExpired:
+                sup.kill()
+                sup.wait(5)
         deadline = time.monotonic() + LINGER_S
         stopped = []
         for name, p in robots.items():
@@ -90,14 +96,17 @@ def run_world(world_ref: str, args: list[str], timeout: float | None = None) -> 
             if p.is_alive():
                 stopped.append(name)
                 p.kill()
-    failed = {n: p.exitcode for n, p in robots.items() if p.exitcode != 0 and n not in stopped}
-    if code != 0 and code != 124:
-        print(f"zenbots run: the physics owner's program {program!r} exited with code "
-              f"{code}", file=sys.stderr)
+    failed = {n: p.exitcode for n, p in robots.items()
+              if p.exitcode not in (0, REACTED) and n not in stopped}
+    if code not in (0, 124, REACTED):
+        how = f"was killed by signal {-code}" if code < 0 else f"exited with code {code}"
+        print(f"zenbots run: the physics owner's program {program!r} {how}", file=sys.stderr)
     if failed:
         print(f"zenbots run: robot controllers that failed (exit codes): {failed}",
               file=sys.stderr)
     if stopped:
         print(f"zenbots run: stopped robot controllers still running {LINGER_S:g} s after "
               f"the physics owner ended: {', '.join(stopped)}", file=sys.stderr)
+    if code < 0:  # killed by a signal: the shell's convention
+        code = 128 - code
     return code if code != 0 or not failed else 1
