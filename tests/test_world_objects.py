@@ -234,3 +234,26 @@ def test_an_object_that_is_not_solid_is_a_marker(write):
         sim.reset(seed=0)
         assert not sim.in_collision(sim.robots["EPUCK"])
         assert sim.clearance(sim.robots["EPUCK"], 0.05) == 0.05
+
+
+@pytest.mark.parametrize("world", sorted(p.name for p in (
+    Path(__file__).resolve().parents[1] / "examples" / "deepworlds").glob("*.toml")))
+def test_the_deepworlds_example_worlds_load_and_step(tmp_path, world):
+    """Each world file of examples/deepworlds loads and steps once its programs are beside
+    it (run.sh copies them there; stand-ins here)."""
+    import re
+    import shutil
+
+    src = Path(__file__).resolve().parents[1] / "examples" / "deepworlds"
+    shutil.copy(src / world, tmp_path / world)
+    shutil.copytree(src / "models", tmp_path / "models")
+    for ref in re.findall(r'controller = "([^"]+\.py)"', (src / world).read_text()):
+        (tmp_path / ref).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / ref).write_text("")
+    w = load_world(tmp_path / world)
+    with Simulator(w, seed=0) as sim:
+        sim.reset(seed=0)
+        for _ in range(10):
+            sim.step()
+        for r in w.robots:  # nothing fell through the floor or flew off
+            assert abs(sim.getFromDef(r.def_name).getPosition()[2]) < 0.5, r.def_name
