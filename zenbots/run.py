@@ -19,6 +19,7 @@ such, never as a failure.
 from __future__ import annotations
 
 import dataclasses
+import signal
 import subprocess
 import sys
 import time
@@ -45,6 +46,10 @@ def program_command(ref: str, args: list[str]) -> list[str]:
     if is_script(ref) or ":" in ref:
         return launcher_command(ref, *args)
     return launcher_command("--module", ref, *args)
+
+
+def _stopped(signum, frame) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
 
 
 def run_world(world_ref: str, args: list[str], timeout: float | None = None) -> int:
@@ -76,7 +81,11 @@ def run_world(world_ref: str, args: list[str], timeout: float | None = None) -> 
                     r.controller, r.def_name,
                     dataclasses.replace(cfg.connector(r.def_name), timeout_s=JOIN_S))
         try:
-            code = sup.wait(timeout)
+            previous = signal.signal(signal.SIGTERM, _stopped)  # SIGTERM: stop as Ctrl-C does
+            try:
+                code = sup.wait(timeout)
+            finally:
+                signal.signal(signal.SIGTERM, previous)
         except subprocess.TimeoutExpired:
             print(f"zenbots run: the physics owner did not end within {timeout:g} s; stopped",
                   file=sys.stderr)

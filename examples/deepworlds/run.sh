@@ -11,7 +11,10 @@
 # them, and `zenbots run` plays it; its output goes to OUT/log.txt, its wall clock to
 # OUT/time.txt. With STOP="a line's text" and STOP_COUNT=N the run is stopped (as Ctrl-C
 # would) once N lines of the log hold that text: deepworlds' runners end in an endless test
-# loop once solved ("Reward accumulated" once per test episode).
+# loop once solved ("Reward accumulated" once per test episode): zenbots run gets SIGTERM,
+# and its programs end as they would at their timeout. EXTRA_SED="sed script"
+# applies a change that the example needs on any machine (not for zenbots: the Panda's
+# agent asks for CUDA); OUT/changes.txt lists every change made.
 set -euo pipefail
 src=$(cd "$1" && pwd); example=$2; world=$3; limit=${4:-3600}
 here=$(cd "$(dirname "$0")" && pwd)
@@ -22,6 +25,11 @@ find "$out/controllers" -name '*.py' -exec sed -i -E \
   -e 's/^(\s*)from deepbots\./\1from zenbots.deepbots./' \
   -e 's/^(\s*)from gym\./\1from gymnasium./' \
   -e 's/^(\s*)import gym$/\1import gymnasium as gym/' {} +
+echo "imports: deepbots -> zenbots.deepbots, gym -> gymnasium" > "$out/changes.txt"
+if [ -n "${EXTRA_SED:-}" ]; then
+  find "$out/controllers" -name '*.py' -exec sed -i -E -e "$EXTRA_SED" {} +
+  echo "extra: $EXTRA_SED" >> "$out/changes.txt"
+fi
 cp "$here/$world" "$out/world.toml"
 [ -d "$here/models" ] && cp -r "$here/models" "$out/"
 cd "$out"
@@ -31,12 +39,11 @@ run=$!
 while kill -0 "$run" 2>/dev/null; do
   sleep 5
   if [ -n "${STOP:-}" ] && [ "$(grep -c -F "$STOP" log.txt || true)" -ge "${STOP_COUNT:-1}" ]; then
-    kill -INT "$run"
+    kill -TERM "$run" 2>/dev/null || true
     echo "stopped after ${STOP_COUNT:-1} lines with '$STOP'" >> log.txt
+    break
   fi
 done
-set +e
-wait "$run"
-code=$?
-set -e
+code=0
+wait "$run" 2>/dev/null || code=$?
 echo "exit $code, $(( $(date +%s) - start )) s" | tee time.txt

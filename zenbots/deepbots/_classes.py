@@ -95,6 +95,12 @@ class _DeepbotsFace(_Timestep):
     def _info(self):
         return self.get_info()  # deepbots hands back what get_info returns, None included
 
+    def _check_action(self, action):
+        return action  # deepbots hands the action over as it is, unchecked and unclipped
+
+    def _checked(self, obs):
+        return obs  # and the observation (a runner may send a word: Panda's "StillMoving")
+
     def is_done(self) -> bool:
         raise NotImplementedError
 
