@@ -6,11 +6,12 @@ import sys
 from pathlib import Path
 
 KEYS = ("raw_step_us", "single_process_step_us", "two_process_step_us",
-        "two_process_no_auth_step_us", "zenoh_rtt_us",
+        "two_process_no_auth_step_us", "two_process_webots_step_us", "zenoh_rtt_us",
         "epuck_step_us", "lidar_bot_step_us", "arm_step_us", "camera_frame_us",
         "ddpg_update_us", "sb3_ddpg_update_us", "train_steps_per_s", "sb3_train_steps_per_s",
         "vector_lockstep_steps_per_s", "vector_sync_steps_per_s")
-RATIOS = ("single_over_raw", "two_over_raw", "auth_cost", "ddpg_speedup_vs_sb3",
+RATIOS = ("single_over_raw", "two_over_raw", "auth_cost", "webots_over_lockstep",
+          "ddpg_speedup_vs_sb3",
           "train_speedup_vs_sb3", "vector_lockstep_over_sync")
 
 

@@ -62,7 +62,8 @@ def _echo(run_id: str, endpoint: str) -> None:
 # --- the measurements -------------------------------------------------------------------
 class Steps:
     """raw, single-process and two-process steps of nav_all_random (the two-process one
-    authenticated, as every run is, and without authentication), and the zenoh floor."""
+    authenticated, as every run is, without authentication, and with Webots' stepping: one
+    round trip a step), and the zenoh floor."""
 
     def __init__(self, world: str = "nav_all_random"):
         import zenoh
@@ -84,9 +85,9 @@ class Steps:
         self.two = make(NavigationTask, world, "two-process", **big)
         self.two_open = make(NavigationTask, world, "two-process",
                              transport=TransportConfig.listener(auth=False), **big)
-        self.single.reset(seed=0)
-        self.two.reset(seed=0)
-        self.two_open.reset(seed=0)
+        self.two_webots = make(NavigationTask, world, "two-process", stepping="webots", **big)
+        for env in self.envs:
+            env.reset(seed=0)
         self.rng = np.random.default_rng(0)
         cfg = TransportConfig.listener(auth=False)  # raw zenoh round trips: no robot logins
         self.bus = ZenohBus(cfg)
@@ -132,6 +133,13 @@ class Steps:
     def two_open_step(self) -> float:
         return self._env(self.two_open)
 
+    def two_webots_step(self) -> float:
+        return self._env(self.two_webots)
+
+    @property
+    def envs(self) -> tuple:
+        return self.single, self.two, self.two_open, self.two_webots
+
     def rtt(self) -> float:
         t = time.perf_counter()
         self.ping.put(self.payload)
@@ -140,7 +148,7 @@ class Steps:
 
     def reset_if_far(self) -> None:
         """Keep the robots inside the arena's interesting part (random walks drift)."""
-        for env in (self.single, self.two, self.two_open):
+        for env in self.envs:
             if env.episode_steps > 2000:
                 env.reset(seed=env.episode)
         if self.sim.steps > 2000:
@@ -154,9 +162,8 @@ class Steps:
             self.echo.kill()
             self.echo.wait(5)
         self.bus.close()
-        self.two.close()
-        self.two_open.close()
-        self.single.close()
+        for env in self.envs:
+            env.close()
         self.sim.close()
 
 
@@ -375,12 +382,13 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     log("steps: raw PyBullet, single-process, two-process, bare zenoh ping-pong (interleaved)")
     s = Steps()
     try:
-        raw, single, two, two_open, rtt = [], [], [], [], []
+        raw, single, two, two_open, webots, rtt = [], [], [], [], [], []
         for _ in range(reps):
             raw.append(_block(s.raw, n_step) * 1e6)
             single.append(_block(s.single_step, n_step) * 1e6)
             two.append(_block(s.two_step, n_step) * 1e6)
             two_open.append(_block(s.two_open_step, n_step) * 1e6)
+            webots.append(_block(s.two_webots_step, n_step) * 1e6)
             rtt.append(_block(s.rtt, n_rtt) * 1e6)
             s.reset_if_far()
         gc.collect()
@@ -388,7 +396,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
         s.close()
     out.update(raw_step_us=_med(raw), single_process_step_us=_med(single),
                two_process_step_us=_med(two), two_process_no_auth_step_us=_med(two_open),
-               zenoh_rtt_us=_med(rtt))
+               two_process_webots_step_us=_med(webots), zenoh_rtt_us=_med(rtt))
     log("robots: a single-process step of each bundled robot, one camera frame")
     rb = Robots()
     try:
@@ -434,6 +442,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
         "single_over_raw": pair(single, raw),
         "two_over_raw": pair(two, raw),
         "auth_cost": pair(two, two_open),
+        "webots_over_lockstep": pair(webots, two),
         "ddpg_speedup_vs_sb3": pair(sb3_upd, upd),
         "train_speedup_vs_sb3": pair(tr, sb3_tr),
         "vector_lockstep_over_sync": pair(lock, sync),
