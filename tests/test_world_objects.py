@@ -257,3 +257,18 @@ def test_the_deepworlds_example_worlds_load_and_step(tmp_path, world):
             sim.step()
         for r in w.robots:  # nothing fell through the floor or flew off
             assert abs(sim.getFromDef(r.def_name).getPosition()[2]) < 0.5, r.def_name
+
+
+def test_a_heightmap_image_and_array_give_the_same_terrain(write, tmp_path):
+    """``heightmap = "x.png"`` (grey 0..255 times ``height`` m, the image's top row
+    north) and ``heightmap = "x.npy"`` (metres, rows along y) describe the same ground."""
+    from PIL import Image
+
+    grey = np.array([[0, 0, 255], [0, 0, 0], [0, 0, 0]], np.uint8)  # the north-east corner up
+    Image.fromarray(grey).save(tmp_path / "hill.png")
+    np.save(tmp_path / "hill.npy", grey[::-1] / 255.0 * 0.2)
+    worlds = [load_world(write(f'[[object]]\ndef = "HILL"\nheightmap = "hill.{ext}"\n'
+                               f"{extra}size = [0.4, 0.4]\n" + EPUCK, f"{ext}.toml"))
+              for ext, extra in (("png", "height = 0.2\n"), ("npy", ""))]
+    assert np.allclose(worlds[0].objects[0].heights, worlds[1].objects[0].heights)
+    assert worlds[1].objects[0].heights[2][2] == pytest.approx(0.2)  # y = +0.2, x = +0.2
