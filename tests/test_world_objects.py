@@ -272,3 +272,39 @@ def test_a_heightmap_image_and_array_give_the_same_terrain(write, tmp_path):
               for ext, extra in (("png", "height = 0.2\n"), ("npy", ""))]
     assert np.allclose(worlds[0].objects[0].heights, worlds[1].objects[0].heights)
     assert worlds[1].objects[0].heights[2][2] == pytest.approx(0.2)  # y = +0.2, x = +0.2
+
+
+def test_groups_and_bodiless_nodes_form_a_scene_tree(write):
+    """find_and_avoid_v2's pattern: boxes kept off the arena in an OBSTACLES group, a
+    supervisor iterating the group's children and moving one in front of the robot; a
+    Viewpoint's fields; the robot's own children field."""
+    text = ("".join(f'[[object]]\ndef = "BOX_{i}"\nbox = [0.1, 0.1, 0.1]\n'
+                    f"position = [{5 + 0.2 * i}, 0.0, 0.05]\n" for i in range(3))
+            + '[[node]]\ndef = "OBSTACLES"\nchildren = ["BOX_0", "BOX_1", "BOX_2"]\n'
+            '[[node]]\ndef = "VIEWPOINT"\ntype = "Viewpoint"\n'
+            "fields = { position = [0.0, -7.0, 8.0], orientation = [0.0, 0.0, 1.0, 1.5] }\n"
+            '[[node]]\ndef = "DS"\n' + EPUCK + 'children = ["DS"]\n')
+    with Simulator(load_world(write(text)), seed=0) as sim:
+        sim.reset(seed=0)
+        group = sim.getFromDef("OBSTACLES").getField("children")
+        assert group.getCount() == 3 and group.getMFNode(-1).getDef() == "BOX_2"
+        assert group.getMFNode(1).getField("translation").getSFVec3f() == \
+            pytest.approx([5.2, 0.0, 0.05])
+        robot = sim.robots["EPUCK"]
+        robot.enabled.add("ps0")
+        sim.sense()
+        far = robot.readings["ps0"]
+        group.getMFNode(0).getField("translation").setSFVec3f([0.09, -0.02, 0.05])
+        sim.sense()
+        assert robot.readings["ps0"] > 2 * far  # the box moved in is seen
+        view = sim.getFromDef("VIEWPOINT")
+        assert view.getTypeName() == "Viewpoint"
+        assert view.getField("orientation").getSFRotation() == [0.0, 0.0, 1.0, 1.5]
+        kids = sim.getFromDef("EPUCK").getField("children")
+        assert kids.getMFNode(0).getTypeName() == "Group" and kids.getCount() == 1
+        with pytest.raises(IndexError, match="index 3 of 3"):
+            group.getMFNode(3)
+        sim.reset(seed=0)  # a reset puts the objects back where the file has them
+        assert sim.getFromDef("BOX_0").getPosition() == pytest.approx([5.0, 0.0, 0.05])
+    with pytest.raises(WorldError, match="node\\[0\\].children: 'NOPE' is no DEF name"):
+        load_world(write('[[node]]\ndef = "G"\nchildren = ["NOPE"]\n' + EPUCK, "bad.toml"))

@@ -10,7 +10,6 @@ import math
 import re
 import sys
 from pathlib import Path
-from typing import Any
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -20,6 +19,7 @@ else:  # pragma: no cover
 from worlds import devices as dv
 from worlds.layout import Layout, LayoutError, check_feasible
 from worlds.models import MODELS, model_class
+from worlds.scene import _fields, _names, _node, _object
 from worlds.spec import (
     Arena,
     DeviceSpec,
@@ -31,124 +31,15 @@ from worlds.spec import (
     Range,
     RobotSpec,
     Simulation,
-    StaticObject,
     Target,
     World,
     WorldError,
 )
+from worlds.tables import _DEF, _MISSING, _MODEL, _MODULE, _REF, _TASK, _Table, _urdf
 from worlds.urdf import UrdfInfo, read_urdf, resolve_urdf
 
 DATA_DIR = Path(__file__).parent / "data"
 SHAPES = ("box", "cylinder")
-_REF = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
-_MODEL = re.compile(r"^([A-Za-z_]\w*|[A-Za-z_][\w.]*:[A-Za-z_]\w*)$")
-_MODULE = re.compile(r"^[A-Za-z_][\w.]*$")
-_ENV_ID = r"([A-Za-z_][\w.]*:)?([\w.-]+/)?[\w.-]+-v\d+"
-_TASK = re.compile(rf"^({_ENV_ID}|{_REF.pattern[1:-1]})$")
-_DEF = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-_MISSING = object()
-
-
-class _Table:
-    """A TOML table with its dotted key path, for precise error messages."""
-
-    def __init__(self, source: str, path: str, data: Any):
-        self.source, self.path = source, path
-        if not isinstance(data, dict):
-            self.fail("", f"is a {type(data).__name__}", "a table")
-        self.data: dict[str, Any] = data
-
-    def key(self, k: str) -> str:
-        return f"{self.path}.{k}" if self.path else k
-
-    def fail(self, k: str, what: str, expected: str) -> None:
-        where = self.key(k) if k else (self.path or "<top level>")
-        raise WorldError(f"{self.source}: {where}: {what}; expected {expected}")
-
-    def check_keys(self, allowed: tuple[str, ...]) -> None:
-        for k in self.data:
-            if k not in allowed:
-                self.fail(k, "unknown key", "one of " + ", ".join(allowed))
-
-    def raw(self, k: str, default: Any = _MISSING) -> Any:
-        if k in self.data:
-            return self.data[k]
-        if default is _MISSING:
-            self.fail(k, "missing", "this key to be set")
-        return default
-
-    def number(self, k, default=_MISSING, *, lo=None, hi=None, lo_open=False) -> float:
-        v = self.raw(k, default)
-        return self._num(k, v, lo, hi, lo_open)
-
-    def _num(self, k, v, lo, hi, lo_open, label="a number") -> float:
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            self.fail(k, f"got {v!r}", label)
-        v = float(v)
-        if not math.isfinite(v):
-            self.fail(k, f"got {v!r}", "a finite number")
-        bound = f"{'>' if lo_open else '>='} {lo}" if lo is not None else ""
-        if lo is not None and (v <= lo if lo_open else v < lo):
-            self.fail(k, f"got {v:g}", f"a number {bound}")
-        if hi is not None and v > hi:
-            self.fail(k, f"got {v:g}", f"a number <= {hi}")
-        return v
-
-    def integer(self, k, default=_MISSING, *, lo=None) -> int:
-        v = self.raw(k, default)
-        if isinstance(v, bool) or not isinstance(v, int):
-            self.fail(k, f"got {v!r}", "an integer")
-        if lo is not None and v < lo:
-            self.fail(k, f"got {v}", f"an integer >= {lo}")
-        return v
-
-    def boolean(self, k, default=_MISSING) -> bool:
-        v = self.raw(k, default)
-        if not isinstance(v, bool):
-            self.fail(k, f"got {v!r}", "true or false")
-        return v
-
-    def string(self, k, default=_MISSING, *, choices=None, pattern=None, what="a string") -> str:
-        v = self.raw(k, default)
-        if v is None and default is None:
-            return None
-        if not isinstance(v, str):
-            self.fail(k, f"got {v!r}", what)
-        if choices is not None and v not in choices:
-            self.fail(k, f"got {v!r}", "one of " + ", ".join(repr(c) for c in choices))
-        if pattern is not None and not pattern.match(v):
-            self.fail(k, f"got {v!r}", what)
-        return v
-
-    def vector(self, k, n, default=_MISSING, *, lo=None, lo_open=False) -> tuple[float, ...]:
-        v = self.raw(k, default)
-        if not isinstance(v, list) or len(v) != n:
-            self.fail(k, f"got {v!r}", f"a list of {n} numbers")
-        return tuple(self._num(k, x, lo, None, lo_open, f"a list of {n} numbers") for x in v)
-
-    def range(self, k, default=_MISSING, *, scale=1.0) -> Range | None:
-        v = self.raw(k, default)
-        if v is None:
-            return None
-        if isinstance(v, (int, float)) and not isinstance(v, bool):
-            x = self._num(k, v, None, None, False) * scale
-            return Range(x, x)
-        lo, hi = self.vector(k, 2, v)
-        if hi < lo:
-            self.fail(k, f"got [{lo:g}, {hi:g}]", "[low, high] with low <= high")
-        return Range(lo * scale, hi * scale)
-
-    def table(self, k, default=_MISSING) -> _Table | None:
-        v = self.raw(k, default)
-        return None if v is None else _Table(self.source, self.key(k), v)
-
-    def tables(self, k) -> list[_Table]:
-        v = self.raw(k, [])
-        if not isinstance(v, list):
-            self.fail(k, f"is a {type(v).__name__}", f"an array of tables ([[{self.key(k)}]])")
-        return [_Table(self.source, f"{self.key(k)}[{i}]", t) for i, t in enumerate(v)]
-
-
 def _simulation(t: _Table | None) -> Simulation:
     if t is None:
         return Simulation()
@@ -174,142 +65,6 @@ def _arena(t: _Table | None) -> Arena:
         t.number("wall_height", d.wall_height, lo=0.0, lo_open=True),
         t.number("wall_thickness", d.wall_thickness, lo=0.0, lo_open=True),
     )
-
-
-def _fields(t: _Table) -> tuple[tuple[str, object], ...]:
-    """``fields = { pitRadius = 2.7 }``: a node's user fields (Webots' PROTO fields), read
-    and written with ``getField(name).getSFFloat()`` and the other typed calls."""
-    table = t.table("fields", None)
-    if table is None:
-        return ()
-    out = []
-    for name, v in table.data.items():
-        if not re.match(r"^[A-Za-z_]\w*$", name):
-            table.fail(name, f"{name!r} is not a field name", "letters, digits and _")
-        if name in ("translation", "rotation"):
-            table.fail(name, "is a built-in field", "a name other than translation, rotation")
-        ok = isinstance(v, (bool, int, float, str)) or (
-            isinstance(v, list) and 1 <= len(v) <= 4
-            and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v))
-        if not ok or (isinstance(v, float) and not math.isfinite(v)):
-            table.fail(name, f"got {v!r}", "a number, a bool, a string, or a list of 1 to 4 "
-                       "numbers")
-        out.append((name, tuple(float(x) for x in v) if isinstance(v, list) else v))
-    return tuple(out)
-
-
-def _orientation(t: _Table) -> tuple[float, float, float, float]:
-    """``rotation = [x, y, z, angle]`` (Webots' axis-angle, radians) or ``rpy_deg = [roll,
-    pitch, yaw]``, as a quaternion (x, y, z, w)."""
-    if "rotation" in t.data and "rpy_deg" in t.data:
-        t.fail("rpy_deg", "given with rotation", "one of rotation and rpy_deg")
-    if "rotation" in t.data:
-        x, y, z, a = t.vector("rotation", 4)
-        n = math.sqrt(x * x + y * y + z * z)
-        if n == 0:
-            t.fail("rotation", "has a zero axis", "[x, y, z, angle] with a non-zero axis")
-        s = math.sin(a / 2) / n
-        return (x * s, y * s, z * s, math.cos(a / 2))
-    r, p, y = (math.radians(v) for v in t.vector("rpy_deg", 3, [0.0, 0.0, 0.0]))
-    return _quaternion(r, p, y)
-
-
-def _quaternion(roll: float, pitch: float, yaw: float) -> tuple[float, float, float, float]:
-    """PyBullet's ``getQuaternionFromEuler``, without PyBullet (a world file loads without it)."""
-    cr, sr = math.cos(roll / 2), math.sin(roll / 2)
-    cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
-    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
-    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
-
-
-def _file(t: _Table, k: str, what: str) -> str:
-    v = t.string(k, what=what)
-    base = Path(t.source).parent if t.source.endswith(".toml") else Path.cwd()
-    path = (base / v).resolve()
-    if not path.is_file():
-        t.fail(k, f"{v!r}: no such file ({path})", what)
-    return str(path)
-
-
-_OBJECT_KINDS = ("urdf", "mesh", "heightfield")
-
-
-def _object(t: _Table) -> StaticObject:
-    t.check_keys(("def", "urdf", "mesh", "heightfield", "heights", "heightmap", "size",
-                  "height", "scale", "concave", "position", "rotation", "rpy_deg", "color",
-                  "fields", "solid"))
-    name = t.string("def", pattern=_DEF, what="a DEF name (letters, digits, _)")
-    kinds = [k for k in ("urdf", "mesh", "heights", "heightmap") if k in t.data]
-    if len(kinds) != 1:
-        t.fail("", f"names {' and '.join(kinds) or 'no shape'}", "exactly one of urdf = "
-               "'prop.urdf', mesh = 'shape.obj', heights = [[...]] or heightmap = 'file'")
-    pos = t.raw("position", [0.0, 0.0, 0.0])
-    if not (isinstance(pos, list) and len(pos) in (2, 3)):
-        t.fail("position", f"got {pos!r}", "[x, y] or [x, y, z]")
-    pos = t.vector("position", len(pos), pos)
-    common = {"position": (*pos, 0.0)[:3], "orientation": _orientation(t),
-              "fields": _fields(t),
-              "color": t.vector("color", 4, [0.55, 0.5, 0.4, 1.0], lo=0.0),
-              "solid": t.boolean("solid", True)}
-    scale = t.raw("scale", 1.0)
-    scale = (float(scale),) * 3 if isinstance(scale, (int, float)) and \
-        not isinstance(scale, bool) else t.vector("scale", 3, scale, lo=0.0, lo_open=True)
-    if min(scale) <= 0:
-        t.fail("scale", f"got {t.raw('scale')!r}", "a number > 0 or [x, y, z] > 0")
-    kind = kinds[0]
-    if kind == "urdf":
-        if len(set(scale)) > 1:
-            t.fail("scale", f"got {t.raw('scale')!r}", "one number for a URDF prop (PyBullet "
-                   "scales a URDF uniformly)")
-        ref, found = _urdf(t)
-        return StaticObject(name, "urdf", source=str(found or ref), scale=scale, **common)
-    if kind == "mesh":
-        path = _file(t, "mesh", "an OBJ mesh file beside the world file")
-        if not path.lower().endswith(".obj"):
-            t.fail("mesh", f"got {t.raw('mesh')!r}", "a Wavefront .obj file")
-        return StaticObject(name, "mesh", source=path, scale=scale,
-                            concave=t.boolean("concave", False), **common)
-    size = t.vector("size", 2, lo=0.0, lo_open=True)
-    if kind == "heights":
-        rows = t.raw("heights")
-        if not (isinstance(rows, list) and len(rows) >= 2 and all(
-                isinstance(r, list) and len(r) == len(rows[0]) >= 2 for r in rows)):
-            t.fail("heights", "is not a grid", "rows of equal length, at least 2 x 2, of "
-                   "heights in metres")
-        heights = tuple(tuple(t._num("heights", v, None, None, False, "heights in metres")
-                              for v in r) for r in rows)
-    else:
-        heights = _heightmap(t, _file(t, "heightmap", "a .png (grey: 0 to height m) or .npy "
-                                                      "(metres) file beside the world file"))
-    return StaticObject(name, "heightfield", heights=heights, size=size, **common)
-
-
-def _heightmap(t: _Table, path: str) -> tuple[tuple[float, ...], ...]:
-    """Heights from a ``.npy`` array (metres) or a grey image (0..1 times ``height``)."""
-    import numpy as np
-
-    if path.lower().endswith(".npy"):
-        try:
-            a = np.load(path, allow_pickle=False).astype(float)
-        except (ValueError, OSError) as e:
-            t.fail("heightmap", f"cannot read {path} ({e})", "a numeric .npy array")
-    else:
-        try:
-            from PIL import Image
-        except ImportError:
-            t.fail("heightmap", f"{path}: reading an image needs Pillow", "pip install pillow, "
-                   "or a .npy array of heights")
-        try:
-            with Image.open(path) as im:
-                a = np.asarray(im.convert("F"), dtype=float) / 255.0
-        except OSError as e:
-            t.fail("heightmap", f"cannot read {path} ({e})", "a PNG image")
-        a = a[::-1] * t.number("height", 1.0, lo=0.0, lo_open=True)  # image rows: north first
-    if a.ndim != 2 or min(a.shape) < 2 or not np.isfinite(a).all():
-        t.fail("heightmap", f"{path}: an array of shape {a.shape}", "a finite 2-D grid, at "
-               "least 2 x 2")
-    return tuple(tuple(float(v) for v in row) for row in a)
 
 
 def _obstacle(t: _Table) -> Obstacle:
@@ -387,7 +142,7 @@ def _script(t: _Table, k: str, pattern: re.Pattern, what: str) -> str | None:
 def _robot(t: _Table) -> RobotSpec:
     t.check_keys(("def", "model", "urdf", "position", "yaw_deg", "controller", "external",
                   "lidar", "device", "fixed_base", "footprint", "defs", "supervisor",
-                  "rename", "fields"))
+                  "rename", "fields", "children"))
     has_urdf = "urdf" in t.data
     models = ", ".join(repr(m) for m in MODELS) + " or a RobotModel class 'module:Class'"
     model = t.string("model", "urdf" if has_urdf else _MISSING, pattern=_MODEL,
@@ -431,7 +186,7 @@ def _robot(t: _Table) -> RobotSpec:
         _lidar(t.table("lidar", None)),
         urdf=urdf, devices=devices, fixed_base=fixed, footprint=float(footprint), defs=defs,
         supervisor=t.boolean("supervisor", False), rename=_rename(t, cls, model, devices),
-        fields=_fields(t),
+        fields=_fields(t), children=_names(t, "children"),
     )
 
 
@@ -470,25 +225,6 @@ def _defs(t: _Table | None, info: UrdfInfo | None) -> tuple[tuple[str, str], ...
             t.fail(name, f"got {link!r}", f"one of the URDF's links: {names}")
         out.append((name, link))
     return tuple(out)
-
-
-def _urdf(t: _Table) -> tuple[str, Path | None]:
-    """The ``urdf`` key: its text, and the file it names (None only without pybullet_data,
-    on a robot host, where the supervisor resolves it)."""
-    ref = t.string("urdf", what="a URDF path (relative to the world file) or a "
-                                "pybullet_data name")
-    base = Path(t.source).parent if t.source.endswith(".toml") else None
-    found = resolve_urdf(ref, base)
-    if found is None and _has_pybullet_data():
-        t.fail("urdf", f"{ref!r}: no such file beside the world file nor in pybullet_data",
-               "a URDF path relative to the world file, or a pybullet_data name")
-    return ref, found
-
-
-def _has_pybullet_data() -> bool:
-    import importlib.util
-
-    return importlib.util.find_spec("pybullet_data") is not None
 
 
 # What each device type takes beyond name and type, with the defaults the simulator uses.
@@ -642,7 +378,7 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
     """Validate a decoded TOML document and build a :class:`World`."""
     top = _Table(source, "", data)
     top.check_keys(("name", "description", "simulation", "arena", "obstacle", "object",
-                    "target", "robot", "supervisor", "randomize"))
+                    "node", "target", "robot", "supervisor", "randomize"))
     default_name = path.stem if path else "world"
     if path is not None and str(path.parent.resolve()) not in sys.path:
         # modules the world names beside it (a model, a task) import, as its controller
@@ -671,6 +407,7 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
         arena=arena,
         obstacles=tuple(_obstacle(o) for o in top.tables("obstacle")),
         objects=tuple(_object(o) for o in top.tables("object")),
+        nodes=tuple(_node(n) for n in top.tables("node")),
         target=_target(top.table("target", None)),
         robots=robots,
         supervisor=env,
@@ -694,6 +431,7 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
 def _check_names(top: _Table, world: World) -> None:
     named = [(f"obstacle[{i}].def", o.def_name) for i, o in enumerate(world.obstacles)]
     named += [(f"object[{i}].def", o.def_name) for i, o in enumerate(world.objects)]
+    named += [(f"node[{i}].def", n.def_name) for i, n in enumerate(world.nodes)]
     if world.target:
         named.append(("target.def", world.target.def_name))
     named += [(f"robot[{i}].def", r.def_name) for i, r in enumerate(world.robots)]
@@ -704,6 +442,16 @@ def _check_names(top: _Table, world: World) -> None:
             top.fail(key, f"DEF name {name!r} is already used by {seen[name]}",
                      "unique DEF names")
         seen[name] = key
+    holders = [(f"node[{i}].children", n.def_name, n.children) for i, n in
+               enumerate(world.nodes)]
+    holders += [(f"robot[{i}].children", r.def_name, r.children) for i, r in
+                enumerate(world.robots)]
+    for key, owner, children in holders:
+        for child in children:
+            if child not in seen or child == owner:
+                top.fail(key, f"{child!r} is {'itself' if child == owner else 'no DEF name'}"
+                         " of this world", "the DEF names of its obstacles, objects, nodes "
+                         "or robots")
 
 
 def _check_layout(top: _Table, world: World) -> None:

@@ -128,6 +128,59 @@ class UserField:
         self._set_vector(value, "SFRotation")
 
 
+class ChildrenField:
+    """A node's ``children`` field (Webots' MFNode): the DEF'd nodes it holds."""
+
+    def __init__(self, sim: Simulator, owner: str, children: tuple[str, ...]):
+        self.sim, self.owner, self.children = sim, owner, children
+
+    def getName(self) -> str:
+        return "children"
+
+    def getTypeName(self) -> str:
+        return "MFNode"
+
+    def getCount(self) -> int:
+        return len(self.children)
+
+    def getMFNode(self, index: int):
+        """The node at ``index`` (negative: from the end, as Webots counts)."""
+        if not -len(self.children) <= index < len(self.children):
+            raise IndexError(f"{self.owner}.children: index {index} of "
+                             f"{len(self.children)} nodes")
+        return self.sim.getFromDef(self.children[index])
+
+
+def _user_field(sim: Simulator, def_name: str, name: str, builtin: tuple[str, ...]):
+    fields = sim.fields.get(def_name, {})
+    if name not in fields:
+        raise KeyError(f"node {def_name} has no field {name!r}; available: "
+                       f"{', '.join([*builtin, *fields])} (declare user fields in the world "
+                       f"file: fields = {{ {name} = ... }})")
+    return UserField(sim, def_name, name)
+
+
+class SceneNode:
+    """A node without a body (a world file's ``[[node]]``): a ``Group`` of other nodes, a
+    ``Viewpoint``; its ``children`` and user fields are read and written as Webots'."""
+
+    def __init__(self, sim: Simulator, def_name: str, type_name: str,
+                 children: tuple[str, ...]):
+        self.sim, self.def_name, self.type_name, self.children = (sim, def_name, type_name,
+                                                                  children)
+
+    def getDef(self) -> str:
+        return self.def_name
+
+    def getTypeName(self) -> str:
+        return self.type_name
+
+    def getField(self, name: str) -> ChildrenField | UserField:
+        if name == "children":
+            return ChildrenField(self.sim, self.def_name, self.children)
+        return _user_field(self.sim, self.def_name, name, ("children",))
+
+
 class Node:
     """A body in the simulator. Positions are of the node's origin (a robot's: its URDF
     base frame, for the e-puck the ground point under its axle), not of its centre of
@@ -217,16 +270,14 @@ class Node:
         next reset, as the world file declares it."""
         self.sim.remove_node(self.def_name)
 
-    def getField(self, name: str) -> Field | UserField:
-        """``translation``, ``rotation``, or a user field the world file declares."""
+    def getField(self, name: str) -> Field | UserField | ChildrenField:
+        """``translation``, ``rotation``, a robot's ``children`` (the world file's
+        ``children = [...]``), or a user field the world file declares."""
         if name in ("translation", "rotation"):
             return Field(self, name)
-        fields = self.sim.fields.get(self.def_name, {})
-        if name not in fields:
-            raise KeyError(f"node {self.def_name} has no field {name!r}; available: "
-                           f"{', '.join(['translation', 'rotation', *fields])} (declare user "
-                           f"fields in the world file: fields = {{ {name} = ... }})")
-        return UserField(self.sim, self.def_name, name)
+        if name == "children" and self.robot is not None and self.link is None:
+            return ChildrenField(self.sim, self.def_name, self.robot.spec.children)
+        return _user_field(self.sim, self.def_name, name, ("translation", "rotation"))
 
     def pose2d(self) -> tuple[float, float, float]:
         """(x, y, yaw) of the node."""

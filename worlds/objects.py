@@ -1,9 +1,9 @@
 """Static bodies of any shape in PyBullet: a world file's ``[[object]]`` tables.
 
-A fixed-base URDF prop, an OBJ mesh (a static body may be concave: PyBullet's triangle
-mesh), or a heightfield terrain. Each joins the static collision group, so every robot
-collides with it and every ray sensor and camera sees it; one that is not ``solid`` is in
-no group, so only cameras see it.
+A box or a cylinder, a fixed-base URDF prop, an OBJ mesh (a static body may be concave:
+PyBullet's triangle mesh), or a heightfield terrain. Each joins the static collision group,
+so every robot collides with it and every ray sensor and camera sees it; one that is not
+``solid`` is in no group, so only cameras see it.
 """
 
 from __future__ import annotations
@@ -26,7 +26,21 @@ def body_pose(ob: StaticObject) -> tuple[tuple[float, float, float], tuple]:
 
 def build_object(client: int, ob: StaticObject) -> int:
     """Create ``ob`` in ``client``; returns its body id."""
-    if ob.kind == "urdf":
+    if ob.kind in ("box", "cylinder"):
+        if ob.kind == "box":
+            half = [v / 2 for v in ob.size]
+            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=client)
+            vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=ob.color,
+                                       physicsClientId=client)
+        else:
+            r, h = ob.size[0] / 2, ob.size[2]
+            col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=r, height=h,
+                                          physicsClientId=client)
+            vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=r, length=h,
+                                       rgbaColor=ob.color, physicsClientId=client)
+        body = pb.createMultiBody(0, col, vis, ob.position, ob.orientation,
+                                  physicsClientId=client)
+    elif ob.kind == "urdf":
         body = pb.loadURDF(ob.source, ob.position, ob.orientation, useFixedBase=True,
                            globalScaling=ob.scale[0], physicsClientId=client)
     elif ob.kind == "mesh":

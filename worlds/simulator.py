@@ -22,7 +22,7 @@ import pybullet as pb
 
 from worlds.layout import Layout, sample_layout
 from worlds.models import model_class
-from worlds.node import Node
+from worlds.node import Node, SceneNode
 from worlds.objects import build_object, floor_height
 from worlds.robots import ALL_GROUPS, PENETRATION, STATIC_GROUP, SimRobot
 from worlds.spec import Obstacle, World
@@ -46,7 +46,7 @@ class Simulator:
         self.layout: Layout = Layout.declared(world)
         # the world file's user fields by DEF name (Webots' PROTO fields), restored at reset
         self._declared_fields = {n.def_name: dict(n.fields) for n in (
-            *world.robots, *world.obstacles, *world.objects,
+            *world.robots, *world.obstacles, *world.objects, *world.nodes,
             *([world.target] if world.target else [])) if n.fields}
         self.fields = {k: dict(v) for k, v in self._declared_fields.items()}
         self._build(self.layout)
@@ -109,6 +109,8 @@ class Simulator:
             elif ob.solid:
                 self.solid_objects.append(body)
             self.nodes[ob.def_name] = Node(self, ob.def_name, body, "Solid")
+        for n in w.nodes:
+            self.nodes[n.def_name] = SceneNode(self, n.def_name, n.type_name, n.children)
         if w.target is not None:
             vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=w.target.radius, length=0.002,
                                        rgbaColor=(1, 0.1, 0.1, 1), physicsClientId=c)
@@ -298,7 +300,8 @@ class Simulator:
         return top_view(self.client, self.world.arena.size, width, height)
 
     def getFromDef(self, name: str) -> Node | None:
-        """The node with this DEF name (robot, target or obstacle), or None as in Webots."""
+        """The node with this DEF name (robot, target, obstacle, object, [[node]] or a
+        named sub-body), or None as in Webots."""
         return self.nodes.get(name)
 
 

@@ -90,8 +90,11 @@ class Target:
 
 @dataclass(frozen=True)
 class StaticObject:
-    """A static body of any shape (``[[object]]``): a fixed-base URDF prop, a mesh (OBJ;
-    concave allowed, as a static body may be), or a heightfield terrain. Robots' sensors
+    """A static body of any shape (``[[object]]``): a box or a cylinder (``size``: x, y, z
+    or 2r, 2r, h; centred on ``position``), a fixed-base URDF prop, a mesh (OBJ; concave
+    allowed, as a static body may be), or a heightfield terrain. Unlike obstacles, objects
+    are outside the layout's randomisation and checks (a supervisor may keep them off the
+    arena until it places them). Robots' sensors
     see it and robots collide with it, unless it is not ``solid`` (a marker, as Webots'
     Solid without a boundingObject); a terrain is floor, so touching it is no collision.
 
@@ -99,14 +102,14 @@ class StaticObject:
     with its zero level at ``position``'s z."""
 
     def_name: str
-    kind: str  # "urdf" | "mesh" | "heightfield"
+    kind: str  # "box" | "cylinder" | "urdf" | "mesh" | "heightfield"
     position: tuple[float, float, float]
     orientation: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)  # quaternion xyzw
     source: str | None = None  # the URDF (a path or a pybullet_data name) or mesh file
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
     concave: bool = False
     heights: tuple[tuple[float, ...], ...] | None = None
-    size: tuple[float, float] | None = None
+    size: tuple[float, ...] | None = None  # a heightfield's (x, y); a box's or cylinder's 3
     color: tuple[float, float, float, float] = (0.55, 0.5, 0.4, 1.0)
     fields: Fields = ()
     solid: bool = True  # False: seen by cameras only; bodies and rays pass through it
@@ -114,6 +117,18 @@ class StaticObject:
     @property
     def floor(self) -> bool:
         return self.kind == "heightfield" and self.solid
+
+
+@dataclass(frozen=True)
+class SceneNode:
+    """A node without a body (``[[node]]``): a ``Group`` whose ``children`` field lists
+    other DEF'd nodes (obstacles, objects, nodes), a ``Viewpoint`` with its fields, or any
+    Webots node type a supervisor reads. It takes part in nothing physical."""
+
+    def_name: str
+    type_name: str = "Group"
+    children: tuple[str, ...] = ()
+    fields: Fields = ()
 
 
 @dataclass(frozen=True)
@@ -161,6 +176,7 @@ class RobotSpec:
     supervisor: bool = False  # its controller owns the physics (the robot-supervisor scheme)
     rename: tuple[tuple[str, str], ...] = ()  # (model's device name, the world's name)
     fields: Fields = ()
+    children: tuple[str, ...] = ()  # DEF names of [[node]]s: its children field
 
     @property
     def passive(self) -> bool:
@@ -220,6 +236,7 @@ class World:
     arena: Arena = field(default_factory=Arena)
     obstacles: tuple[Obstacle, ...] = ()
     objects: tuple[StaticObject, ...] = ()
+    nodes: tuple[SceneNode, ...] = ()
     target: Target | None = None
     robots: tuple[RobotSpec, ...] = ()
     supervisor: str | None = None  # "module:Class" of a deepbots-style two-process env
