@@ -72,8 +72,9 @@ def test_nodes_by_def_name():
         assert robot.getVelocity() == pytest.approx([0.0] * 6)
         target.getField("translation").setSFVec3f([0.1, 0.1, 0.001])
         assert target.getPosition() == pytest.approx([0.1, 0.1, 0.001])
+        assert robot.getField("children").getCount() == 0  # the world file names none
         with pytest.raises(KeyError, match="translation, rotation"):
-            robot.getField("children")
+            robot.getField("customData")
 
 
 def test_reset_applies_the_randomisation_with_the_seed():
