@@ -308,3 +308,64 @@ def test_groups_and_bodiless_nodes_form_a_scene_tree(write):
         assert sim.getFromDef("BOX_0").getPosition() == pytest.approx([5.0, 0.0, 0.05])
     with pytest.raises(WorldError, match="node\\[0\\].children: 'NOPE' is no DEF name"):
         load_world(write('[[node]]\ndef = "G"\nchildren = ["NOPE"]\n' + EPUCK, "bad.toml"))
+
+
+def test_a_distance_sensor_is_a_node_whose_fields_reconfigure_it(write):
+    """find_and_avoid_v2 reads its sensors from a group in the robot's children and sets
+    their lookup table, type, rays, aperture and resolution: each write takes effect."""
+    sensor = ('[[robot.device]]\nname = "ds"\ntype = "distance_sensor"\npose = [0.05, 0, 0.03]\n'
+              "lookup = [[0.0, 0.0, 0.0], [1.0, 100.0, 0.0]]\n")
+    path = write('[[object]]\ndef = "WALL"\nbox = [0.02, 1.0, 0.3]\nposition = [0.5, 0.0, 0.15]\n'
+                 '[[node]]\ndef = "DS"\ndevices = ["ds"]\n'
+                 + BOT.replace("position = [0.0, 0.0]\n", 'position = [0.0, 0.0]\nchildren = '
+                               '["DS"]\n', 1) + sensor)
+    with Simulator(load_world(path), seed=0) as sim:
+        sim.reset(seed=0)
+        robot = sim.robots["BOT"]
+        robot.enabled.add("ds")
+        sim.sense()
+        generic = robot.readings["ds"]
+        group = sim.getFromDef("BOT").getField("children").getMFNode(0)
+        ds = group.getField("children").getMFNode(0)
+        assert ds.getTypeName() == "DistanceSensor" and ds.getField("name").getSFString() == "ds"
+        table = ds.getField("lookupTable")
+        assert table.getCount() == 2 and table.getMFVec3f(1) == [1.0, 100.0, 0.0]
+        table.setMFVec3f(1, [1.0, 50.0])  # a short row: padded with zeros, as Webots does
+        sim.sense()
+        assert robot.readings["ds"] == pytest.approx(generic / 2)
+        ds.getField("resolution").setSFFloat(10.0)
+        sim.sense()
+        assert robot.readings["ds"] % 10.0 == pytest.approx(0.0, abs=1e-9)
+        ds.getField("resolution").setSFFloat(-1.0)
+        ds.getField("type").setSFString("sonar")
+        ds.getField("numberOfRays").setSFInt32(4)
+        ds.getField("aperture").setSFFloat(0.1)
+        sim.sense()
+        assert ds.getField("numberOfRays").getSFInt32() == 4
+        assert robot.readings["ds"] == pytest.approx(generic / 2, rel=0.02)  # a wall head-on
+        with pytest.raises(ValueError, match="not one of"):
+            ds.getField("type").setSFString("radar")
+        with pytest.raises(ValueError, match="increasing distances"):
+            table.setMFVec3f(0, [2.0, 0.0, 0.0])
+        assert robot.readings["ds"] > 0  # the refused write left the sensor as it was
+        sim.sense()
+        assert robot.readings["ds"] == pytest.approx(generic / 2, rel=0.02)
+
+
+def test_a_sonar_misses_a_surface_it_meets_at_a_grazing_angle(write):
+    """A sonar's echo is lost beyond 22.5 degrees of incidence; a generic sensor reads
+    the surface at any angle."""
+    readings = {}
+    for kind in ("generic", "sonar"):
+        sensor = ('[[robot.device]]\nname = "ds"\ntype = "distance_sensor"\n'
+                  'pose = [0.05, 0, 0.03]\nlookup = [[0.0, 0.0, 0.0], [1.0, 100.0, 0.0]]\n'
+                  f'sensor_type = "{kind}"\n')
+        path = write('[[object]]\ndef = "WALL"\nbox = [0.02, 2.0, 0.3]\n'
+                     "position = [0.5, 0.0, 0.15]\nrpy_deg = [0, 0, 50]\n" + BOT + sensor,
+                     f"{kind}.toml")
+        with Simulator(load_world(path), seed=0) as sim:
+            sim.reset(seed=0)
+            sim.robots["BOT"].enabled.add("ds")
+            sim.sense()
+            readings[kind] = sim.robots["BOT"].readings["ds"]
+    assert readings["generic"] < 60 and readings["sonar"] == 100.0

@@ -17,6 +17,7 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 from worlds import devices as dv
+from worlds.distance import TYPES
 from worlds.layout import Layout, LayoutError, check_feasible
 from worlds.models import MODELS, model_class
 from worlds.scene import _fields, _names, _node, _object
@@ -231,7 +232,8 @@ def _defs(t: _Table | None, info: UrdfInfo | None) -> tuple[tuple[str, str], ...
 _DEVICE_KEYS = {
     "motor": ("joint", "max_velocity", "max_force"),
     "position_sensor": ("joint",),
-    "distance_sensor": ("link", "pose", "lookup", "max_range"),
+    "distance_sensor": ("link", "pose", "lookup", "max_range", "sensor_type", "rays",
+                        "aperture", "resolution"),
     "lidar": ("link", "pose", "beams", "fov_deg", "max_range", "min_range", "noise"),
     "camera": ("link", "pose", "width", "height", "fov_deg", "near", "far"),
 }
@@ -281,6 +283,14 @@ def _device(t: _Table, info: UrdfInfo | None) -> DeviceSpec:
             params["lookup"] = [[float(x) for x in row] for row in rows]
         else:
             params["max_range"] = t.number("max_range", 1.0, lo=0.0, lo_open=True)
+        if "sensor_type" in t.data:  # Webots' DistanceSensor.type (worlds.distance)
+            params["type"] = t.string("sensor_type", choices=TYPES)
+        if "rays" in t.data:
+            params["rays"] = t.integer("rays", lo=1)
+        if "aperture" in t.data:
+            params["aperture"] = t.number("aperture", lo=0.0, hi=math.pi)
+        if "resolution" in t.data:
+            params["resolution"] = t.number("resolution")
     elif kind == "lidar":
         d = LidarSpec()
         params = {"beams": t.integer("beams", d.beams, lo=1),
@@ -452,6 +462,12 @@ def _check_names(top: _Table, world: World) -> None:
                 top.fail(key, f"{child!r} is {'itself' if child == owner else 'no DEF name'}"
                          " of this world", "the DEF names of its obstacles, objects, nodes "
                          "or robots")
+    for i, n in enumerate(world.nodes):
+        owners = [r.def_name for r in world.robots if n.def_name in r.children]
+        if n.devices and len(owners) != 1:
+            top.fail(f"node[{i}].devices", f"node {n.def_name} is in the children of "
+                     f"{len(owners)} robots", "one robot's children = [...] naming it, whose "
+                     "devices these are")
 
 
 def _check_layout(top: _Table, world: World) -> None:

@@ -129,10 +129,14 @@ class UserField:
 
 
 class ChildrenField:
-    """A node's ``children`` field (Webots' MFNode): the DEF'd nodes it holds."""
+    """A node's ``children`` field (Webots' MFNode): the DEF'd nodes it holds, then the
+    device nodes of ``devices`` (robot, device names)."""
 
-    def __init__(self, sim: Simulator, owner: str, children: tuple[str, ...]):
-        self.sim, self.owner, self.children = sim, owner, children
+    def __init__(self, sim: Simulator, owner: str, children: tuple[str, ...],
+                 devices: tuple[str | None, tuple[str, ...]] = (None, ())):
+        self.sim, self.owner = sim, owner
+        robot, names = devices
+        self.children = [*children, *((robot, n) for n in names)]
 
     def getName(self) -> str:
         return "children"
@@ -148,7 +152,132 @@ class ChildrenField:
         if not -len(self.children) <= index < len(self.children):
             raise IndexError(f"{self.owner}.children: index {index} of "
                              f"{len(self.children)} nodes")
-        return self.sim.getFromDef(self.children[index])
+        child = self.children[index]
+        if isinstance(child, tuple):
+            return DeviceNode(self.sim, *child)
+        return self.sim.getFromDef(child)
+
+
+class DeviceNode:
+    """A device of a robot as a node (in a group the robot's ``children`` hold): its type
+    and its fields. A distance sensor's ``lookupTable``, ``type``, ``numberOfRays``,
+    ``aperture`` and ``resolution`` are read and written as in Webots, and a write
+    rebuilds the sensor at once."""
+
+    FIELDS = {"type": ("type", "generic"), "numberOfRays": ("rays", 1),
+              "aperture": ("aperture", 0.0), "resolution": ("resolution", -1.0)}
+
+    def __init__(self, sim: Simulator, robot: str, name: str):
+        self.sim, self.robot, self.name = sim, sim.robots[robot], name
+        if name not in self.robot.devices:
+            raise KeyError(f"robot {robot!r} has no device {name!r} (a [[node]]'s devices); "
+                           f"its devices: {', '.join(self.robot.devices)}")
+
+    def getTypeName(self) -> str:
+        return self.robot.devices[self.name].kind
+
+    def getDef(self) -> str:
+        return ""
+
+    def getField(self, name: str):
+        if name == "name":
+            return _Constant(self.name, "SFString")
+        if self.getTypeName() != "DistanceSensor" or name not in (*self.FIELDS, "lookupTable"):
+            raise KeyError(f"device {self.name!r}: no field {name!r} here (a distance "
+                           f"sensor has name, lookupTable, {', '.join(self.FIELDS)})")
+        if name == "lookupTable":
+            return _LookupTableField(self)
+        return _SensorField(self, name)
+
+    def _params(self) -> dict:
+        p = self.robot.distance_sensor_params(self.name)
+        if "lookup" not in p:
+            r = float(p.get("max_range", 1.0))
+            p["lookup"] = [[0.0, 0.0, 0.0], [r, r, 0.0]]
+        return p
+
+    def _set(self, **params) -> None:
+        self.robot.configure_distance_sensor(self.name, **params)
+
+
+class _Constant:
+    def __init__(self, value, type_name: str):
+        self.value, self.type_name = value, type_name
+
+    def getTypeName(self) -> str:
+        return self.type_name
+
+    def getSFString(self) -> str:
+        return self.value
+
+
+class _SensorField:
+    """``type``, ``numberOfRays``, ``aperture``, ``resolution`` of a distance sensor."""
+
+    TYPES = {"type": "SFString", "numberOfRays": "SFInt32", "aperture": "SFFloat",
+             "resolution": "SFFloat"}
+
+    def __init__(self, node: DeviceNode, name: str):
+        self.node, self.name = node, name
+        self.key, self.default = DeviceNode.FIELDS[name]
+
+    def getTypeName(self) -> str:
+        return self.TYPES[self.name]
+
+    def _get(self):
+        return self.node._params().get(self.key, self.default)
+
+    def _set(self, value) -> None:
+        self.node._set(**{self.key: value})
+
+    def getSFString(self) -> str:
+        return str(self._get())
+
+    def setSFString(self, value: str) -> None:
+        from worlds.distance import TYPES
+
+        if value not in TYPES:
+            raise ValueError(f"{self.node.name}.type: {value!r} is not one of {TYPES}")
+        self._set(value)
+
+    def getSFInt32(self) -> int:
+        return int(self._get())
+
+    def setSFInt32(self, value: int) -> None:
+        if int(value) < 1:
+            raise ValueError(f"{self.node.name}.numberOfRays: {value} < 1")
+        self._set(int(value))
+
+    def getSFFloat(self) -> float:
+        return float(self._get())
+
+    def setSFFloat(self, value: float) -> None:
+        self._set(float(value))
+
+
+class _LookupTableField:
+    """A distance sensor's ``lookupTable`` (MFVec3f rows of distance, value, noise)."""
+
+    def __init__(self, node: DeviceNode):
+        self.node = node
+
+    def getTypeName(self) -> str:
+        return "MFVec3f"
+
+    def getCount(self) -> int:
+        return len(self.node._params()["lookup"])
+
+    def getMFVec3f(self, index: int) -> list[float]:
+        return list(self.node._params()["lookup"][index])
+
+    def setMFVec3f(self, index: int, values) -> None:
+        """Webots' Python API pads a short row with zeros; so does this."""
+        rows = [list(r) for r in self.node._params()["lookup"]]
+        rows[index] = [*(float(v) for v in values), 0.0, 0.0][:3]
+        from worlds.devices import LookupTable
+
+        LookupTable(rows)  # a row out of order is refused before the sensor changes
+        self.node._set(lookup=rows)
 
 
 def _user_field(sim: Simulator, def_name: str, name: str, builtin: tuple[str, ...]):
@@ -165,9 +294,9 @@ class SceneNode:
     ``Viewpoint``; its ``children`` and user fields are read and written as Webots'."""
 
     def __init__(self, sim: Simulator, def_name: str, type_name: str,
-                 children: tuple[str, ...]):
-        self.sim, self.def_name, self.type_name, self.children = (sim, def_name, type_name,
-                                                                  children)
+                 children: tuple[str, ...], devices: tuple[str | None, tuple[str, ...]]):
+        self.sim, self.def_name, self.type_name = sim, def_name, type_name
+        self.children, self.devices = children, devices
 
     def getDef(self) -> str:
         return self.def_name
@@ -177,7 +306,7 @@ class SceneNode:
 
     def getField(self, name: str) -> ChildrenField | UserField:
         if name == "children":
-            return ChildrenField(self.sim, self.def_name, self.children)
+            return ChildrenField(self.sim, self.def_name, self.children, self.devices)
         return _user_field(self.sim, self.def_name, name, ("children",))
 
 

@@ -20,6 +20,7 @@ import pybullet as pb
 import pybullet_data
 
 from worlds import devices as dv
+from worlds.distance import RayGroup
 from worlds.models import RobotModel
 from worlds.spec import DeviceSpec, RobotSpec
 
@@ -70,7 +71,8 @@ class SimRobot:
         self.enabled: set[str] = set()
         self.collided = False
         self._readers: list[tuple[list[str], Callable[[np.random.Generator], dict]]] = []
-        self._ray_groups: list[dict] = []
+        self._ray_groups: list[RayGroup] = []
+        self._distance_specs: dict[str, tuple[DeviceSpec, _Mount]] = {}
         self._previous_velocity: dict[str, np.ndarray] = {}
         self._touching = False
         self._load()
@@ -303,44 +305,65 @@ class SimRobot:
         self._reader([name], read)
 
     def _distance_sensor(self, d: DeviceSpec, m: _Mount) -> dict:
-        """One ray along the device's +x; its length through the lookup table. Sensors on
-        one link with one table share a ray batch and a vectorised lookup."""
+        """Rays along the device's +x, combined by its type; the distance through the lookup
+        table (:mod:`worlds.distance`). Sensors of one link and configuration share one
+        ray batch and one vectorised lookup."""
         rows = d.params.get("lookup")
         if rows is None:
             r = float(d.params.get("max_range", 1.0))
             rows = [[0.0, 0.0, 0.0], [r, r, 0.0]]  # reads the distance in metres
-        table = dv.LookupTable(rows)
-        start = np.array(m.position)
-        end = start + m.rotation @ np.array([table.max_range, 0.0, 0.0])
-        key = (m.link, tuple(map(tuple, rows)))
-        group = next((g for g in self._ray_groups if g["key"] == key), None)
+        probe = RayGroup(m.link, rows, d.params.get("type", "generic"),
+                         int(d.params.get("rays", 1)), float(d.params.get("aperture", 0.0)),
+                         float(d.params.get("resolution", -1.0)))
+        group = next((g for g in self._ray_groups if g.key == probe.key), None)
         if group is None:
-            group = {"key": key, "names": [], "from": [], "to": [], "table": table,
-                     "link": m.link}
+            group = probe
             self._ray_groups.append(group)
 
             def read(rng, g=group):
-                values = g["table"](self._ray_distances(g), rng).tolist()
-                return dict(zip(g["names"], values, strict=True))
-            self._reader(group["names"], read)
-        group["names"].append(d.name)
-        group["from"].append(tuple(start.tolist()))
-        group["to"].append(tuple(end.tolist()))
+                return dict(zip(g.names, g.values(self._ray_distances(g), rng), strict=True))
+            group.reader = (group.names, read)
+            self._readers.append(group.reader)
+        group.add(d.name, np.array(m.position), m.rotation)
+        self._distance_specs[d.name] = (d, m)
+        table = group.table
         return {"max_range": table.max_range, "max_value": float(table.value.max()),
                 "min_value": float(table.value.min())}
 
-    def _ray_distances(self, g: dict) -> np.ndarray:
-        hits = pb.rayTestBatch(g["from"], g["to"], parentObjectUniqueId=self.body,
-                               parentLinkIndex=g["link"], collisionFilterMask=self.ray_mask,
+    def configure_distance_sensor(self, name: str, **params) -> None:
+        """Change a distance sensor now (a supervisor writing its node's fields: its lookup
+        table, type, rays, aperture or resolution): it is rebuilt with ``params``."""
+        d, m = self._distance_specs[name]
+        group = next(g for g in self._ray_groups if name in g.names)
+        group.remove(name)
+        if not group.names:
+            self._ray_groups.remove(group)
+            self._readers.remove(group.reader)
+        d = replace(d, params={**d.params, **params})
+        self.devices[name] = dv.DeviceInfo(name, d.kind, self._distance_sensor(d, m))
+
+    def distance_sensor_params(self, name: str) -> dict:
+        """A distance sensor's configuration as its node's fields show it."""
+        return dict(self._distance_specs[name][0].params)
+
+    def _ray_distances(self, g: RayGroup) -> np.ndarray:
+        hits = pb.rayTestBatch(g.ray_from, g.ray_to, parentObjectUniqueId=self.body,
+                               parentLinkIndex=g.link, collisionFilterMask=self.ray_mask,
                                physicsClientId=self.client)
-        top = g["table"].max_range
-        return np.array([h[2] * top if h[0] >= 0 else top for h in hits])
+        rotation = None
+        if g.kind == "sonar":  # the hits' normals are in the world frame
+            if g.link < 0:
+                orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=self.client)[1]
+            else:
+                orn = pb.getLinkState(self.body, g.link, physicsClientId=self.client)[1]
+            rotation = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        return g.distances(hits, rotation)
 
     def ray_distances(self) -> dict[str, float]:
-        """Each distance sensor's ray length now (m, capped at its range; no noise)."""
+        """Each distance sensor's distance now (m, capped at its range; no noise)."""
         out: dict[str, float] = {}
         for g in self._ray_groups:
-            out.update(zip(g["names"], self._ray_distances(g).tolist(), strict=True))
+            out.update(zip(g.names, self._ray_distances(g).tolist(), strict=True))
         return out
 
     def _lidar(self, d: DeviceSpec, m: _Mount) -> dict:

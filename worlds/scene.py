@@ -163,7 +163,11 @@ def _names(t: _Table, k: str) -> tuple[str, ...]:
 
 
 def _node(t: _Table) -> SceneNode:
-    t.check_keys(("def", "type", "children", "fields"))
+    t.check_keys(("def", "type", "children", "devices", "fields"))
+    devices = t.raw("devices", [])
+    if not (isinstance(devices, list) and all(isinstance(d, str) and d for d in devices)):
+        t.fail("devices", f"got {devices!r}", "a list of device names of the robot whose "
+               "children hold this node")
     return SceneNode(t.string("def", pattern=_DEF, what="a DEF name (letters, digits, _)"),
                      t.string("type", "Group", pattern=_DEF, what="a Webots node type name"),
-                     _names(t, "children"), _fields(t))
+                     _names(t, "children"), _fields(t), tuple(devices))

@@ -110,7 +110,9 @@ class Simulator:
                 self.solid_objects.append(body)
             self.nodes[ob.def_name] = Node(self, ob.def_name, body, "Solid")
         for n in w.nodes:
-            self.nodes[n.def_name] = SceneNode(self, n.def_name, n.type_name, n.children)
+            owner = next((r.def_name for r in w.robots if n.def_name in r.children), None)
+            self.nodes[n.def_name] = SceneNode(self, n.def_name, n.type_name, n.children,
+                                               (owner, n.devices))
         if w.target is not None:
             vis = pb.createVisualShape(pb.GEOM_CYLINDER, radius=w.target.radius, length=0.002,
                                        rgbaColor=(1, 0.1, 0.1, 1), physicsClientId=c)

@@ -122,13 +122,15 @@ class StaticObject:
 @dataclass(frozen=True)
 class SceneNode:
     """A node without a body (``[[node]]``): a ``Group`` whose ``children`` field lists
-    other DEF'd nodes (obstacles, objects, nodes), a ``Viewpoint`` with its fields, or any
-    Webots node type a supervisor reads. It takes part in nothing physical."""
+    other DEF'd nodes (obstacles, objects, nodes) and then ``devices``, the device nodes of
+    the robot that holds the group in its own ``children``; a ``Viewpoint`` with its
+    fields; or any Webots node type a supervisor reads. It takes part in nothing physical."""
 
     def_name: str
     type_name: str = "Group"
     children: tuple[str, ...] = ()
     fields: Fields = ()
+    devices: tuple[str, ...] = ()  # devices of the robot whose children hold this node
 
 
 @dataclass(frozen=True)

@@ -112,9 +112,9 @@ class Steps:
             pb.setJointMotorControl2(r.body, r.motors[name].joint, pb.VELOCITY_CONTROL,
                                      targetVelocity=v, force=0.1, physicsClientId=sim.client)
         pb.stepSimulation(physicsClientId=sim.client)
-        hits = pb.rayTestBatch(rays["from"], rays["to"], parentObjectUniqueId=r.body,
+        hits = pb.rayTestBatch(rays.ray_from, rays.ray_to, parentObjectUniqueId=r.body,
                                parentLinkIndex=-1, physicsClientId=sim.client)
-        rays["table"](np.array([h[2] * 0.07 for h in hits]), sim.rng)
+        rays.table(np.array([h[2] * 0.07 for h in hits]), sim.rng)
         sim.in_collision(r)
         return time.perf_counter() - t
 
