@@ -400,13 +400,17 @@ class Node:
         self.sim.remove_node(self.def_name)
 
     def getField(self, name: str) -> Field | UserField | ChildrenField:
-        """``translation``, ``rotation``, a robot's ``children`` (the world file's
-        ``children = [...]``), or a user field the world file declares."""
+        """``translation``, ``rotation``, ``name`` (the world file's ``fields.name``, else
+        the DEF name), a robot's ``children`` (the world file's ``children = [...]``), or a
+        user field the world file declares."""
         if name in ("translation", "rotation"):
             return Field(self, name)
         if name == "children" and self.robot is not None and self.link is None:
             return ChildrenField(self.sim, self.def_name, self.robot.spec.children)
-        return _user_field(self.sim, self.def_name, name, ("translation", "rotation"))
+        if name == "name" and "name" not in self.sim.fields.get(self.def_name, {}):
+            return _Constant(self.def_name, "SFString")  # Solid.name: the DEF name unless
+        return _user_field(self.sim, self.def_name, name,  # the world file gives one
+                           ("translation", "rotation", "name"))
 
     def pose2d(self) -> tuple[float, float, float]:
         """(x, y, yaw) of the node."""
