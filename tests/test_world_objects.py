@@ -152,11 +152,12 @@ def test_user_fields_read_write_and_reset(write):
         assert pit.getField("open").getSFBool() is True
         assert pit.getField("label").getSFString() == "pit"
         assert pit.getField("centre").getSFVec3f() == [0.5, 0.5, 0.0]
+        assert pit.getField("name").getSFString() == "PIT"  # Solid.name: the DEF name
         assert sim.getFromDef("EPUCK").getField("maxSpeed").getSFFloat() == 6.0  # an int
         with pytest.raises(TypeError, match="PIT.label is an SFString field, not SFFloat"):
             pit.getField("label").getSFFloat()
         with pytest.raises(KeyError, match="no field 'depth'; available: translation, "
-                                           "rotation, pitRadius"):
+                                           "rotation, name, pitRadius"):
             pit.getField("depth")
         sim.reset(seed=0)
         assert sim.getFromDef("PIT").getField("pitRadius").getSFFloat() == 2.7
