@@ -308,3 +308,49 @@ def test_a_sub_body_cannot_be_moved_on_its_own():
         sim.reset(seed=0)
         with pytest.raises(NotImplementedError, match="move the robot .getFromDef.'ROBOT'"):
             sim.getFromDef("POLE_ENDPOINT").setPosition([0, 0, 1])
+
+
+def test_gymnasium_api_lets_today_s_sb3_train_a_deepbots_env(monkeypatch):
+    """A program written for gym 0.21 and SB3 1.x meets SB3 2.x: ``gymnasium_api(cls)``
+    gives its deepbots env gymnasium's reset and step, and SB3's PPO trains on it."""
+    from gymnasium.spaces import Box, Discrete
+    from stable_baselines3 import PPO
+
+    from zenbots.deepbots.gymnasium_api import gymnasium_api
+    from zenbots.deepbots.supervisor import RobotSupervisorEnv
+
+    monkeypatch.setenv("ZENBOTS_WORLD", str(PORT / "world_rs.toml"))
+
+    class Cart(_Task, RobotSupervisorEnv):  # gym 0.21's shape: reset() and a 4-tuple step
+        def __init__(self):
+            super().__init__()
+            self.observation_space = Box(-np.inf, np.inf, (4,), np.float64)
+            self.action_space = Discrete(2)
+            self.pole = self.getDevice("polePosSensor")
+            self.pole.enable(self.timestep)
+            self.wheels = [self.getDevice(f"wheel{i}") for i in range(1, 5)]
+
+        def reset(self):
+            return super().reset()
+
+        def get_observations(self):
+            return [self.getSelf().getPosition()[0], 0.0, self.angle(), 0.0]
+
+        def angle(self):
+            return self.pole.getValue()
+
+        def apply_action(self, action):
+            for w in self.wheels:
+                w.setPosition(float("inf"))
+                w.setVelocity(5.0 if int(action) == 0 else -5.0)
+
+    env = gymnasium_api(Cart)()
+    try:
+        assert type(env).__name__ == "Cart"
+        obs, info = env.reset(seed=1)
+        assert obs.dtype == np.float64 and obs.shape == (4,) and info == {}
+        out = env.step(0)
+        assert len(out) == 5 and out[3] is False and out[4] == {}
+        PPO("MlpPolicy", env, n_steps=64, batch_size=32, n_epochs=1, seed=0).learn(128)
+    finally:
+        env.close()
