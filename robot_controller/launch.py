@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 
 from robot_controller import robot as _robot
-from transport import TransportConfig
+from transport import PeerDiedError, PeerTimeoutError, TransportConfig
 
 
 def import_ref(ref: str, what: str = "class"):
@@ -229,8 +229,6 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
     _stop_on_sigterm()
     _bind_paths()
-    from transport import PeerDiedError, PeerTimeoutError
-
     try:
         if args.module:
             sys.argv = [args.ref, *args.args]

@@ -382,35 +382,23 @@ class SupervisorCSV(SupervisorEmitterReceiver):
 
     def _next_packet(self, robot: str | None):
         """Lockstep: this step's packet, waited for. Webots' stepping: the oldest queued
-        one (one is queued each step: the robot's message of the step before)."""
+        one (one is queued each step: the robot's message of the step before), or None."""
         if self.stepping != "webots":
             return self.wait_packet(robot=robot)
         self.receiver.getQueueLength()
-        p = self.receiver.pop(lambda p: robot is None or p.sender == robot)
-        if p is None:
-            raise RuntimeError(f"{type(self).__name__}: no message from "
-                               f"{robot or 'the robot'!r} is queued (Webots' stepping: a "
-                               "controller's message arrives with the step after it is sent)")
-        return p
+        return self.receiver.pop(lambda p: robot is None or p.sender == robot)
 
     def handle_receiver(self) -> list[float | str] | None:
         """The robot's values for this step. A second call in the same step returns the
         same values; a malformed message raises :class:`~transport.MalformedMessageError`
-        naming the key and the robot. With Webots' stepping: the oldest queued message,
-        taken off the queue, or None when none is queued (as deepbots')."""
-        if self._outbox is not None:
-            if not self.receiver.getQueueLength():
-                return None
-            p = self.receiver.getPacket()
-            self.receiver.nextPacket()
-            return parse_csv(p.payload, where=f"{self.receiver.name!r} from {p.sender!r} "
-                             f"(episode {p.episode}, step {p.step})", words=True)
+        naming the key and the robot. With Webots' stepping: the oldest queued message
+        (the robot's of the step before), or None when none is queued."""
         return self.receive_values(words=True)
 
-    def receive_values(self, words: bool, robot: str | None = None) -> list:
+    def receive_values(self, words: bool, robot: str | None = None) -> list | None:
         """This step's message (from ``robot``, or the first to come) as values; without
         ``words`` every field must be a number. In a world of several robots, ask each
-        by name."""
+        by name. None only with Webots' stepping, when no message is queued."""
         now = (self.episode, self.simulator.steps)
         if self._received is None or self._received[0] != now:
             self._received = (now, {})
@@ -419,6 +407,8 @@ class SupervisorCSV(SupervisorEmitterReceiver):
             return seen[robot, words][1]
         got = next((pv for (r, _), pv in seen.items() if r == robot), None)
         p = got[0] if got is not None else self._next_packet(robot)
+        if p is None:
+            return None
         # only the robot itself may publish on its key (transport.auth): a bad message is
         # its own controller's bug, named at once rather than waited out
         values = parse_csv(p.payload, where=f"{radio_key(self.bus.prefix, p.sender)} from "

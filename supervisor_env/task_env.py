@@ -110,7 +110,12 @@ class TaskSupervisor(_TaskFace, SupervisorCSV):
         super()._act(self.task.command(action))
 
     def robot_message(self) -> list[float]:
-        return self.receive_values(words=False)  # a task's message is numbers
+        message = self.receive_values(words=False)  # a task's message is numbers
+        if message is None:  # Webots' stepping only; its second reset round prevents it
+            raise RuntimeError(f"{type(self).__name__}: no message from robot "
+                               f"{self.task.robot or 'the robot'!r} is queued (Webots' "
+                               "stepping: a message arrives with the step after it is sent)")
+        return message
 
 
 class TaskRobotSupervisor(_TaskFace, RobotSupervisor):
