@@ -49,7 +49,7 @@ from transport import (
 from transport.auth import write_credentials
 from transport.channels import radio_key
 from transport.codec import decode_packet
-from transport.config import EXTERNAL_RUN_ID
+from transport.config import EXTERNAL_RUN_ID, reachable, split_endpoint
 from transport.errors import MalformedMessageError
 from transport.liveliness import Peer, Peers, alive_key
 from transport.steplink import ZenohStepServer
@@ -77,6 +77,8 @@ except (AttributeError, RuntimeError):  # pragma: no cover - other interpreters
 
 LISTEN_VARIABLE = "ZENBOTS_LISTEN"  # set by ``zenbots run``: it started the controllers
 SECRET_VARIABLE = "ZENBOTS_SECRET"  # and the run's secret (transport.auth), with it
+LOOPBACK = ("127.0.0.1", "localhost", "[::1]")
+CONFIG_VARIABLE = "ZENBOTS_SUPERVISOR_CONFIG"  # and its zenoh file (zenbots run --config)
 
 
 def launched_transport() -> TransportConfig | None:
@@ -84,10 +86,12 @@ def launched_transport() -> TransportConfig | None:
     first env takes it: a second env of the process starts controllers of its own."""
     listen = os.environ.pop(LISTEN_VARIABLE, None)
     secret = os.environ.pop(SECRET_VARIABLE, None) or None
-    if not listen:
+    config = os.environ.pop(CONFIG_VARIABLE, None) or None
+    if not (listen or config):
         return None
     return TransportConfig(os.environ.get("ZENBOTS_RUN_ID") or EXTERNAL_RUN_ID,
-                           listen=tuple(listen.split(",")), secret=secret)
+                           listen=tuple(e for e in (listen or "").split(",") if e),
+                           config_file=config, secret=secret)
 
 
 class SupervisorEmitterReceiver(SupervisorEnv):
@@ -183,8 +187,8 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                 check_ref(ref, f"{self.world.path or self.world.name}: [[robot]] {name}: "
                                "controller")
         for name, ref in refs.items():
-            if ref is None:
-                if not self._launched:
+            if ref is None:  # under zenbots run, only the world's external robots wait
+                if not self._launched or self.world.robot(name).external:
                     print(self._join_hint(name), file=sys.stderr, flush=True)
                 continue
             self.processes[name] = ControllerProcess(ref, name, self.transport.connector(name))
@@ -215,16 +219,32 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                 "stale": self.stale}
 
     def _join_hint(self, robot: str) -> str:
+        """The command that joins this run, for the endpoints actually listened on; a
+        robot on another host needs a zenoh file of its own for TLS (``--config``)."""
         where = self.world.path or self.world.name
-        join = (f"--connect {','.join(self.transport.listen)}" if self.transport.listen
-                else "--config <the robot's zenoh json5>")
+        connect = self.transport.connector(robot, remote=True).connect if \
+            self.transport.secret is not None else tuple(
+                reachable(e, remote=True) for e in self.transport.endpoints())
         login = ""
         if self.transport.secret is not None:
-            path = write_credentials(self.transport.connector(robot))
+            path = write_credentials(self.transport.connector(robot, remote=True))
             self._credential_files.append(path)
             login = f" --credentials {path}"
-        return (f"zenbots: waiting for robot {robot!r}: run\n  zenbots robot --world {where} "
-                f"--robot {robot} --run-id {self.transport.run_id} {join}{login}")
+            join = ""  # the login holds the run id and the endpoints
+        else:
+            join = f" --run-id {self.transport.run_id}" + (
+                f" --connect {','.join(connect)}" if connect else "")
+        secure = any(e.split("/")[0] in ("tls", "quic") for e in connect)
+        if secure or self.transport.config_file and not login:
+            join += " --config ROBOT.json5"
+        note = ("\n  (ROBOT.json5: the robot's zenoh file, with the CA that verifies this "
+                "host's certificate and, without --credentials, its login; docs/zenoh/"
+                "robot.json5)" if "ROBOT.json5" in join else "")
+        if login and not all(split_endpoint(e)[1] in LOOPBACK for e in connect):
+            note += "\n  (copy the credentials file to the robot's host: it is its login)"
+        at = ", ".join(connect) or "the routers of the zenoh file"
+        return (f"zenbots: waiting for robot {robot!r} at {at}: run\n  zenbots robot "
+                f"--world {where} --robot {robot}{join}{login}{note}")
 
     # --- deepbots API ----------------------------------------------------------------
     def getDevice(self, name: str) -> Emitter | Receiver:

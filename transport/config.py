@@ -1,13 +1,20 @@
-"""Zenoh configuration: loopback-only by default, multi-host by a json5 file or ZENOH_CONFIG.
+"""Zenoh configuration: loopback-only by default, multi-host by an endpoint or a json5 file.
 
 The default exposes nothing beyond this host: the listening side binds
 ``tcp/127.0.0.1:<free port>`` only, the other side listens nowhere and connects to it,
 and multicast scouting is off. Every run has its own key namespace ``zenbots/<run_id>``.
 
+Across hosts, a listener takes an ``endpoint`` (``tls/0.0.0.0:7447``) and a zenoh json5
+file (``config_file``, else the ``ZENOH_CONFIG`` variable), as zenohd takes ``--listen``
+and ``-c``: the file's endpoints, TLS settings and logins are used as written, and an
+endpoint given replaces the file's listen endpoints. zenbots adds only its key namespace,
+the lease, and its per-run logins and access rules where the file sets none.
+
 Every run is authenticated by default (:mod:`transport.auth`): a listener made by
 :meth:`TransportConfig.listener` holds a fresh secret, accepts only its world's robots,
 each with its own password, and limits each to its own keys; :meth:`connector` gives a
-robot its credentials. ``auth=False`` turns this off (for measuring its cost).
+robot its credentials. ``auth=False`` turns this off (for measuring its cost), and so does
+a file with logins of its own (``transport/auth/usrpwd``).
 """
 
 from __future__ import annotations
@@ -34,9 +41,77 @@ def new_run_id() -> str:
 
 
 def free_loopback_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
+    return free_port("127.0.0.1")
+
+
+def free_port(host: str) -> int:
+    """A TCP port free on ``host`` now (an IPv4 or IPv6 address)."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as s:
+        s.bind((host, 0))
         return s.getsockname()[1]
+
+
+_WILDCARDS = ("0.0.0.0", "[::]", "::")
+
+
+def split_endpoint(endpoint: str) -> tuple[str, str, str]:
+    """``proto/host:port`` -> ``(proto, host, port)``; a malformed endpoint is named."""
+    proto, sep, address = endpoint.partition("/")
+    host, colon, port = address.rpartition(":")
+    if not (sep and colon and proto and host and port.isdigit()):
+        raise ValueError(f"endpoint {endpoint!r}: expected PROTOCOL/HOST:PORT, as "
+                         "tcp/0.0.0.0:7447 or tls/sim.lab:7447")
+    return proto, host, port
+
+
+def fill_port(endpoint: str) -> str:
+    """``endpoint`` with port 0 replaced by a free port, so that it can be printed."""
+    proto, host, port = split_endpoint(endpoint.split("#")[0])
+    if port != "0":
+        return endpoint
+    bind = {"0.0.0.0": "0.0.0.0", "[::]": "::", "::": "::"}.get(host, host.strip("[]"))
+    try:
+        free = free_port(bind)
+    except OSError as e:
+        raise ValueError(f"endpoint {endpoint!r}: cannot listen on {host} ({e})") from None
+    return endpoint.replace(f"{host}:0", f"{host}:{free}", 1)
+
+
+def reachable(endpoint: str, remote: bool = False) -> str:
+    """The endpoint a peer connects to: a wildcard address (``0.0.0.0``) becomes this
+    host's name for a peer on another host (``remote``), the loopback address for one
+    on this host."""
+    proto, host, port = split_endpoint(endpoint.split("#")[0])
+    if host in _WILDCARDS:
+        here = _host_name() if remote else ("127.0.0.1" if "." in host else "[::1]")
+        return endpoint.replace(f"{host}:{port}", f"{here}:{port}", 1)
+    return endpoint
+
+
+def _host_name() -> str:
+    """This host's name as others may know it (its FQDN, else its hostname)."""
+    fqdn = socket.getfqdn()
+    return socket.gethostname() if fqdn.startswith("localhost") else fqdn
+
+
+def file_config(path: str) -> zenoh.Config:
+    """The zenoh json5 file ``path``; a missing or malformed file is named."""
+    if not os.path.isfile(path):
+        raise ValueError(f"zenoh config {path}: no such file")
+    try:
+        return zenoh.Config.from_file(path)
+    except Exception as e:  # zenoh raises its own ZError
+        raise ValueError(f"zenoh config {path}: {e}") from None
+
+
+def _set(cfg: zenoh.Config, key: str) -> bool:
+    """Whether a zenoh config sets ``key`` (an object with a non-null value)."""
+    value = json.loads(cfg.get_json(key))
+    if isinstance(value, dict):
+        return any(v not in (None, False) for k, v in value.items() if k != "enabled") \
+            and value.get("enabled", True) is not False
+    return value is not None
 
 
 @dataclass(frozen=True)
@@ -44,7 +119,8 @@ class TransportConfig:
     """Where a process listens and connects, and its run namespace.
 
     ``config_file`` (or the ``ZENOH_CONFIG`` environment variable) replaces the
-    loopback default entirely: routers, TLS and user/password live there.
+    loopback default: routers, TLS and user/password live there. ``listen`` replaces the
+    file's listen endpoints; a config that connects somewhere listens only on ``listen``.
     """
 
     run_id: str = field(default_factory=new_run_id)
@@ -60,23 +136,49 @@ class TransportConfig:
 
     @classmethod
     def listener(cls, run_id: str | None = None, auth: bool = True,
-                 endpoint: str | None = None, **kw) -> TransportConfig:
-        """Listen on ``endpoint`` (default: a free loopback port); with ``auth`` (the
-        default) under a new secret."""
-        endpoint = endpoint or f"tcp/127.0.0.1:{free_loopback_port()}"
+                 endpoint: str | None = None, config_file: str | None = None,
+                 **kw) -> TransportConfig:
+        """Listen on ``endpoint`` (port 0: a free one), else on the zenoh file's endpoints
+        (``config_file`` or ``ZENOH_CONFIG``), else on a free loopback port. With ``auth``
+        (the default) under a new secret, unless the file has logins of its own."""
+        path = config_file or os.environ.get("ZENOH_CONFIG") or None
+        file = file_config(path) if path else None
+        if endpoint:
+            listen = (fill_port(endpoint),)
+        elif file is not None:
+            listen = ()  # the file's, as written
+        else:
+            listen = (f"tcp/127.0.0.1:{free_loopback_port()}",)
+        if file is not None and _set(file, "transport/auth/usrpwd"):
+            auth = False  # the file's own logins admit the robots
         secret = _auth.new_secret() if auth else None
-        return cls(run_id=run_id or new_run_id(), listen=(endpoint,), secret=secret, **kw)
+        return cls(run_id=run_id or new_run_id(), listen=listen, config_file=path,
+                   secret=secret, **kw)
 
-    def connector(self, robot: str | None = None) -> TransportConfig:
+    def endpoints(self) -> tuple[str, ...]:
+        """The endpoints this config listens on: its own, else its zenoh file's."""
+        if self.listen:
+            return self.listen
+        path = self.config_file or os.environ.get("ZENOH_CONFIG")
+        if not path:
+            return ()
+        value = json.loads(file_config(path).get_json("listen/endpoints"))
+        if isinstance(value, dict):  # zenoh's per-mode defaults
+            mode = json.loads(file_config(path).get_json("mode")) or "peer"
+            value = value.get(mode, [])
+        return tuple(value or ())
+
+    def connector(self, robot: str | None = None, remote: bool = False) -> TransportConfig:
         """The config for a peer that joins this listener: robot ``robot``'s login when
-        the listener authenticates."""
+        the listener authenticates. ``remote``: a peer on another host."""
         user = password = None
         if self.secret is not None:
             if robot is None:
                 raise ValueError("an authenticated run admits robots only: name the robot")
             user = _auth.robot_user(robot)
             password = _auth.password(self.secret, user)
-        return dataclasses.replace(self, listen=(), connect=self.listen, secret=None,
+        connect = tuple(reachable(e, remote) for e in self.endpoints())
+        return dataclasses.replace(self, listen=(), connect=connect, secret=None,
                                    user=user, password=password)
 
     @property
@@ -95,8 +197,9 @@ class TransportConfig:
                 "user": _auth.SUPERVISOR_USER,
                 "password": _auth.password(self.secret, _auth.SUPERVISOR_USER),
                 "dictionary_file": str(dictionary)}))
-            cfg.insert_json5("access_control",
-                             json.dumps(_auth.access_rules(self.prefix, robots)))
+            if not _set(cfg, "access_control"):  # the file's own rules win
+                cfg.insert_json5("access_control",
+                                 json.dumps(_auth.access_rules(self.prefix, robots)))
         elif self.user is not None:
             cfg.insert_json5("transport/auth/usrpwd",
                              json.dumps({"user": self.user, "password": self.password}))
@@ -105,7 +208,7 @@ class TransportConfig:
     def _base_config(self) -> zenoh.Config:
         path = self.config_file or os.environ.get("ZENOH_CONFIG")
         if path:
-            cfg = zenoh.Config.from_file(path)
+            cfg = file_config(path)
         else:
             cfg = zenoh.Config()
             cfg.insert_json5("mode", '"peer"')
@@ -115,7 +218,7 @@ class TransportConfig:
         # after timeout_s, a dead one (its connection closed) at once.
         lease_ms = int(max(10.0, 3 * self.timeout_s) * 1000)
         cfg.insert_json5("transport/link/tx/lease", str(lease_ms))
-        if self.listen or not path:
+        if self.listen or self.connect or not path:  # a connector listens only if told
             cfg.insert_json5("listen/endpoints", json.dumps(list(self.listen)))
         if self.connect or not path:
             cfg.insert_json5("connect/endpoints", json.dumps(list(self.connect)))

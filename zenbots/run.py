@@ -52,13 +52,15 @@ def _stopped(signum, frame) -> None:
     raise KeyboardInterrupt(f"signal {signum}")
 
 
-def run_world(world_ref: str, args: list[str], timeout: float | None = None) -> int:
+def run_world(world_ref: str, args: list[str], timeout: float | None = None,
+              listen: str | None = None, config: str | None = None) -> int:
     """Run the world's programs to the end; the physics owner's exit code (a robot that
-    fails makes it 1 if the owner did not fail; 124 after ``timeout``)."""
+    fails makes it 1 if the owner did not fail; 124 after ``timeout``). ``listen`` and
+    ``config``: where the supervisor listens, for robots on other hosts (``external``)."""
     world = load_world(world_ref)
     path = str(world.path.resolve())
     owner = next((r for r in world.robots if r.supervisor), None)
-    cfg = TransportConfig.listener()
+    cfg = TransportConfig.listener(endpoint=listen, config_file=config)
     if owner is not None:
         program = owner.controller
         main = program_command(owner.controller, args)
@@ -67,7 +69,8 @@ def run_world(world_ref: str, args: list[str], timeout: float | None = None) -> 
         program = world.supervisor_controller
         main = program_command(world.supervisor_controller, args)
         variables = {"ZENBOTS_WORLD": path, "ZENBOTS_LISTEN": ",".join(cfg.listen),
-                     "ZENBOTS_RUN_ID": cfg.run_id, "ZENBOTS_SECRET": cfg.secret or ""}
+                     "ZENBOTS_RUN_ID": cfg.run_id, "ZENBOTS_SECRET": cfg.secret or "",
+                     "ZENBOTS_SUPERVISOR_CONFIG": cfg.config_file or ""}
     else:
         raise ValueError(f"world {world.name!r} names no supervisor controller; set "
                          f"[supervisor] controller = 'package.module' or 'file.py', or "
