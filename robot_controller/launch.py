@@ -139,7 +139,7 @@ class ControllerProcess:
 
     def __init__(self, ref: str, robot: str, config: TransportConfig):
         self.ref, self.robot = ref, robot
-        self.popen = subprocess.Popen(launcher_command("--ignore-sigint", ref),
+        self.popen = subprocess.Popen(launcher_command("--ignore-sigint", "--controller", ref),
                                       env=child_environment(controller_environment(robot,
                                                                                    config)))
 
@@ -165,7 +165,7 @@ class ControllerProcess:
         self.join(5)
 
 
-def run_script(path: str, args: list[str] | None = None) -> None:
+def run_script(path: str, args: list[str] | None = None) -> dict:
     """Run a controller file as Webots does: as ``__main__``, in its own folder, with that
     folder first on ``sys.path`` (so the modules beside it import). zenbots' packages are
     imported already, so a file beside it named like one of them (deepbots' tutorial has a
@@ -175,7 +175,21 @@ def run_script(path: str, args: list[str] | None = None) -> None:
     sys.argv = [path, *(args or [])]
     sys.path.insert(0, folder)
     os.chdir(folder)
-    runpy.run_path(str(Path(path).resolve()), run_name="__main__")
+    return runpy.run_path(str(Path(path).resolve()), run_name="__main__")
+
+
+def never_ran(path: str, found: dict) -> str:
+    """What to tell the user of a controller file that ran to its end without starting a
+    controller: it has no ``if __name__ == "__main__":`` block that runs one."""
+    from robot_controller.emitter_receiver import RobotEmitterReceiver
+
+    names = [k for k, v in found.items() if isinstance(v, type)
+             and issubclass(v, RobotEmitterReceiver) and v.__module__ == "__main__"]
+    name = names[0] if len(names) == 1 else "MyController"
+    return (f"zenbots: {path} ended without starting its controller. A .py controller runs "
+            f"as its own program, as in Webots, so it must run one; add at its end:\n\n"
+            f"    if __name__ == \"__main__\":\n        {name}().run()\n\n(or name the "
+            f"class in the world file: controller = \"{Path(path).stem}:{name}\")")
 
 
 def run_controller(ref: str, robot: str | None = None,
@@ -223,6 +237,8 @@ def main(argv: list[str] | None = None) -> int:
                    help="leave Ctrl-C to the parent: the terminal's SIGINT reaches the whole "
                         "process group, and the supervisor, not the signal, ends a controller")
     p.add_argument("--module", action="store_true", help="run the module REF as a program")
+    p.add_argument("--controller", action="store_true",
+                   help="REF is a robot's controller: a file that starts none is named")
     p.add_argument("args", nargs=argparse.REMAINDER, help="the program's arguments")
     args = p.parse_args(argv)
     if args.ignore_sigint:
@@ -234,7 +250,11 @@ def main(argv: list[str] | None = None) -> int:
             sys.argv = [args.ref, *args.args]
             runpy.run_module(args.ref, run_name="__main__", alter_sys=True)
         elif is_script(args.ref):
-            run_script(args.ref, args.args)
+            made = _robot.created
+            found = run_script(args.ref, args.args)
+            if args.controller and _robot.created == made:
+                print(never_ran(args.ref, found), file=sys.stderr)
+                return 2
         else:
             run_controller(args.ref)
     except (PeerDiedError, PeerTimeoutError) as e:

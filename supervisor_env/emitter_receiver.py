@@ -50,9 +50,9 @@ from transport.auth import write_credentials
 from transport.channels import radio_key
 from transport.codec import decode_packet
 from transport.config import EXTERNAL_RUN_ID, reachable, split_endpoint
-from transport.errors import MalformedMessageError
+from transport.errors import MalformedMessageError, quiet_reactions
 from transport.liveliness import Peer, Peers, alive_key
-from transport.steplink import ZenohStepServer
+from transport.steplink import ControllerError, ZenohStepServer
 from transport.waiting import wait_until
 from worlds.spec import World
 
@@ -150,6 +150,7 @@ class SupervisorEmitterReceiver(SupervisorEnv):
             self.emitter, self.receiver = self.initialize_comms(emitter_name, receiver_name)
             self.bus.token(alive_key(self.bus.prefix, SUPERVISOR))
             _UNCLOSED.add(self)
+            quiet_reactions()
             self._join(refs, join_timeout)
         except BaseException:
             self.close()
@@ -201,8 +202,8 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                     return True
                 if p is not None and p.exitcode is not None:
                     raise PeerDiedError(f"controller {ref!r} of robot {name!r} exited with "
-                                        f"code {p.exitcode} before joining (see its "
-                                        "traceback above)")
+                                        f"code {p.exitcode} before joining (its "
+                                        "output above says why)")
                 return None
 
             wait_until(self.bus, joined, timeout, None,
@@ -362,14 +363,32 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                                      f"{where} within {t:g} s")
 
     def _guard(self, fn, *args):
-        """Run a wait; name the controller's exit code if its process died."""
+        """Run a wait. A robot that died of its controller's own error is named with that
+        error (its traceback, printed by its process, is let out first); otherwise the
+        controllers' exit codes are added."""
         try:
             return fn(*args)
+        except ControllerError as e:
+            self._let_tracebacks_out(n for n in self.peers if f"robot {n!r}:" in str(e))
+            raise
         except TransportError as e:
+            for name in self.peers:
+                failure = self.server.reported_failure(name)
+                if failure is not None:
+                    self._let_tracebacks_out([name])
+                    raise ControllerError(f"robot {name!r}: its controller failed: "
+                                          f"{failure}") from None
             codes = {n: p.exitcode for n, p in self.processes.items() if p.exitcode is not None}
             if codes:
                 raise type(e)(f"{e} (controller process exit codes: {codes})") from None
             raise
+
+    def _let_tracebacks_out(self, robots, timeout: float = 3.0) -> None:
+        """Wait (a little) for the failing robots' controller processes to end, so that
+        their tracebacks are printed before this process reports the failure."""
+        for name in robots:
+            if name in self.processes:
+                self.processes[name].join(timeout)
 
     def close(self) -> None:
         """End the simulation: controllers are told, joined (killed if they hang), and the

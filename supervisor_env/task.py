@@ -20,6 +20,9 @@ from typing import Any
 
 import gymnasium as gym
 
+# The step limit of a task env when nothing sets one: no episode runs forever.
+DEFAULT_MAX_EPISODE_STEPS = 1000
+
 
 class Task(abc.ABC):
     """Subclass, set the two spaces, write :meth:`observe` and :meth:`reward`.
@@ -29,11 +32,15 @@ class Task(abc.ABC):
             file names none for the robot. The single-process scheme builds it in-process.
         robot: the DEF name of the robot the task drives; None: the world's first robot.
         default_world: the world used when none is given (and ``ZENBOTS_WORLD`` is unset).
+        max_episode_steps: the task's episode step limit, used when neither the env's
+            ``max_episode_steps`` argument nor the world file's ``[supervisor]
+            max_episode_steps`` sets one; None: :data:`DEFAULT_MAX_EPISODE_STEPS`.
     """
 
     controller: str | None = None
     robot: str | None = None
     default_world: str | None = None
+    max_episode_steps: int | None = None
     observation_space: gym.Space
     action_space: gym.Space
 

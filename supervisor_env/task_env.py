@@ -28,7 +28,7 @@ from robot_controller.robot import hosting
 from supervisor_env.emitter_receiver import SupervisorCSV
 from supervisor_env.env import resolve_world
 from supervisor_env.robot_supervisor import RobotSupervisor
-from supervisor_env.task import Task
+from supervisor_env.task import DEFAULT_MAX_EPISODE_STEPS, Task
 from transport.codec import as_values
 from worlds.spec import World
 
@@ -39,6 +39,15 @@ class _TaskFace:
     """The deepbots methods of a scheme, answered by the task."""
 
     task: Task
+
+    @staticmethod
+    def _limit(task: Task, world: World, kw: dict) -> dict:
+        """``kw`` with the episode step limit: the argument, else the world file's, else
+        the task's, else DEFAULT_MAX_EPISODE_STEPS."""
+        if kw.get("max_episode_steps") is None:
+            kw["max_episode_steps"] = (world.max_episode_steps or task.max_episode_steps
+                                       or DEFAULT_MAX_EPISODE_STEPS)
+        return kw
 
     def _bind(self, task: Task) -> None:
         self.task = task
@@ -65,8 +74,8 @@ class _TaskFace:
 
     def _describe_observation(self) -> str:
         n = len(self._message) if getattr(self, "_message", None) is not None else "?"
-        return (f"task {type(self.task).__name__}.observe (robot {self.task.robot!r} sent "
-                f"{n} values)")
+        robot = self.world.robot(self.task.robot).def_name
+        return (f"task {type(self.task).__name__}.observe (robot {robot!r} sent {n} values)")
 
     def get_reward(self, action) -> float:
         return self.task.reward(self.state)
@@ -97,7 +106,7 @@ class TaskSupervisor(_TaskFace, SupervisorCSV):
         controllers = dict(kw.pop("controllers", None) or {})
         if spec.controller is None and task.controller is not None:
             controllers.setdefault(spec.def_name, task.controller)
-        super().__init__(w, controllers=controllers, **kw)
+        super().__init__(w, controllers=controllers, **self._limit(task, w, kw))
         self._bind(task)
 
     def _begin_episode(self) -> None:
@@ -113,7 +122,7 @@ class TaskSupervisor(_TaskFace, SupervisorCSV):
         message = self.receive_values(words=False)  # a task's message is numbers
         if message is None:  # Webots' stepping only; its second reset round prevents it
             raise RuntimeError(f"{type(self).__name__}: no message from robot "
-                               f"{self.task.robot or 'the robot'!r} is queued (Webots' "
+                               f"{self.world.robot(self.task.robot).def_name!r} is queued (Webots' "
                                "stepping: a message arrives with the step after it is sent)")
         return message
 
@@ -131,7 +140,7 @@ class TaskRobotSupervisor(_TaskFace, RobotSupervisor):
             raise ValueError(f"stepping={stepping!r}: expected one of "
                              f"{', '.join(SupervisorEmitterReceiver.STEPPINGS)}")
         w = resolve_world(world, task.default_world)
-        super().__init__(w, robot=w.robot(task.robot).def_name, **kw)
+        super().__init__(w, robot=w.robot(task.robot).def_name, **self._limit(task, w, kw))
         self.stepping = stepping
         self._commands: list = []  # sent to the controller, carried by the next round
         self._messages: list = []  # sent by the controller, carried by the next round

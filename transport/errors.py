@@ -15,3 +15,20 @@ class PeerTimeoutError(TransportError):
 
 class MalformedMessageError(TransportError, ValueError):
     """A message failed validation; it was dropped and the process goes on."""
+
+
+def quiet_reactions() -> None:
+    """Make this program end on a peer's failure with one line naming it, not a
+    traceback: the failure's own traceback is the peer's, printed where it happened.
+    Installed only over Python's default hook (an IDE's or the user's hook stays)."""
+    import sys
+
+    if sys.excepthook is not sys.__excepthook__:
+        return
+
+    def hook(kind, error, tb) -> None:
+        if isinstance(error, (PeerDiedError, PeerTimeoutError)):
+            print(f"zenbots: stopped, as a peer did: {error}", file=sys.stderr)
+        else:
+            sys.__excepthook__(kind, error, tb)
+    sys.excepthook = hook

@@ -403,6 +403,16 @@ class ZenohStepServer:
             self.last[r] = out[r]["s"]
         return out
 
+    def reported_failure(self, robot: str) -> str | None:
+        """The failure robot ``robot``'s controller reported and no wait has read yet
+        (a death between rounds, in its ``create_message``, is known by its report)."""
+        self.bus.poll()
+        inbox = self.inboxes.get(robot)
+        if inbox is None:
+            return None
+        with inbox.cond:
+            return next((m["error"] for m in inbox.items if "error" in m), None)
+
     def reply(self, robot: str, step: int, obs: dict, time_s: float = 0.0,
               end: bool = False, kind: str = "step", k: int = 0,
               radio: list[bytes] | None = None) -> None:

@@ -102,3 +102,7 @@ KIND_NAMES = {
     "accelerometer": ACCELEROMETER, "touch_sensor": TOUCH_SENSOR, "camera": CAMERA,
 }
 JOINT_KINDS = (ROTATIONAL_MOTOR, LINEAR_MOTOR, POSITION_SENSOR, MOTOR)
+# A motor's limits when neither the world file nor the URDF's <limit> gives one: Webots'
+# RotationalMotor defaults (maxVelocity 10 rad/s, maxTorque 10 N m; LinearMotor: m/s, N).
+DEFAULT_MAX_VELOCITY = 10.0
+DEFAULT_MAX_FORCE = 10.0

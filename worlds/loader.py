@@ -168,7 +168,14 @@ def _robot(t: _Table) -> RobotSpec:
     elif cls.urdf is not None and (found := resolve_urdf(cls.urdf, None)) is not None:
         info = read_urdf(found)
     fixed = t.boolean("fixed_base", cls.fixed_base)
-    devices = tuple(_device(d, info) for d in t.tables("device"))
+    tables = t.tables("device")
+    devices = tuple(_device(d, info) for d in tables)
+    first: dict[str, int] = {}
+    for j, (d, table) in enumerate(zip(devices, tables, strict=True)):
+        if d.name in first:
+            table.fail("name", f"{d.name!r} is already the name of device[{first[d.name]}]",
+                       "a name no other device of this robot has")
+        first[d.name] = j
     defs = _defs(t.table("defs", None), info)
     footprint = t.number("footprint", None, lo=0.0) if "footprint" in t.data else (
         cls.footprint if cls.footprint is not None else (info.footprint if info else None))
@@ -396,9 +403,11 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
         sys.path.append(str(path.parent.resolve()))
     arena = _arena(top.table("arena", None))
     sup = top.table("supervisor", None)
-    env = robot_sup = task = controller = None
+    env = robot_sup = task = controller = limit = None
     if sup is not None:
-        sup.check_keys(("task", "controller", "env", "robot_supervisor"))
+        sup.check_keys(("task", "controller", "env", "robot_supervisor", "max_episode_steps"))
+        if sup.raw("max_episode_steps", None) is not None:
+            limit = sup.integer("max_episode_steps", lo=1)
         task = sup.string("task", None, pattern=_TASK,
                           what="a gymnasium id such as 'zenbots/EpuckNavigation-v0', or a "
                                "Task class 'module:Class'")
@@ -424,6 +433,7 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
         robot_supervisor=robot_sup,
         task=task,
         supervisor_controller=controller,
+        max_episode_steps=limit,
         randomization=_randomization(top.table("randomize", None), arena),
     )
     _check_names(top, world)

@@ -250,8 +250,9 @@ class SimRobot:
                 self.devices[d.name] = dv.DeviceInfo(d.name, d.kind)
                 return
             force, velocity = self.joint_limits[j]
-            mv = float(d.params.get("max_velocity") or velocity or 10.0)
-            mf = float(d.params.get("max_force") or force or 10.0)
+            # the world file's, else the URDF's <limit>, else Webots' motor defaults
+            mv = float(d.params.get("max_velocity") or velocity or dv.DEFAULT_MAX_VELOCITY)
+            mf = float(d.params.get("max_force") or force or dv.DEFAULT_MAX_FORCE)
             self.motors[d.name] = MotorState(j, mv, mf)
             self.devices[d.name] = dv.DeviceInfo(d.name, d.kind, {
                 "max_velocity": mv, "max_force": mf,

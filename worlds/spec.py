@@ -245,6 +245,7 @@ class World:
     robot_supervisor: str | None = None  # "module:Class" of a single-process env
     task: str | None = None  # the world's task: a gymnasium id, or a Task 'module:Class'
     supervisor_controller: str | None = None  # what ``zenbots run`` starts: module or .py
+    max_episode_steps: int | None = None  # the task env's step limit ([supervisor])
     randomization: Randomization = field(default_factory=Randomization)
 
     def robot(self, def_name: str | None = None) -> RobotSpec:

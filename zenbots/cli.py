@@ -136,6 +136,39 @@ def _host_options(args: argparse.Namespace, scheme: str):
     return options
 
 
+def _task_options(args: argparse.Namespace, recipe: dict) -> dict:
+    """The env options of a new run: the recipe's task options that the world's task takes
+    (the others are named and left out: a recipe's learner suits any task), then the
+    flags, which the task must take."""
+    from zenbots.runs import task_parameters
+
+    world = load_world(args.world)
+    env = dict(recipe.get("env", {}))
+    if world.task is None:  # deepbots-style classes: the options go to them as they are
+        takes, name = None, "its env class"
+    else:
+        name, takes = task_parameters(world)
+    if takes is not None:
+        left = sorted(k for k in env if k not in takes)
+        if left:
+            print(f"zenbots train: --recipe {args.recipe}: task {name} takes none of the "
+                  f"recipe's task options {', '.join(left)}; they are left out (its learner "
+                  "settings apply)", file=sys.stderr)
+            env = {k: v for k, v in env.items() if k in takes}
+    if args.max_episode_steps:
+        env["max_episode_steps"] = args.max_episode_steps
+    if args.reward:
+        if takes is not None and "reward" not in takes:
+            from supervisor_env.registration import ENV_KEYS
+
+            own = ", ".join(sorted(takes - ENV_KEYS - {"history"})) or "none"
+            raise ValueError(f"--reward {args.reward}: task {name} takes no 'reward' option "
+                             f"(its options: {own}); drop --reward and set the task's own "
+                             "options in its code or world")
+        env["reward"] = args.reward
+    return env
+
+
 def _recipe(name: str, preset_flag: str | None) -> dict:
     """A zenbots table2 recipe of DDPG (not an SB3 anchor)."""
     from zenbots.recipes import RECIPES
@@ -212,11 +245,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
             raise ValueError(f"--out {run_dir} already holds a run; continue it with "
                              f"--resume {run_dir}, or choose another --out")
         r = _recipe(args.recipe, args.preset) if args.recipe else {}
-        env = dict(r.get("env", {}))
-        if args.max_episode_steps:
-            env["max_episode_steps"] = args.max_episode_steps
-        if args.reward:
-            env["reward"] = args.reward
+        env = _task_options(args, r)
         overrides = dict(r.get("overrides", {}))
         if args.warmup is not None:
             overrides["warmup_steps"] = args.warmup
@@ -520,6 +549,23 @@ def raised_in_user_code(e: BaseException) -> bool:
     return not (f.startswith(_OWN) or f.startswith(_LIBRARIES) or f.startswith("<"))
 
 
+# the extra that installs a package zenbots imports (pyproject.toml)
+EXTRAS = {"pybullet": "supervisor", "pybullet_data": "supervisor", "gymnasium": "supervisor",
+          "torch": "train", "tensorboardX": "train", "matplotlib": "train", "PIL": "train",
+          "ompl": "planners", "ray": "ray"}
+# commands that train or read a trained run: they need the train extra as a whole
+TRAINING = {"train", "eval", "render", "plot", "bench", "table2", "time-to-success", "slam"}
+
+
+def missing_extra(command: str, module: str | None) -> str | None:
+    """The extra to install for ``command`` when ``module`` is missing; None: not one
+    of zenbots' optional packages (a user's own import)."""
+    extra = EXTRAS.get((module or "").split(".")[0])
+    if extra in ("supervisor", "train") and command in TRAINING:
+        return "train"
+    return extra
+
+
 # commands whose module parses its own arguments: name -> module with main(argv)
 OWN_PARSERS = {"table2": "zenbots.table2", "time-to-success": "zenbots.time_to_success",
                "plan": "zenbots.plan", "slam": "zenbots.slam_eval"}
@@ -537,12 +583,26 @@ def _main(argv: list[str]) -> int:
 
         try:
             return importlib.import_module(own).main(argv[1:])
+        except ModuleNotFoundError as e:
+            extra = missing_extra(argv[0], e.name)
+            if extra is None:
+                raise
+            print(f"zenbots {argv[0]}: error: it needs {e.name}, which is not installed: "
+                  f"pip install 'zenbots[{extra}]'", file=sys.stderr)
+            return 2
         except (WorldError, ValueError) as e:
             print(f"zenbots {argv[0]}: error: {e}", file=sys.stderr)
             return 2
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
+    except ModuleNotFoundError as e:
+        extra = missing_extra(args.command, e.name)
+        if extra is None:
+            raise
+        print(f"zenbots {args.command}: error: it needs {e.name}, which is not installed: "
+              f"pip install 'zenbots[{extra}]'", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"zenbots {args.command}: interrupted", file=sys.stderr)
         return 130

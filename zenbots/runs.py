@@ -131,6 +131,29 @@ def env_class(world: World, scheme: str) -> type:
     return import_ref(ref, f"{scheme} env class")
 
 
+def task_parameters(world: World) -> tuple[str, frozenset[str] | None]:
+    """The name of the world's Task class and the options it takes (None: any, or not a
+    Task), so that options meant for another task are named, not a ``TypeError``."""
+    import inspect
+
+    import gymnasium
+
+    import zenbots  # noqa: F401  (registers the bundled tasks)
+    from supervisor_env.registration import ENV_KEYS
+
+    ref = world.task
+    if ref in gymnasium.registry:
+        ref = gymnasium.spec(ref).kwargs.get("task")
+    if ref is None:
+        return str(world.task), None
+    cls = import_ref(ref, "task class") if isinstance(ref, str) else ref
+    params = inspect.signature(cls.__init__).parameters.values()
+    if any(p.kind is p.VAR_KEYWORD for p in params):
+        return cls.__name__, None
+    names = {p.name for p in params if p.name != "self"}
+    return cls.__name__, frozenset(names | ENV_KEYS | {"history"})
+
+
 def make_env(world: str | Path | World, scheme: str, **options):
     """The env of ``world`` in ``scheme``: its registered task through ``gymnasium.make``
     (``max_episode_steps`` is then gymnasium's TimeLimit), or its deepbots-style classes."""

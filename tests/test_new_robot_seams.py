@@ -1,0 +1,236 @@
+"""What a new user's robot and task met (issue 33), each in the shape it was met: a task
+with no step limit, recipe options for another task, errors that blamed the wrong process
+or hid the traceback, a missing main guard, a wrong-shape message, duplicate device names,
+motor limits a URDF does not give, and a missing extra."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from supervisor_env import make
+from supervisor_env.task import DEFAULT_MAX_EPISODE_STEPS
+from worlds import WorldError, load_world
+
+ROOT = Path(__file__).resolve().parents[1]
+MY_ROBOT = ROOT / "examples" / "my_robot"
+
+
+@pytest.fixture
+def my_robot(tmp_path):
+    """A copy of examples/my_robot to break."""
+    folder = tmp_path / "my_robot"
+    shutil.copytree(MY_ROBOT, folder)
+    sys.modules.pop("task", None)  # each copy's task.py is imported afresh
+    yield folder
+    sys.modules.pop("task", None)
+    if str(folder) in sys.path:
+        sys.path.remove(str(folder))
+
+
+def edit(path: Path, old: str, new: str) -> None:
+    text = path.read_text()
+    assert old in text, (path, old)
+    path.write_text(text.replace(old, new, 1))
+
+
+def python(folder: Path, *args: str, timeout: float = 90) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, *args], cwd=folder, capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def standing_still(env) -> int:
+    """Steps until the episode ends, the robot standing still (the task never ends it)."""
+    env.reset(seed=0)
+    for n in range(1, 10**5):
+        _, _, terminated, truncated, _ = env.step(np.zeros(2, np.float32))
+        if terminated or truncated:
+            assert truncated and not terminated
+            return n
+    raise AssertionError("the episode never ended")
+
+
+def test_a_new_task_has_an_episode_step_limit_by_default(my_robot):
+    env = make("task:MyTask", my_robot / "world.toml", scheme="single-process")
+    try:
+        assert standing_still(env) == DEFAULT_MAX_EPISODE_STEPS == 1000
+    finally:
+        env.close()
+
+
+def test_the_world_file_then_the_task_set_the_limit(my_robot):
+    edit(my_robot / "task.py", "    def __init__(self, radius",
+         "    max_episode_steps = 40\n\n    def __init__(self, radius")
+    env = make("task:MyTask", my_robot / "world.toml", scheme="single-process")
+    try:
+        assert standing_still(env) == 40  # the task's
+    finally:
+        env.close()
+    edit(my_robot / "world.toml", "[supervisor]\n", "[supervisor]\nmax_episode_steps = 25\n")
+    env = make("task:MyTask", my_robot / "world.toml", scheme="single-process")
+    try:
+        assert standing_still(env) == 25  # the world file's, over the task's
+    finally:
+        env.close()
+    env = make("task:MyTask", my_robot / "world.toml", scheme="single-process",
+               max_episode_steps=12)
+    try:
+        assert standing_still(env) == 12  # the argument's, over both
+    finally:
+        env.close()
+
+
+def test_a_bad_world_step_limit_is_named(my_robot):
+    edit(my_robot / "world.toml", "[supervisor]\n", "[supervisor]\nmax_episode_steps = 0\n")
+    with pytest.raises(WorldError, match=r"supervisor\.max_episode_steps: got 0; expected an "
+                                         r"integer >= 1"):
+        load_world(my_robot / "world.toml")
+
+
+def test_recipe_tuned_on_a_new_task_applies_its_learner_and_names_what_it_leaves(my_robot):
+    out = python(my_robot, "-m", "zenbots", "train", "--world", "world.toml", "--recipe",
+                 "tuned", "--scheme", "single-process", "--steps", "60", "--warmup", "30",
+                 "--eval-every", "0", "--out", "run", "--quiet", timeout=200)
+    assert out.returncode == 0, out.stderr
+    assert ("task MyTask takes none of the recipe's task options clearance, clearance_from, "
+            "ir_obs, reverse, reward; they are left out") in out.stderr
+    assert "Traceback" not in out.stderr
+    import json
+
+    spec = json.loads((my_robot / "run" / "run.json").read_text())
+    assert spec["env"] == {"history": 3} and spec["ddpg"]["twin_critics"] is True  # tuned's
+
+
+def test_a_reward_flag_for_a_task_without_one_is_a_one_line_error(my_robot):
+    out = python(my_robot, "-m", "zenbots", "train", "--world", "world.toml", "--reward",
+                 "progress", "--out", "run")
+    assert out.returncode == 2
+    assert out.stderr.strip().splitlines()[-1] == (
+        "zenbots train: error: --reward progress: task MyTask takes no 'reward' option (its "
+        "options: radius); drop --reward and set the task's own options in its code or world")
+    assert not (my_robot / "run").exists()
+
+
+@pytest.mark.parametrize("callback", ["create_message", "use_message_data"])
+def test_a_controller_error_shows_its_traceback_and_the_supervisor_one_line(my_robot,
+                                                                             callback):
+    edit(my_robot / "controller.py", f"    def {callback}(self",
+         f"    def {callback}(self, *a):\n        if self.robot.getTime() > 0.2:\n"
+         f"            raise ZeroDivisionError('boom in {callback}')\n        return "
+         f"self._{callback}(*a)\n\n    def _{callback}(self")
+    out = python(my_robot, "train.py")
+    err = out.stderr
+    assert out.returncode == 1
+    assert err.count("Traceback") == 1, err  # the controller's, and no other
+    assert 'controller.py", line' in err and f"in {callback}" in err
+    assert f"ZeroDivisionError: boom in {callback}" in err
+    last = err.strip().splitlines()[-1]
+    assert last == ("zenbots: stopped, as a peer did: robot 'ME': its controller failed: "
+                    f"ZeroDivisionError: boom in {callback}"), err
+    assert err.index("Traceback") < err.index(last)  # the cause first, the reaction after
+
+
+def test_a_supervisor_error_is_printed_last_and_the_robot_stays_quiet(my_robot):
+    edit(my_robot / "task.py", "        return -state[\"distance\"]",
+         "        if state[\"distance\"] > 0.001:\n            raise KeyError('oops')\n"
+         "        return -state[\"distance\"]")
+    out = python(my_robot, "train.py")
+    assert out.returncode == 1
+    assert out.stderr.strip().splitlines()[-1] == "KeyError: 'oops'"
+    assert "PeerDiedError" not in out.stderr and out.stderr.count("Traceback") == 1
+
+
+def test_a_controller_file_without_a_main_guard_is_told_what_to_add(my_robot):
+    text = (my_robot / "controller.py").read_text()
+    (my_robot / "controller.py").write_text(text[:text.index("if __name__")])
+    out = python(my_robot, "train.py")
+    assert out.returncode == 1
+    assert "controller.py ended without starting its controller" in out.stderr
+    assert 'if __name__ == "__main__":\n        MyController().run()' in out.stderr
+    assert "its output above says why" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_the_wrong_shape_error_names_the_robot(my_robot):
+    edit(my_robot / "controller.py", "return [s.getValue() for s in self.front]",
+         "return [s.getValue() for s in self.front] * 4")
+    env = make("task:MyTask", my_robot / "world.toml", scheme="single-process")
+    try:
+        with pytest.raises(ValueError, match="robot 'ME' sent 8 values"):
+            env.reset(seed=0)
+    finally:
+        env.close()
+
+
+def test_duplicate_device_names_are_refused_when_the_world_loads(tmp_path):
+    w = tmp_path / "dup.toml"
+    w.write_text('[[robot]]\ndef = "BOT"\nurdf = "husky/husky.urdf"\nposition = [0, 0]\n'
+                 '[[robot.device]]\nname = "gps"\ntype = "gps"\n'
+                 '[[robot.device]]\nname = "gps"\ntype = "compass"\n')
+    with pytest.raises(WorldError) as e:
+        load_world(w)
+    assert str(e.value) == (f"{w}: robot[0].device[1].name: 'gps' is already the name of "
+                            "device[0]; expected a name no other device of this robot has")
+
+
+URDF = """<robot name="two">
+  <link name="base"><collision><geometry><box size="0.2 0.2 0.05"/></geometry></collision>
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0"
+      iyz="0"/></inertial></link>
+  <link name="a"><inertial><mass value="0.1"/><inertia ixx="0.001" iyy="0.001" izz="0.001"
+    ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="b"><inertial><mass value="0.1"/><inertia ixx="0.001" iyy="0.001" izz="0.001"
+    ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="free" type="continuous"><parent link="base"/><child link="a"/>
+    <axis xyz="0 1 0"/></joint>
+  <joint name="limited" type="continuous"><parent link="base"/><child link="b"/>
+    <axis xyz="0 1 0"/><limit effort="2.5" velocity="4"/></joint>
+</robot>"""
+
+
+def motor_limits(tmp_path, free_keys: str = "") -> dict:
+    from worlds import Simulator
+
+    (tmp_path / "two.urdf").write_text(URDF)
+    w = tmp_path / "w.toml"
+    w.write_text('[arena]\nwalls = false\n[[robot]]\ndef = "BOT"\nurdf = "two.urdf"\n'
+                 'position = [0, 0]\n'
+                 f'[[robot.device]]\nname = "free"\ntype = "motor"\njoint = "free"\n{free_keys}'
+                 '[[robot.device]]\nname = "limited"\ntype = "motor"\njoint = "limited"\n')
+    sim = Simulator(load_world(w))
+    try:
+        return {n: (d.params["max_velocity"], d.params["max_force"])
+                for n, d in sim.robots["BOT"].devices.items()}
+    finally:
+        sim.close()
+
+
+def test_motor_limits_follow_the_urdf_else_webots_defaults(tmp_path):
+    limits = motor_limits(tmp_path)
+    assert limits["free"] == (10.0, 10.0)  # no <limit>: Webots' RotationalMotor defaults
+    assert limits["limited"] == (4.0, 2.5)  # the URDF's
+    limits = motor_limits(tmp_path, "max_velocity = 7\nmax_force = 0.5\n")
+    assert limits["free"] == (7.0, 0.5)  # the world file's
+
+
+@pytest.mark.parametrize("command, missing, extra", [
+    (["train", "--world", "nav_fixed_empty", "--out", "run"], "torch", "train"),
+    (["sim", "--steps", "3"], "pybullet", "supervisor"),
+    (["eval", "--run", "run"], "gymnasium", "train"),
+])
+def test_a_missing_extra_is_named_with_its_install_command(tmp_path, command, missing, extra):
+    code = (f"import sys; sys.modules[{missing!r}] = None\n"
+            "from zenbots.cli import main\n"
+            f"sys.exit(main({command!r}))")
+    if command[0] == "eval":  # a run to evaluate
+        (tmp_path / "run").mkdir()
+        (tmp_path / "run" / "run.json").write_text(
+            '{"world": "nav_fixed_empty", "scheme": "two-process", "ddpg": {}, "train": {}}')
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=60)
+    assert out.returncode == 2, out.stderr
+    assert out.stderr.strip().splitlines()[-1] == (
+        f"zenbots {command[0]}: error: it needs {missing}, which is not installed: "
+        f"pip install 'zenbots[{extra}]'")
