@@ -63,3 +63,24 @@ def test_the_docs_name_commands_and_flags_that_exist():
 def test_the_scan_catches_a_flag_that_does_not_exist():
     assert "--zenoh-config" not in help_text("train")
     assert "--listen" in help_text("train") and "--config" in help_text("train")
+
+
+def test_every_key_that_eval_json_prints_is_documented(tmp_path, capsys):
+    """docs/training.md's table of ``eval --json`` keys, against what a real run prints."""
+    import json
+
+    from zenbots.cli import main
+
+    run = tmp_path / "run"
+    assert main(["train", "--world", "nav_fixed_empty", "--scheme", "single-process",
+                 "--steps", "60", "--warmup", "30", "--eval-every", "0", "--out", str(run),
+                 "--max-episode-steps", "30", "--quiet"]) == 0
+    capsys.readouterr()
+    assert main(["eval", "--run", str(run), "--episodes", "1", "--json"]) == 0
+    keys = set(json.loads(capsys.readouterr().out))
+    doc = (ROOT / "docs" / "training.md").read_text()
+    table = doc[doc.index("`eval --json` prints"):]
+    table = table[:table.index("\n\n", table.index("| key |"))]
+    documented = set(re.findall(r"`([a-z_]+)`", table))
+    assert keys <= documented, keys - documented
+    assert "contact_rate" in keys

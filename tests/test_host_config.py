@@ -110,3 +110,46 @@ def test_host_flags_that_cannot_work_are_named(argv, message, capsys, tmp_path, 
     assert main(argv) == 2
     assert message in capsys.readouterr().err
     assert not (tmp_path / "X").exists()  # nothing written
+
+
+def test_the_docs_python_route_trains_with_the_robot_joining_by_its_printed_command(
+        tmp_path):
+    """docs/another-host.md's Python block, on loopback and shortened: it trains while the
+    robot joins with the command the supervisor printed."""
+    import re
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from transport.config import free_loopback_port
+
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "another-host.md").read_text()
+    code = re.search(r"\*\*By Python\*\*.*?```python\n(.*?)```", doc, re.S).group(1)
+    port = free_loopback_port()
+    for old, new in [('"tls/sim.lab:7447"', f'"tcp/127.0.0.1:{port}"'),
+                     ('config_file="supervisor.json5"', "config_file=None"),
+                     ("total_steps=8000", "total_steps=300"), ("eval_every=4000", "eval_every=200"),
+                     ("eval_episodes=5", "eval_episodes=1"),
+                     ('Path("runs/far-py")', f'Path({str(tmp_path / "run")!r})')]:
+        assert old in code, old
+        code = code.replace(old, new)
+    sup = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+    robot = None
+    try:
+        line = ""
+        while "zenbots robot" not in line:
+            line = sup.stderr.readline()
+            assert line, "the supervisor printed no join command"
+        robot = subprocess.Popen([sys.executable, "-m", "zenbots", *line.split()[1:],
+                                  "--timeout", "60"], stderr=subprocess.PIPE, text=True)
+        out, err = sup.communicate(timeout=240)
+        assert sup.returncode == 0, err
+        assert out.split()[0] == "300"  # the summary's steps
+        _, robot_err = robot.communicate(timeout=60)
+        assert robot.returncode == 0 and "the simulation ended" in robot_err, robot_err
+    finally:
+        for p in (sup, robot):
+            if p is not None and p.poll() is None:
+                p.kill()
+                p.wait(10)

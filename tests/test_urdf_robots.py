@@ -404,3 +404,28 @@ def test_a_linear_motor_drives_a_prismatic_joint(tmp_path):
         for _ in range(10):
             s.step()
         assert robot.joint_state("slider_to_cart")[1] < 0.5
+
+
+def test_device_frames_are_as_the_docs_say(tmp_path):
+    """docs/own-robot.md "Frames": a robot at yaw 30 deg; the compass heading from +x, the
+    IMU's yaw, the GPS in the world frame, and lidar beam 0 on the left."""
+    with Simulator(load_world(write_world(tmp_path, "yaw_deg = 30")), seed=0) as s:
+        robot = s.robots["BOT"]
+        robot.enabled.update(robot.devices)
+        s.reset(seed=0)
+        s.step()
+        r = robot.readings
+        theta = math.radians(30)
+        assert r["compass"] == pytest.approx((math.sin(theta), math.cos(theta), 0), abs=1e-3)
+        assert math.atan2(r["compass"][0], r["compass"][1]) == pytest.approx(theta, abs=1e-3)
+        assert r["imu"][2] == pytest.approx(theta, abs=1e-3)
+        x, y, _ = r["gps"]
+        assert (x, y) == pytest.approx(robot.pose2d()[:2], abs=1e-3)
+    from worlds.devices import lidar_directions
+
+    left = lidar_directions(3, math.radians(90))
+    assert left[0] == pytest.approx((math.cos(math.pi / 4), math.sin(math.pi / 4), 0))
+    assert left[2][1] < 0  # beam 0 on the left (+y), the last on the right
+    behind = lidar_directions(4, 2 * math.pi)
+    assert behind[0] == pytest.approx((-1, 0, 0), abs=1e-9)  # 360 deg: straight behind
+    assert behind[1] == pytest.approx((0, 1, 0), abs=1e-9)  # then clockwise: left, front
