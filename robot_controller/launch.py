@@ -13,6 +13,7 @@ import argparse
 import contextlib
 import importlib
 import importlib.abc
+import importlib.util
 import os
 import runpy
 import signal
@@ -116,6 +117,26 @@ class _Pinned(importlib.abc.MetaPathFinder):
             name, spec.origin, submodule_search_locations=spec.submodule_search_locations)
 
 
+class _WebotsController(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    """``import controller`` finds Webots' module (zenbots' :mod:`robot_controller.webots`)
+    when no ``controller`` module is on the path: last, as Webots' own module is found
+    after the controller's folder, so a user's ``controller.py`` beside it still wins."""
+
+    def __init__(self, module):
+        self.module = module
+
+    def find_spec(self, name, path=None, target=None):
+        if name != "controller" or path is not None:
+            return None
+        return importlib.util.spec_from_loader(name, self)
+
+    def create_module(self, spec):
+        return self.module
+
+    def exec_module(self, module) -> None:
+        pass
+
+
 def _bind_paths() -> None:
     """zenbots' packages pinned, then the parent's import path in front of them; Webots'
     ``controller`` module is zenbots' (:mod:`robot_controller.webots`)."""
@@ -128,7 +149,7 @@ def _bind_paths() -> None:
     specs = {name: importlib.util.find_spec(name) for name in PACKAGES}
     sys.meta_path.insert(0, _Pinned({n: s for n, s in specs.items()
                                      if s is not None and s.origin}))
-    sys.modules.setdefault("controller", robot_controller.webots)
+    sys.meta_path.append(_WebotsController(robot_controller.webots))
 
     extra = [p for p in os.environ.get(PATH_VARIABLE, "").split(os.pathsep) if p]
     sys.path[:0] = [p for p in extra if p not in sys.path]

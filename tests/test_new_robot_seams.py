@@ -234,3 +234,18 @@ def test_a_missing_extra_is_named_with_its_install_command(tmp_path, command, mi
     assert out.stderr.strip().splitlines()[-1] == (
         f"zenbots {command[0]}: error: it needs {missing}, which is not installed: "
         f"pip install 'zenbots[{extra}]'")
+
+
+def test_a_users_controller_module_named_controller_is_not_hidden_by_webots(my_robot):
+    """``controller = "controller:MyController"``: the user's controller.py beside the world
+    wins over the Webots ``controller`` module the launcher provides (as in Webots, whose
+    module is found after the controller's folder)."""
+    edit(my_robot / "world.toml", 'controller = "controller.py"',
+         'controller = "controller:MyController"')
+    env = make("task:MyTask", my_robot / "world.toml", scheme="two-process")
+    try:
+        env.reset(seed=0)
+        obs, *_ = env.step(np.zeros(2, np.float32))
+        assert obs.shape == (2,)
+    finally:
+        env.close()
