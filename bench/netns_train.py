@@ -102,7 +102,9 @@ def train_across(train: list[str], out: Path, timeout: float = 3600) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    from zenbots.cli import summary
+
+    p = argparse.ArgumentParser(description=summary(__doc__))
     p.add_argument("--out", required=True, help="the run directory to create")
     p.add_argument("--compare", help="a run of the same command on one host")
     p.add_argument("train", nargs=argparse.REMAINDER, help="-- then zenbots train's flags")
