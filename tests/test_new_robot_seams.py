@@ -249,3 +249,19 @@ def test_a_users_controller_module_named_controller_is_not_hidden_by_webots(my_r
         assert obs.shape == (2,)
     finally:
         env.close()
+
+
+def test_pybullets_urdf_warnings_stay_off_stdout(tmp_path):
+    """pybullet_data's Husky has links without inertia, which PyBullet's C importer warns of
+    on stdout; a command's stdout (``eval --json``) must stay its own."""
+    code = ("from worlds import Simulator, load_world\n"
+            "with Simulator(load_world('husky.toml')) as s:\n"
+            "    s.reset(seed=0)\n"
+            "print('only this')\n")
+    (tmp_path / "husky.toml").write_text('[[robot]]\ndef = "HUSKY"\nurdf = "husky/husky.urdf"'
+                                         '\nposition = [0, 0]\n')
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout == "only this\n"
+    assert "No inertial data" in out.stderr  # still shown, where diagnostics go

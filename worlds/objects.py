@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import pybullet as pb
 
-from worlds.robots import ALL_GROUPS, STATIC_GROUP
+from worlds.robots import ALL_GROUPS, STATIC_GROUP, native_stdout_to_stderr
 from worlds.spec import StaticObject
 
 
@@ -41,8 +41,9 @@ def build_object(client: int, ob: StaticObject) -> int:
         body = pb.createMultiBody(0, col, vis, ob.position, ob.orientation,
                                   physicsClientId=client)
     elif ob.kind == "urdf":
-        body = pb.loadURDF(ob.source, ob.position, ob.orientation, useFixedBase=True,
-                           globalScaling=ob.scale[0], physicsClientId=client)
+        with native_stdout_to_stderr():
+            body = pb.loadURDF(ob.source, ob.position, ob.orientation, useFixedBase=True,
+                               globalScaling=ob.scale[0], physicsClientId=client)
     elif ob.kind == "mesh":
         flags = pb.GEOM_FORCE_CONCAVE_TRIMESH if ob.concave else 0
         col = pb.createCollisionShape(pb.GEOM_MESH, fileName=ob.source, meshScale=ob.scale,

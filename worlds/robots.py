@@ -11,8 +11,12 @@ Joints without a motor are free, as in Webots (PyBullet's default joint motors a
 from __future__ import annotations
 
 import base64
+import contextlib
+import ctypes
 import math
-from collections.abc import Callable
+import os
+import sys
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -33,6 +37,29 @@ def robot_group(index: int) -> int:
     """Collision group bit of the index-th robot (rays of a robot skip its own body)."""
     return 1 << (index + 1)
 
+
+
+@contextlib.contextmanager
+def native_stdout_to_stderr() -> Iterator[None]:
+    """Within the block, what PyBullet's C code prints (a URDF importer's ``b3Warning``
+    lines) goes to stderr, so that a command's stdout (``zenbots eval --json``) stays
+    its own. The process's fd 1 is pointed at fd 2 and the C buffer flushed before and
+    after."""
+    try:
+        libc = ctypes.CDLL(None)
+        sys.stdout.flush()
+        libc.fflush(None)
+        saved = os.dup(1)
+    except (OSError, AttributeError, ValueError):  # no fd 1, or no C library to flush
+        yield
+        return
+    try:
+        os.dup2(2, 1)
+        yield
+    finally:
+        libc.fflush(None)
+        os.dup2(saved, 1)
+        os.close(saved)
 
 @dataclass
 class MotorState:
@@ -90,8 +117,9 @@ class SimRobot:
         flags = pb.URDF_USE_IMPLICIT_CYLINDER | pb.URDF_USE_INERTIA_FROM_FILE
         fixed = bool(self.spec.fixed_base or model.fixed_base)
         try:
-            self.body = pb.loadURDF(path, [0, 0, 0], useFixedBase=fixed, flags=flags,
-                                    physicsClientId=c)
+            with native_stdout_to_stderr():
+                self.body = pb.loadURDF(path, [0, 0, 0], useFixedBase=fixed, flags=flags,
+                                        physicsClientId=c)
         except pb.error as e:
             raise ValueError(f"robot {self.spec.def_name!r}: PyBullet cannot load {path} "
                              f"({e})") from None
