@@ -258,8 +258,9 @@ def test_pybullets_urdf_warnings_stay_off_stdout(tmp_path):
             "with Simulator(load_world('husky.toml')) as s:\n"
             "    s.reset(seed=0)\n"
             "print('only this')\n")
-    (tmp_path / "husky.toml").write_text('[[robot]]\ndef = "HUSKY"\nurdf = "husky/husky.urdf"'
-                                         '\nposition = [0, 0]\n')
+    (tmp_path / "husky.toml").write_text('[arena]\nsize = [4.0, 4.0]\n[[robot]]\n'
+                                         'def = "HUSKY"\nurdf = "husky/husky.urdf"\n'
+                                         'position = [0, 0]\n')
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
                          text=True, timeout=60)
     assert out.returncode == 0, out.stderr
