@@ -266,3 +266,18 @@ def test_pybullets_urdf_warnings_stay_off_stdout(tmp_path):
     assert out.returncode == 0, out.stderr
     assert out.stdout == "only this\n"
     assert "No inertial data" in out.stderr  # still shown, where diagnostics go
+
+
+def test_a_controller_error_under_zenbots_train_shows_its_traceback_first(my_robot):
+    """The issue's own case: ``zenbots train`` and an exception in ``create_message``."""
+    edit(my_robot / "controller.py", "    def create_message(self):",
+         "    def create_message(self):\n        if self.robot.getTime() > 0.2:\n"
+         "            raise ZeroDivisionError('boom')\n        return self._message()\n\n"
+         "    def _message(self):")
+    out = python(my_robot, "-m", "zenbots", "train", "--world", "world.toml", "--steps",
+                 "200", "--out", "run", "--quiet", timeout=200)
+    err = out.stderr
+    assert out.returncode == 2
+    assert err.count("Traceback") == 1 and 'controller.py", line' in err, err
+    assert err.strip().splitlines()[-1] == ("zenbots train: error: robot 'ME': its controller "
+                                            "failed: ZeroDivisionError: boom")
