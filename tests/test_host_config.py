@@ -153,3 +153,56 @@ def test_the_docs_python_route_trains_with_the_robot_joining_by_its_printed_comm
             if p is not None and p.poll() is None:
                 p.kill()
                 p.wait(10)
+
+
+def serve_and_join(argv: list[str], cwd, world: str) -> tuple:
+    """Start ``zenbots ARGV``, which waits for a robot; join it with the command it prints.
+    Returns (its exit code, its stdout, its stderr)."""
+    import subprocess
+    import sys
+
+    sup = subprocess.Popen([sys.executable, "-m", "zenbots", *argv], cwd=cwd,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    robot = None
+    try:
+        lines = []
+        while not lines or "zenbots robot" not in lines[-1]:
+            lines.append(sup.stderr.readline())
+            assert lines[-1], "".join(lines)
+        args = lines[-1].split()[2:]
+        assert args[args.index("--world") + 1].endswith(world)
+        robot = subprocess.Popen([sys.executable, "-m", "zenbots", "robot", *args,
+                                  "--timeout", "60"], cwd=cwd, stderr=subprocess.PIPE,
+                                 text=True)
+        out, err = sup.communicate(timeout=200)
+        _, robot_err = robot.communicate(timeout=60)
+        assert robot.returncode == 0, robot_err
+        return sup.returncode, out, "".join(lines) + err
+    finally:
+        for p in (sup, robot):
+            if p is not None and p.poll() is None:
+                p.kill()
+                p.wait(10)
+
+
+def test_run_and_eval_serve_a_robot_that_joins_by_the_printed_command(tmp_path):
+    from pathlib import Path
+
+    from zenbots.cli import main
+
+    src = Path(__file__).resolve().parents[1] / "worlds" / "data" / "nav_fixed_empty.toml"
+    (tmp_path / "w.toml").write_text(src.read_text().replace(
+        'controller = "robot_controller', 'external = true\ncontroller = "robot_controller', 1))
+    code, out, err = serve_and_join(["run", "w.toml", "--listen", "tcp/0.0.0.0:0", "--",
+                                     "--episodes", "1"], tmp_path, "w.toml")
+    assert code == 0 and "episode 0: 600 steps" in out, err
+
+    assert main(["train", "--world", "nav_fixed_empty", "--scheme", "single-process",
+                 "--steps", "60", "--warmup", "30", "--eval-every", "0", "--out",
+                 str(tmp_path / "run"), "--quiet"]) == 0
+    code, out, err = serve_and_join(["eval", "--run", "run", "--episodes", "1", "--json",
+                                     "--scheme", "two-process", "--listen",
+                                     "tcp/127.0.0.1:0", "--external"], tmp_path,
+                                    "nav_fixed_empty.toml")
+    assert code == 0, err
+    assert json.loads(out)["episodes"] == 1
