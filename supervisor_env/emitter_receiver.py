@@ -352,7 +352,7 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                 p, dropped = self.receiver.take(lambda p: (p.episode, p.step) == now)
                 self.stale += dropped
                 if p is None or robot is None or p.sender == robot:
-                    return p
+                    return p if p is not None else self._check_reports()
                 held.append(p)
 
         if held and (held[0].episode, held[0].step) != now:
@@ -364,31 +364,45 @@ class SupervisorEmitterReceiver(SupervisorEnv):
 
     def _guard(self, fn, *args):
         """Run a wait. A robot that died of its controller's own error is named with that
-        error (its traceback, printed by its process, is let out first); otherwise the
-        controllers' exit codes are added."""
+        error (:meth:`_announce`); otherwise the controllers' exit codes are added."""
         try:
             return fn(*args)
         except ControllerError as e:
-            self._let_tracebacks_out(n for n in self.peers if f"robot {n!r}:" in str(e))
+            self._announce(e)
             raise
         except TransportError as e:
             for name in self.peers:
                 failure = self.server.reported_failure(name)
                 if failure is not None:
-                    self._let_tracebacks_out([name])
-                    raise ControllerError(f"robot {name!r}: its controller failed: "
-                                          f"{failure}") from None
+                    error = ControllerError(f"robot {name!r}: its controller failed: "
+                                            f"{failure}", robot=name)
+                    self._announce(error)
+                    raise error from None
             codes = {n: p.exitcode for n, p in self.processes.items() if p.exitcode is not None}
             if codes:
                 raise type(e)(f"{e} (controller process exit codes: {codes})") from None
             raise
 
-    def _let_tracebacks_out(self, robots, timeout: float = 3.0) -> None:
-        """Wait (a little) for the failing robots' controller processes to end, so that
-        their tracebacks are printed before this process reports the failure."""
-        for name in robots:
-            if name in self.processes:
-                self.processes[name].join(timeout)
+    def _check_reports(self) -> None:
+        """Raise at once when a controller has reported its own failure (it reports before
+        it prints its traceback and dies): the wait for its packet ends now."""
+        for name in self.peers:
+            failure = self.server.reported_failure(name, poll=False)
+            if failure is not None:
+                raise ControllerError(f"robot {name!r}: its controller failed: {failure}",
+                                      robot=name)
+
+    def _announce(self, error: ControllerError, timeout: float = 3.0) -> None:
+        """Name a controller's failure in one line now, then let its process print its
+        traceback and end (a robot reports its error before it prints it): the traceback
+        of the user's code is the last thing printed, and this process ends quietly."""
+        p = self.processes.get(error.robot)
+        where = "its traceback follows" if p is not None else \
+            "its traceback is in its own process's output"
+        print(f"zenbots: stopped, as {error}; {where}", file=sys.stderr, flush=True)
+        error.announced = True
+        if p is not None:
+            p.join(timeout)
 
     def close(self) -> None:
         """End the simulation: controllers are told, joined (killed if they hang), and the

@@ -127,10 +127,11 @@ def test_a_controller_error_shows_its_traceback_and_the_supervisor_one_line(my_r
     assert err.count("Traceback") == 1, err  # the controller's, and no other
     assert 'controller.py", line' in err and f"in {callback}" in err
     assert f"ZeroDivisionError: boom in {callback}" in err
-    last = err.strip().splitlines()[-1]
-    assert last == ("zenbots: stopped, as a peer did: robot 'ME': its controller failed: "
-                    f"ZeroDivisionError: boom in {callback}"), err
-    assert err.index("Traceback") < err.index(last)  # the cause first, the reaction after
+    reaction = (f"zenbots: stopped, as robot 'ME': its controller failed: ZeroDivisionError: "
+                f"boom in {callback}; its traceback follows")
+    assert err.count(reaction) == 1, err  # the reacting supervisor: one line, first
+    assert err.index(reaction) < err.index("Traceback")
+    assert err.strip().splitlines()[-1] == f"ZeroDivisionError: boom in {callback}", err
 
 
 def test_a_supervisor_error_is_printed_last_and_the_robot_stays_quiet(my_robot):
@@ -279,5 +280,7 @@ def test_a_controller_error_under_zenbots_train_shows_its_traceback_first(my_rob
     err = out.stderr
     assert out.returncode == 2
     assert err.count("Traceback") == 1 and 'controller.py", line' in err, err
-    assert err.strip().splitlines()[-1] == ("zenbots train: error: robot 'ME': its controller "
-                                            "failed: ZeroDivisionError: boom")
+    assert err.strip().splitlines()[-1] == "ZeroDivisionError: boom", err  # the cause, last
+    reaction = ("zenbots: stopped, as robot 'ME': its controller failed: ZeroDivisionError: "
+                "boom; its traceback follows")
+    assert err.count(reaction) == 1 and err.index(reaction) < err.index("Traceback"), err

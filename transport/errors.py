@@ -27,6 +27,8 @@ def quiet_reactions() -> None:
         return
 
     def hook(kind, error, tb) -> None:
+        if getattr(error, "announced", False):
+            return  # printed where it was caught, before the peer's traceback
         if isinstance(error, (PeerDiedError, PeerTimeoutError)):
             print(f"zenbots: stopped, as a peer did: {error}", file=sys.stderr)
         else:

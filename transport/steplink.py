@@ -62,7 +62,14 @@ MAX_FRAMES = 256  # radio frames one step may carry each way (a receiver's queue
 
 
 class ControllerError(PeerDiedError):
-    """A robot controller's own code raised; the message carries its first line."""
+    """A robot controller's own code raised; the message carries its first line.
+    ``announced``: the process that caught it has already printed it (see
+    :func:`transport.errors.quiet_reactions`)."""
+
+    def __init__(self, message: str, robot: str | None = None):
+        super().__init__(message)
+        self.robot = robot
+        self.announced = False
 
 
 def _int(obj: dict, name: str, where: str, low: int = 0, high: int = MAX_SEQ) -> int:
@@ -399,14 +406,17 @@ class ZenohStepServer:
             out[r] = inbox.take(accept, self.timeout, self.peers.get(r), f"commands from {r!r}",
                                 self.hint and f"robot {r!r} hung or stopped, or {self.hint}")
             if "error" in out[r]:
-                raise ControllerError(f"robot {r!r}: its controller failed: {out[r]['error']}")
+                raise ControllerError(f"robot {r!r}: its controller failed: {out[r]['error']}",
+                                      robot=r)
             self.last[r] = out[r]["s"]
         return out
 
-    def reported_failure(self, robot: str) -> str | None:
+    def reported_failure(self, robot: str, poll: bool = True) -> str | None:
         """The failure robot ``robot``'s controller reported and no wait has read yet
-        (a death between rounds, in its ``create_message``, is known by its report)."""
-        self.bus.poll()
+        (a death between rounds, in its ``create_message``, is known by its report).
+        ``poll``: deliver what has arrived first."""
+        if poll:
+            self.bus.poll()
         inbox = self.inboxes.get(robot)
         if inbox is None:
             return None

@@ -611,5 +611,6 @@ def _main(argv: list[str]) -> int:
         if raised_in_user_code(e):  # a bug in the user's task or controller: its traceback
             traceback.print_exception(e)
             return 1
-        print(f"zenbots {args.command}: error: {e}", file=sys.stderr)
+        if not getattr(e, "announced", False):  # else printed before the robot's traceback
+            print(f"zenbots {args.command}: error: {e}", file=sys.stderr)
         return 2
