@@ -30,6 +30,7 @@ nav:
       - results/time_to_success.md
       - results/detours.md
       - results/urdf_robots.md
+      - results/own_robot.md
       - results/deepbots_tutorials.md
       - results/deepworlds.md
       - results/slam.md

@@ -44,6 +44,7 @@ import collections
 import json
 import logging
 import math
+import re
 import threading
 from collections.abc import Callable
 
@@ -58,6 +59,8 @@ SEQ_WINDOW = 1_000  # a command may skip at most this many numbers (resends afte
 MAX_SEQ = 2**53  # sequence numbers and episodes stay exact in every JSON reader
 REPLY_KINDS = ("hello", "step", "reset", "episode", "end")
 PROTOCOL = 2  # the step link's message schema; the hello carries it, a mismatch is named
+MAX_DEPTH = 16  # JSON nesting a step-link message may have (zenbots' own use 4 levels)
+_TOKENS = re.compile(rb'"(?:[^"\\]|\\.)*"|[\[\]{}]')  # strings (skipped) and brackets
 MAX_FRAMES = 256  # radio frames one step may carry each way (a receiver's queue size)
 
 
@@ -157,16 +160,42 @@ def decode_message(data: bytes, where: str, required: tuple[str, ...]) -> dict:
     if len(data) > MAX_PAYLOAD:
         raise MalformedMessageError(f"message on {where} of {len(data)} bytes exceeds "
                                     f"{MAX_PAYLOAD}")
+    data = bytes(data)
+    depth = _depth(data)
+    if depth > MAX_DEPTH:
+        raise MalformedMessageError(f"message on {where} nests {depth} levels deep, more than "
+                                    f"{MAX_DEPTH}")
     try:
         obj = json.loads(data.decode("utf-8"), parse_constant=_reject_constant)
-    except (UnicodeDecodeError, json.JSONDecodeError, ValueError) as e:
-        raise MalformedMessageError(f"message on {where} is not valid JSON text: {e}") from None
+    except (UnicodeDecodeError, ValueError, RecursionError, MemoryError, TypeError) as e:
+        raise MalformedMessageError(f"message on {where} is not valid JSON text: "
+                                    f"{type(e).__name__}: {str(e)[:120]}") from None
     if not isinstance(obj, dict) or any(k not in obj for k in required):
         raise MalformedMessageError(f"message on {where} lacks the fields {required}: "
                                     f"{data[:80]!r}")
     _int(obj, "e", where)
     _int(obj, "s", where)
     return obj
+
+
+def _depth(data: bytes) -> int:
+    """The deepest bracket nesting of JSON text, strings skipped; checked before parsing,
+    so that no nesting bomb reaches the recursive parser. Cheap for zenbots' messages:
+    text with few brackets cannot be deep."""
+    if data.count(b"[") + data.count(b"{") <= MAX_DEPTH:
+        return 0
+    depth = deepest = 0
+    for m in _TOKENS.finditer(data):
+        c = m.group()
+        if c in (b"[", b"{"):
+            depth += 1
+            if depth > deepest:
+                deepest = depth
+                if deepest > MAX_DEPTH:
+                    return deepest
+        elif c in (b"]", b"}"):
+            depth -= 1
+    return deepest
 
 
 def _reject_constant(name: str):
