@@ -1,15 +1,28 @@
 """examples/husky, a robot from pybullet_data built from docs/own-robot.md: its world
 loads, its task passes gymnasium's checker in both schemes, and the schemes agree."""
 
+import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 from gymnasium.utils.env_checker import check_env
 
 from supervisor_env import make
 from worlds import load_world
 
 WORLD = Path(__file__).resolve().parents[1] / "examples" / "husky" / "world.toml"
+
+
+@pytest.fixture(autouse=True)
+def _own_modules():
+    """The example's task.py and controller.py are imported by these names; take them
+    out again, so that another test's task.py is not hidden."""
+    yield
+    for name in ("task", "controller"):
+        sys.modules.pop(name, None)
+    while str(WORLD.parent) in sys.path:
+        sys.path.remove(str(WORLD.parent))
 
 
 def rollout(scheme: str, steps: int = 40) -> list:

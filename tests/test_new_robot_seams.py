@@ -24,10 +24,11 @@ def my_robot(tmp_path):
     """A copy of examples/my_robot to break."""
     folder = tmp_path / "my_robot"
     shutil.copytree(MY_ROBOT, folder)
-    sys.modules.pop("task", None)  # each copy's task.py is imported afresh
+    sys.modules.pop("task", None)  # each copy's task.py is imported afresh, and first
+    sys.path.insert(0, str(folder))
     yield folder
     sys.modules.pop("task", None)
-    if str(folder) in sys.path:
+    while str(folder) in sys.path:
         sys.path.remove(str(folder))
 
 
