@@ -17,7 +17,8 @@ from worlds import Simulator
 
 
 def _number(v) -> bool:
-    return type(v) in (int, float) and math.isfinite(v)
+    # an int beyond a float's range would raise OverflowError in isfinite: not a number here
+    return (type(v) is float and math.isfinite(v)) or (type(v) is int and abs(v) <= 2**53)
 
 
 class WorldHost:

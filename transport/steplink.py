@@ -84,7 +84,8 @@ def _int(obj: dict, name: str, where: str, low: int = 0, high: int = MAX_SEQ) ->
 
 
 def _number(v) -> bool:
-    return type(v) in (int, float) and math.isfinite(v)
+    # an int beyond a float's range would raise OverflowError in isfinite: not a number here
+    return (type(v) is float and math.isfinite(v)) or (type(v) is int and abs(v) <= 2**53)
 
 
 def _radio(msg: dict, where: str) -> None:
