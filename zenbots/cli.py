@@ -223,11 +223,17 @@ def _cmd_train(args: argparse.Namespace) -> int:
     if args.resume:
         run_dir = Path(args.resume)
         spec = RunSpec.load(run_dir)
+        if args.world is not None and args.world == spec.world:
+            args.world = None  # naming the run's own world again confirms it (check_trust)
+            confirmed = spec.world
+        else:
+            confirmed = None
         for flag in FIXED_ON_RESUME:
             if getattr(args, flag) is not None:
                 raise ValueError(f"--resume {run_dir}: --{flag.replace('_', '-')} is fixed by "
                                  f"the run ({run_dir / 'run.json'}); only --steps and --episodes "
                                  "may change")
+        spec.check_trust(run_dir, confirmed, args.trust_run)
         if args.steps is not None:
             spec.train["total_steps"] = args.steps
         if args.episodes is not None:
@@ -313,6 +319,7 @@ def _cmd_eval(args: argparse.Namespace) -> int:
     from zenbots.runs import RunSpec, load_agent
 
     spec = RunSpec.load(Path(args.run))
+    spec.check_trust(Path(args.run), args.world, args.trust_run)
     extra = {"max_episode_steps": args.max_episode_steps} if args.max_episode_steps else {}
     hosts = _host_options(args, args.scheme or spec.scheme)
     env = spec.make_env(args.world, args.scheme, **extra, **(hosts() if hosts else {}))
@@ -337,6 +344,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
     from zenbots.runs import RunSpec, load_agent
 
     spec = RunSpec.load(Path(args.run))
+    spec.check_trust(Path(args.run), args.world, args.trust_run)
     env = spec.make_env(args.world, "single-process", render_mode="rgb_array")
     try:
         agent, _, step = load_agent(Path(args.run), env, args.checkpoint)
@@ -418,6 +426,10 @@ def _count(text: str) -> int:
     return v
 
 
+TRUST_HELP = ("accept a run directory whose run.json names code (a world file outside the "
+              "bundled set, controllers): only for runs you wrote")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="zenbots", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -475,6 +487,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "one; pip install zenbots[ray])")
     t.add_argument("--out", help="the run directory to create")
     t.add_argument("--resume", metavar="DIR", help="continue the run in DIR exactly")
+    t.add_argument("--trust-run", action="store_true", help=TRUST_HELP)
     t.add_argument("--checkpoint", metavar="FILE",
                    help="with --resume: continue from this checkpoint (default: the newest "
                         "loadable one)")
@@ -502,6 +515,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--checkpoint", help="a checkpoint file, or 'best' for the policy of "
                    "the best periodic evaluation (default: the latest)")
     e.add_argument("--json", action="store_true")
+    e.add_argument("--trust-run", action="store_true", help=TRUST_HELP)
     _add_host_flags(e)
     e.set_defaults(func=_cmd_eval)
 
@@ -511,6 +525,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--world")
     g.add_argument("--checkpoint", help="as for eval: a file, or 'best'")
+    g.add_argument("--trust-run", action="store_true", help=TRUST_HELP)
     g.set_defaults(func=_cmd_render)
 
     q = sub.add_parser("plot", help="learning curves of a run as a PNG")

@@ -4,12 +4,18 @@
 starts: the world and scheme, the task options, every DDPG setting and every training
 setting. ``--resume``, ``eval``, ``render``, ``plot`` and ``table2`` build from it alone,
 so a resumed ablation keeps its settings; a checkpoint's DDPG settings must agree with it.
+
+A run directory is data, not code: :meth:`RunSpec.check_trust` refuses a record whose
+world is not a bundled one, or whose task options name code (controllers, ``module:Class``
+references, ``.py`` files), unless the user names that world again on the command line or
+passes ``--trust-run`` (docs/security.md).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,6 +25,53 @@ from worlds.spec import World
 
 SCHEMES = ("two-process", "single-process")
 FORMAT = 2
+_CODE = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_][\w.]*$|\.py$")  # module:Class, file.py
+# the world-file keys whose values name code to import or run
+_CODE_KEYS = ("controller", "task", "model", "env", "robot_supervisor")
+
+
+class UntrustedRunError(ValueError):
+    """A run record would import code the user did not name (see check_trust)."""
+
+
+def is_bundled(world: str) -> bool:
+    """Whether ``world`` names a world shipped with zenbots (by name or by its path)."""
+    from worlds.loader import bundled_worlds
+
+    shipped = bundled_worlds()
+    if world in {p.stem for p in shipped}:
+        return True
+    try:
+        return Path(world).resolve() in {p.resolve() for p in shipped}
+    except OSError:
+        return False
+
+
+def world_code(path: str) -> list[str]:
+    """The code a world file names (its controllers, task, models, env classes), read as
+    TOML data only: nothing of it is imported."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+    try:
+        data = tomllib.loads(Path(path).read_text())
+    except (OSError, ValueError) as e:
+        return [f"(unreadable: {e})"]
+    found: list[str] = []
+
+    def walk(node) -> None:
+        if isinstance(node, dict):
+            for k, v in node.items():
+                if k in _CODE_KEYS and isinstance(v, str):
+                    found.append(f"{k} = {v!r}")
+                else:
+                    walk(v)
+        elif isinstance(node, list):
+            for v in node:
+                walk(v)
+    walk(data)
+    return found
 
 
 @dataclass
@@ -90,9 +143,47 @@ class RunSpec:
             raise ValueError(f"{path}: {e}") from None
         return spec
 
+    def check_trust(self, run_dir: Path, world: str | None = None, trust: bool = False,
+                    trusted_env: frozenset[str] = frozenset()) -> None:
+        """Refuse a record that would import code the user did not name: a world outside
+        the bundled set (unless ``world``, given on the command line, names the same
+        file, or replaces it), and task options that name code (unless in
+        ``trusted_env``, given on the command line too). ``trust``: accept it as it is
+        (``--trust-run``)."""
+        if trust:
+            return
+        where = Path(run_dir) / "run.json"
+        problems = []
+        if world is None and not is_bundled(self.world):  # else the user named the world
+            code = world_code(self.world)
+            problems.append(f"'world' is {self.world!r}, a world file outside the bundled "
+                            f"set, which names code: {', '.join(code) or 'none it shows'}")
+        for key, value in self.env.items():
+            if key in trusted_env:
+                continue
+            code = [v for v in _strings(value) if _CODE.search(v)]
+            if key == "controllers" or code:
+                problems.append(f"'env.{key}' names code: {json.dumps(value)[:120]}")
+        if problems:
+            raise UntrustedRunError(
+                f"{where}: refused, a run directory is data, not code: "
+                + "; ".join(problems) + ". If you wrote this run, name its world again "
+                "(--world) or pass --trust-run")
+
     def make_env(self, world: str | None = None, scheme: str | None = None, **kw):
         """The run's env (or the same task in another world or scheme)."""
         return make_env(world or self.world, scheme or self.scheme, **{**self.env, **kw})
+
+
+def _strings(value) -> list[str]:
+    """Every str inside a JSON value."""
+    if isinstance(value, str):
+        return [value]
+    if isinstance(value, dict):
+        return [s for k, v in value.items() for s in (*_strings(k), *_strings(v))]
+    if isinstance(value, list):
+        return [s for v in value for s in _strings(v)]
+    return []
 
 
 def load_agent(run_dir: Path, env, checkpoint: str | Path | None = None):
