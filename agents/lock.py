@@ -6,6 +6,7 @@ leaves a stale lock behind. The file holds the holder's pid, for the error messa
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import os
 from pathlib import Path
@@ -38,5 +39,10 @@ class RunLock:
     def __exit__(self, *exc) -> None:
         if self.fd is not None:
             os.ftruncate(self.fd, 0)
+            folder = self.path.parent
+            if [p.name for p in folder.iterdir()] == [".lock"]:  # a run that wrote nothing
+                self.path.unlink(missing_ok=True)  # (it failed to start) leaves nothing
+                with contextlib.suppress(OSError):  # someone else's file appeared
+                    folder.rmdir()
             os.close(self.fd)  # closing releases the flock
             self.fd = None

@@ -8,7 +8,9 @@ y left, z up, with its origin on the ground under the middle of the wheel axle.
 from __future__ import annotations
 
 import functools
+import hashlib
 import math
+import os
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -120,9 +122,18 @@ def urdf_text(p: EpuckParams = EPUCK) -> str:
 
 @functools.lru_cache(maxsize=4)
 def urdf_path(p: EpuckParams = EPUCK) -> Path:
-    """Write the URDF once per process and return its path."""
-    path = Path(tempfile.mkdtemp(prefix="zenbots-epuck-")) / "epuck.urdf"
-    path.write_text(urdf_text(p), encoding="utf-8")
+    """The generated URDF's path: one file per distinct URDF text, shared by every process
+    of this user (``<tmp>/zenbots-<uid>/epuck-<hash>.urdf``, written atomically), so no
+    process leaves a folder of its own behind."""
+    text = urdf_text(p)
+    folder = Path(tempfile.gettempdir()) / f"zenbots-{os.getuid()}"
+    folder.mkdir(mode=0o700, exist_ok=True)
+    path = folder / f"epuck-{hashlib.sha256(text.encode()).hexdigest()[:16]}.urdf"
+    if not (path.is_file() and path.read_text(encoding="utf-8") == text):
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=".epuck-", suffix=".urdf")
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
     return path
 
 

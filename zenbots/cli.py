@@ -166,6 +166,12 @@ def _task_options(args: argparse.Namespace, recipe: dict) -> dict:
                              f"(its options: {own}); drop --reward and set the task's own "
                              "options in its code or world")
         env["reward"] = args.reward
+    if world.task is not None and takes is not None:  # the task checks its options now,
+        from supervisor_env.registration import ENV_KEYS  # before anything is written
+        from zenbots.runs import task_class
+
+        task_class(world)(**{k: v for k, v in env.items()
+                             if k not in ENV_KEYS and k != "history"})
     return env
 
 

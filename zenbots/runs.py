@@ -222,22 +222,31 @@ def env_class(world: World, scheme: str) -> type:
     return import_ref(ref, f"{scheme} env class")
 
 
-def task_parameters(world: World) -> tuple[str, frozenset[str] | None]:
-    """The name of the world's Task class and the options it takes (None: any, or not a
-    Task), so that options meant for another task are named, not a ``TypeError``."""
-    import inspect
-
+def task_class(world: World):
+    """The world's Task class (None: its task is not a zenbots Task)."""
     import gymnasium
 
     import zenbots  # noqa: F401  (registers the bundled tasks)
-    from supervisor_env.registration import ENV_KEYS
 
     ref = world.task
     if ref in gymnasium.registry:
         ref = gymnasium.spec(ref).kwargs.get("task")
     if ref is None:
+        return None
+    return import_ref(ref, "task class") if isinstance(ref, str) else ref
+
+
+def task_parameters(world: World) -> tuple[str, frozenset[str] | None]:
+    """The name of the world's Task class and the options it takes (None: any, or not a
+    Task), so that options meant for another task are named, not a ``TypeError``."""
+    import inspect
+
+    import zenbots  # noqa: F401  (registers the bundled tasks)
+    from supervisor_env.registration import ENV_KEYS
+
+    cls = task_class(world)
+    if cls is None:
         return str(world.task), None
-    cls = import_ref(ref, "task class") if isinstance(ref, str) else ref
     params = inspect.signature(cls.__init__).parameters.values()
     if any(p.kind is p.VAR_KEYWORD for p in params):
         return cls.__name__, None

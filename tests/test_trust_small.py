@@ -1,0 +1,43 @@
+"""The smaller findings of the second trust round (issue 34), each in its own shape."""
+
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from zenbots.cli import main
+
+
+def test_a_bad_reward_is_refused_before_anything_is_written(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["train", "--world", "nav_fixed_empty", "--reward", "bogus", "--out",
+                 str(out)]) == 2
+    assert "reward='bogus': expected one of" in capsys.readouterr().err
+    assert not out.exists()  # no directory, no .lock
+
+
+def test_a_run_that_fails_to_start_leaves_no_lock(tmp_path):
+    from agents.lock import RunLock
+
+    run = tmp_path / "run"
+    try:
+        with RunLock(run):
+            raise RuntimeError("the env failed to build")
+    except RuntimeError:
+        pass
+    assert not run.exists()
+    run.mkdir()
+    (run / "metrics.jsonl").write_text("")
+    with RunLock(run):
+        pass
+    assert sorted(p.name for p in run.iterdir()) == [".lock", "metrics.jsonl"]  # a real run's
+
+
+def test_processes_leave_no_temporary_urdf_folder():
+    tmp = Path(tempfile.gettempdir())
+    before = set(tmp.glob("zenbots-epuck-*"))
+    code = "from worlds import Simulator, load_world\nSimulator(load_world('nav_fixed_empty'))"
+    for _ in range(3):
+        subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
+                       timeout=60)
+    assert set(tmp.glob("zenbots-epuck-*")) == before
