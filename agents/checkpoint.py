@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import torch
@@ -111,15 +112,28 @@ def clean_stale(run_dir: Path) -> list[Path]:
     return stale
 
 
-def resume_point(run_dir: Path, checkpoint: str | Path | None = None) -> tuple[Path, dict]:
+def resume_point(run_dir: Path, checkpoint: str | Path | None = None,
+                 use: Callable[[dict], None] | None = None) -> tuple[Path, dict]:
     """The checkpoint to resume from and its state: ``checkpoint`` if given, else the
-    latest, else (the latest damaged or missing) the newest older one that loads, with a
-    warning naming what was skipped and why."""
+    latest, else (the latest damaged, missing or not this run's) the newest older one
+    that loads, with a warning naming what was skipped and why. ``use(state)`` loads a
+    state into the trainer; a state it refuses (another run's: other shapes or keys) is
+    skipped as a damaged one is."""
+    def load(path: Path) -> dict:
+        state = load_checkpoint(path)
+        if use is not None:
+            try:
+                use(state)
+            except (RuntimeError, ValueError, KeyError, TypeError, IndexError) as e:
+                first = (str(e).strip().splitlines() or [type(e).__name__])[0][:160]
+                raise ValueError(f"{path}: not this run's checkpoint ({first})") from None
+        return state
+
     if checkpoint is not None:
         path = Path(checkpoint)
         if not path.is_file():
             raise FileNotFoundError(f"--checkpoint {path}: no such file")
-        return path, load_checkpoint(path)
+        return path, load(path)
     problems, tried = [], []
     try:
         tried.append(latest_checkpoint(run_dir))
@@ -129,12 +143,14 @@ def resume_point(run_dir: Path, checkpoint: str | Path | None = None) -> tuple[P
     tried += [p for p in older if p not in tried]
     for path in tried:
         try:
-            state = load_checkpoint(path)
+            state = load(path)
         except ValueError as e:
             problems.append(str(e))
             continue
         if problems:
             print(f"zenbots: resuming from {path}: " + "; ".join(problems), file=sys.stderr)
         return path, state
-    raise FileNotFoundError(f"{run_dir}: no loadable checkpoint"
-                            + (f" ({'; '.join(problems)})" if problems else ""))
+    detail = f" ({'; '.join(problems)})" if problems else ""
+    if tried:  # files there, none of them loads as this run's
+        raise ValueError(f"{run_dir}: no loadable checkpoint{detail}")
+    raise FileNotFoundError(f"{run_dir}: no loadable checkpoint{detail}")

@@ -122,6 +122,7 @@ class Trainer:
         self.step, self.episode, self.ep_return = ck["step"], ck["episode"], ck["ep_return"]
         self.ep_actions = list(ck["ep_actions"])
         self.pending = deque(tuple(p) for p in ck.get("pending", ()))
+        self.recent.clear()
         self.recent.extend(tuple(r) for r in ck["recent"])
         self.last_eval = ck["last_eval"]
         self.best_eval = ck.get("best_eval")
@@ -157,14 +158,16 @@ class Trainer:
         with RunLock(self.run_dir):
             clean_stale(self.run_dir)
             ck = None
-            if resume and (checkpoint is not None or any(
-                    (self.run_dir / "checkpoints").glob("step_*.pt"))):
-                ck = resume_point(self.run_dir, checkpoint)[1]
             self._build()
-            if ck is not None:
-                self._load(ck)
-            if on_ready is not None:
-                on_ready()
+            try:
+                if resume and (checkpoint is not None or any(
+                        (self.run_dir / "checkpoints").glob("step_*.pt"))):
+                    ck = resume_point(self.run_dir, checkpoint, use=self._load)[1]
+                if on_ready is not None:
+                    on_ready()
+            except BaseException:
+                self.close()
+                raise
             return self._run(ck)
 
     def _run(self, ck: dict | None) -> dict:

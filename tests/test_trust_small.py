@@ -41,3 +41,24 @@ def test_processes_leave_no_temporary_urdf_folder():
         subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
                        timeout=60)
     assert set(tmp.glob("zenbots-epuck-*")) == before
+
+
+def test_another_runs_checkpoint_is_skipped_for_the_runs_own(tmp_path, capsys):
+    import json
+    import shutil
+
+    a, b = tmp_path / "a", tmp_path / "b"
+    common = ["--scheme", "single-process", "--steps", "60", "--warmup", "30",
+              "--eval-every", "0", "--checkpoint-every", "30", "--max-episode-steps", "20",
+              "--quiet"]
+    assert main(["train", "--world", "nav_fixed_empty", *common, "--out", str(a)]) == 0
+    assert main(["train", "--world", "lidar_nav", *common, "--out", str(b)]) == 0
+    foreign = a / "checkpoints" / "step_000000090.pt"  # newest by name and by pointer
+    shutil.copy(b / "checkpoints" / "step_000000060.pt", foreign)
+    (a / "checkpoints" / "latest.json").write_text(json.dumps({"file": foreign.name,
+                                                               "step": 90}))
+    capsys.readouterr()
+    assert main(["train", "--resume", str(a), "--steps", "90"]) == 0
+    err = capsys.readouterr().err
+    assert f"resuming from {a / 'checkpoints' / 'step_000000060.pt'}" in err
+    assert f"{foreign}: not this run's checkpoint" in err and "Traceback" not in err
