@@ -6,8 +6,9 @@ secret: it cannot log in as another robot. The supervisor's session accepts only
 users of its world's robots (zenoh's ``transport/auth/usrpwd`` dictionary) and limits
 each one to its own keys (zenoh's ``access_control``): robot ``R`` may publish only
 ``step/R/cmd`` and ``radio/R`` and declare only ``alive/R``, and it is sent only
-``step/R/obs``, the radio and the liveliness tokens. A session without the credentials
-is refused at the handshake; it can neither read nor write anything of the run.
+``step/R/obs``, the others' radio (not its own key's) and the liveliness tokens. A
+session without the credentials is refused at the handshake; it can neither read nor
+write anything of the run.
 """
 
 from __future__ import annotations
@@ -57,12 +58,16 @@ def access_rules(prefix: str, robots: Iterable[str]) -> dict:
              {"id": "liveliness", "permission": "allow", "flows": ["ingress", "egress"],
               "messages": [*_LIVELINESS[1:], "reply"], "key_exprs": [f"{prefix}/alive/**"]},
              {"id": "see tokens", "permission": "allow", "flows": ["egress"],
-              "messages": ["liveliness_token"], "key_exprs": [f"{prefix}/alive/**"]},
-             {"id": "hear radio", "permission": "allow", "flows": ["egress"],
-              "messages": ["put"], "key_exprs": [f"{prefix}/radio/*"]}]
+              "messages": ["liveliness_token"], "key_exprs": [f"{prefix}/alive/**"]}]
+    robots = list(robots)
     subjects, policies = [], []
     for r in robots:
-        own = [f"own {r} in", f"own {r} token", f"own {r} out"]
+        own = [f"own {r} in", f"own {r} token", f"own {r} out", f"hear radio {r}"]
+        # a robot hears the others' radio, not its own key's: what a second session with
+        # its login floods there is not sent back to it
+        rules.append({"id": own[3], "permission": "allow", "flows": ["egress"],
+                      "messages": ["put"], "key_exprs": [
+                          f"{prefix}/radio/{n}" for n in ("supervisor", *robots) if n != r]})
         rules += [{"id": own[0], "permission": "allow", "flows": ["ingress"],
                    "messages": ["put"],
                    "key_exprs": [f"{prefix}/step/{r}/cmd", f"{prefix}/radio/{r}"]},
@@ -72,8 +77,7 @@ def access_rules(prefix: str, robots: Iterable[str]) -> dict:
                    "messages": ["put"], "key_exprs": [f"{prefix}/step/{r}/obs"]}]
         subjects.append({"id": f"robot {r}", "usernames": [robot_user(r)]})
         policies.append({"id": f"robot {r}", "subjects": [f"robot {r}"],
-                         "rules": ["subscribe", "liveliness", "see tokens", "hear radio",
-                                   *own]})
+                         "rules": ["subscribe", "liveliness", "see tokens", *own]})
     return {"enabled": True, "default_permission": "deny", "rules": rules,
             "subjects": subjects, "policies": policies}
 

@@ -1,0 +1,106 @@
+"""Floods on a robot's own keys during a two-process run: a second session with the
+robot's own login publishes garbage (or oversized frames) on one of its keys at a fixed
+rate while the env steps, and the run must end with a named error or carry on with a drop
+count, within its timeout, and never hang.
+
+    .venv/bin/python bench/flood.py [--key cmd|radio|obs|all] [--rate 10000]
+        [--seconds 10] [--size 64] [--runs 1] [--out FILE]
+
+Prints one JSON object per run: what was sent, how the run ended (``carried on`` with the
+env's transport counters, or the error's type and message), and its wall clock.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing as mp
+import os
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+KEYS = {"cmd": "step/EPUCK/cmd", "radio": "radio/EPUCK", "obs": "step/EPUCK/obs"}
+
+
+def flood(cfg, key: str, rate: float, seconds: float, size: int, sent) -> None:
+    """Publish random payloads of ``size`` bytes on ``key`` at ``rate`` per second."""
+    from transport import ZenohBus
+
+    with ZenohBus(cfg) as bus:
+        full = f"{bus.prefix}/{key}"
+        t0 = time.monotonic()
+        n = 0
+        while time.monotonic() - t0 < seconds:
+            ahead = t0 + n / rate - time.monotonic()
+            if ahead > 0:
+                time.sleep(ahead)
+            bus.put(full, os.urandom(size))
+            n += 1
+        sent.value = n
+
+
+def one_run(key: str, rate: float, seconds: float, size: int) -> dict:
+    import numpy as np
+
+    from supervisor_env.registration import make
+    from supervisor_env.tasks import NavigationTask
+    from transport.errors import TransportError
+
+    env = make(NavigationTask, "nav_fixed_empty", "two-process", max_episode_steps=10**9,
+               terminate_on_collision=False)
+    cfg = env.unwrapped.transport
+    sent = mp.get_context("spawn").Value("q", 0)
+    keys = list(KEYS.values()) if key == "all" else [KEYS[key]]
+    flooders = [mp.get_context("spawn").Process(
+        target=flood, args=(cfg.connector("EPUCK"), k, rate, seconds, size, sent))
+        for k in keys]
+    t0 = time.monotonic()
+    steps, outcome = 0, "carried on"
+    try:
+        env.reset(seed=0)
+        for p in flooders:
+            p.start()
+        rng = np.random.default_rng(0)
+        while time.monotonic() - t0 < seconds + 2:
+            env.step(rng.uniform(-1, 1, 2).astype(np.float32))
+            steps += 1
+        stats = env.unwrapped.transport_stats
+    except TransportError as e:
+        outcome, stats = f"{type(e).__name__}: {e}", None
+    finally:
+        env.close()
+        for p in flooders:
+            p.join(seconds + 10)
+            if p.is_alive():
+                p.kill()
+    return {"key": key, "rate": rate, "seconds": seconds, "size": size,
+            "sent": sent.value, "steps": steps, "outcome": outcome, "stats": stats,
+            "wall_s": round(time.monotonic() - t0, 2)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    from zenbots.cli import summary
+
+    p = argparse.ArgumentParser(description=summary(__doc__))
+    p.add_argument("--key", choices=(*KEYS, "all"), default="cmd")
+    p.add_argument("--rate", type=float, default=10_000)
+    p.add_argument("--seconds", type=float, default=10)
+    p.add_argument("--size", type=int, default=64)
+    p.add_argument("--runs", type=int, default=1)
+    p.add_argument("--out")
+    args = p.parse_args(argv)
+    rows = []
+    for _ in range(args.runs):
+        rows.append(one_run(args.key, args.rate, args.seconds, args.size))
+        print(json.dumps(rows[-1]), flush=True)
+    if args.out:
+        Path(args.out).write_text("".join(json.dumps(r) + "\n" for r in rows))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
