@@ -43,7 +43,7 @@ def flood(cfg, key: str, rate: float, seconds: float, size: int, sent) -> None:
         sent.value = n
 
 
-def one_run(key: str, rate: float, seconds: float, size: int) -> dict:
+def one_run(key: str, rate: float, seconds: float, size: int, busy_ms: float = 0.0) -> dict:
     import numpy as np
 
     from supervisor_env.registration import make
@@ -53,11 +53,11 @@ def one_run(key: str, rate: float, seconds: float, size: int) -> dict:
     env = make(NavigationTask, "nav_fixed_empty", "two-process", max_episode_steps=10**9,
                terminate_on_collision=False)
     cfg = env.unwrapped.transport
-    sent = mp.get_context("spawn").Value("q", 0)
     keys = list(KEYS.values()) if key == "all" else [KEYS[key]]
+    sent = [mp.get_context("spawn").Value("q", 0) for _ in keys]
     flooders = [mp.get_context("spawn").Process(
-        target=flood, args=(cfg.connector("EPUCK"), k, rate, seconds, size, sent))
-        for k in keys]
+        target=flood, args=(cfg.connector("EPUCK"), k, rate, seconds, size, n))
+        for k, n in zip(keys, sent, strict=True)]
     t0 = time.monotonic()
     steps, outcome = 0, "carried on"
     try:
@@ -68,6 +68,8 @@ def one_run(key: str, rate: float, seconds: float, size: int) -> dict:
         while time.monotonic() - t0 < seconds + 2:
             env.step(rng.uniform(-1, 1, 2).astype(np.float32))
             steps += 1
+            if busy_ms:  # the learner's update, during which nobody waits on the session
+                time.sleep(busy_ms / 1000)
         stats = env.unwrapped.transport_stats
     except TransportError as e:
         outcome, stats = f"{type(e).__name__}: {e}", None
@@ -77,8 +79,8 @@ def one_run(key: str, rate: float, seconds: float, size: int) -> dict:
             p.join(seconds + 10)
             if p.is_alive():
                 p.kill()
-    return {"key": key, "rate": rate, "seconds": seconds, "size": size,
-            "sent": sent.value, "steps": steps, "outcome": outcome, "stats": stats,
+    return {"key": key, "rate": rate, "seconds": seconds, "size": size, "busy_ms": busy_ms,
+            "sent": sum(n.value for n in sent), "steps": steps, "outcome": outcome, "stats": stats,
             "wall_s": round(time.monotonic() - t0, 2)}
 
 
@@ -91,11 +93,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seconds", type=float, default=10)
     p.add_argument("--size", type=int, default=64)
     p.add_argument("--runs", type=int, default=1)
+    p.add_argument("--busy-ms", type=float, default=5.0, help="the main thread's work per "
+                   "step, as a learner's update (nobody waits on the session meanwhile)")
     p.add_argument("--out")
     args = p.parse_args(argv)
     rows = []
     for _ in range(args.runs):
-        rows.append(one_run(args.key, args.rate, args.seconds, args.size))
+        rows.append(one_run(args.key, args.rate, args.seconds, args.size, args.busy_ms))
         print(json.dumps(rows[-1]), flush=True)
     if args.out:
         Path(args.out).write_text("".join(json.dumps(r) + "\n" for r in rows))

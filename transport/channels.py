@@ -35,6 +35,7 @@ from transport.errors import MalformedMessageError
 from transport.rejects import Rejects
 from transport.waiting import wait_until
 
+MAX_QUEUED_BYTES = 32 << 20  # the payloads a receiver's queue may hold
 log = logging.getLogger("zenbots.transport")
 
 
@@ -237,7 +238,8 @@ class Receiver:
         with self._cond:
             if p.episode < self._episode:
                 return
-            if len(self.queue) >= self.queue_size:
+            while self.queue and (len(self.queue) >= self.queue_size or len(p.payload)
+                                  + sum(len(q.payload) for q in self.queue) > MAX_QUEUED_BYTES):
                 self.queue.popleft()
                 self.dropped += 1
             self.queue.append(p)

@@ -16,6 +16,7 @@ calls it).
 from __future__ import annotations
 
 import atexit
+import logging
 import os
 import threading
 import time
@@ -38,6 +39,9 @@ Callback = Callable[[bytes, str], None]  # (payload, key)
 # A ZENOH_RUNTIME already in the environment wins; the robot processes inherit it.
 ZENOH_RUNTIME = ("(rx: (handover: app), tx: (handover: app), acc: (handover: app), "
                  "net: (handover: app), app: (worker_threads: 1))")
+
+
+DRAIN_S = 0.005  # how often a session's mailbox is emptied while no thread waits on it
 
 
 def _wildcard(key: str) -> str:
@@ -163,6 +167,8 @@ class ZenohBus:
                 f"{self.prefix}/**", zenoh.handlers.FifoChannel(1 << 16))
             self._handles.append(self._mailbox)
             threading.Thread(target=self._tick, name="zenbots-tick", daemon=True).start()
+            threading.Thread(target=self._keep_draining, name="zenbots-drain",
+                             daemon=True).start()
         self._routes[key].append(callback)
         return lambda: self._routes[key].remove(callback)
 
@@ -215,6 +221,24 @@ class ZenohBus:
             if sample is None:
                 return
             self._dispatch(sample)
+
+    def _keep_draining(self) -> None:
+        """While no thread waits (the owner steps physics or learns), deliver what has
+        arrived every DRAIN_S: the mailbox never fills, so zenoh's receiving never blocks
+        on it, and a flood costs the flooded keys' bounded queues their oldest messages
+        instead of stalling the session (whose sends would then block)."""
+        while not self._closed:
+            time.sleep(DRAIN_S)
+            if self._closed or not self._pump.acquire(blocking=False):
+                continue  # a waiting thread receives itself
+            try:
+                self._drain()
+            except Exception:  # a callback's bug: logged, and the session goes on
+                logging.getLogger("zenbots.transport").exception("a delivery failed")
+            finally:
+                self._pump.release()
+                with self._delivered:
+                    self._delivered.notify_all()
 
     def _dispatch(self, sample: zenoh.Sample) -> None:
         key = str(sample.key_expr)

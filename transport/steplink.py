@@ -61,6 +61,7 @@ REPLY_KINDS = ("hello", "step", "reset", "episode", "end")
 PROTOCOL = 2  # the step link's message schema; the hello carries it, a mismatch is named
 MAX_DEPTH = 16  # JSON nesting a step-link message may have (zenbots' own use 4 levels)
 _TOKENS = re.compile(rb'"(?:[^"\\]|\\.)*"|[\[\]{}]')  # strings (skipped) and brackets
+MAX_QUEUED_BYTES = 32 << 20  # what one key's messages may hold while waiting to be read
 MAX_FRAMES = 256  # radio frames one step may carry each way (a receiver's queue size)
 
 
@@ -233,7 +234,10 @@ class _Inbox:
                  check: Callable[[dict, str], dict] | None = None, limit: int = 4096):
         self.bus, self.key, self.required, self.check = bus, key, required, check
         self.items: collections.deque[dict] = collections.deque()
-        self.limit = limit  # a flood cannot grow the queue without bound
+        self.sizes: collections.deque[int] = collections.deque()  # bytes of each item
+        self.limit = limit  # a flood cannot grow the queue without bound: neither in
+        self.byte_limit = MAX_QUEUED_BYTES  # messages nor in bytes
+        self.bytes = 0
         self.rejects = Rejects(log, f"step link {key}")
         self.cond = threading.RLock()  # the queue is shared with the delivering thread
         self.unsubscribe = bus.subscribe(key, self._on)
@@ -255,11 +259,18 @@ class _Inbox:
             self.rejects(e, "bad")
             return
         with self.cond:
-            if len(self.items) >= self.limit:
-                self.rejects(f"{key}: more than {self.limit} messages waiting; dropped the "
-                             "oldest", "full")
-                self.items.popleft()
+            while self.items and (len(self.items) >= self.limit
+                                  or self.bytes + len(data) > self.byte_limit):
+                self.rejects(f"{key}: more than {self.limit} messages or "
+                             f"{self.byte_limit >> 20} MiB waiting; dropped the oldest", "full")
+                self.pop_oldest()
             self.items.append(msg)
+            self.sizes.append(len(data))
+            self.bytes += len(data)
+
+    def pop_oldest(self) -> dict:
+        self.bytes -= self.sizes.popleft()
+        return self.items.popleft()
 
     def take(self, accept: Callable[[dict], bool], timeout: float | None, peer=None,
              what: str = "", hint: str | None = None) -> dict:
@@ -270,7 +281,7 @@ class _Inbox:
         def first() -> dict | None:
             with self.cond:
                 while self.items:
-                    msg = self.items.popleft()
+                    msg = self.pop_oldest()
                     if accept(msg):
                         return msg
             return None
@@ -329,7 +340,7 @@ class ZenohStepClient:
         frames = encode_frames(radio) if radio else None
         with self.inbox.cond:  # notices that came while the controller was elsewhere
             while self.inbox.items:
-                msg = self.inbox.items.popleft()
+                msg = self.inbox.pop_oldest()
                 if self._notice(msg):
                     self._absorb(msg)
                 else:

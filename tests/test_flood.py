@@ -1,0 +1,33 @@
+"""Floods on a robot's own keys (issue 34), from a second session with the robot's own
+login, while a two-process env steps with a busy main thread (as a learner's): 10,000
+garbage messages a second for 10 s on each key, and 1 MiB frames. The run carries on,
+its counters hold the drops, and nothing hangs (bench/flood.py; 10 runs of each in
+docs/results/flood.jsonl)."""
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(120)]
+
+
+@pytest.mark.parametrize("key, rate, size", [("cmd", 10_000, 64), ("radio", 10_000, 64),
+                                             ("obs", 10_000, 64), ("radio", 60, 1_100_000)])
+def test_a_flood_on_a_robots_own_key_costs_the_run_nothing(key, rate, size):
+    import flood
+
+    r = flood.one_run(key, rate, 10, size, busy_ms=5)
+    assert r["sent"] > 0.9 * rate * 10 or size > 1000  # the flood was really sent
+    assert r["outcome"] == "carried on", r
+    assert r["wall_s"] < 20 and r["steps"] > 200  # the env kept stepping, and returned
+    stats = r["stats"]
+    if key == "cmd":
+        assert stats["step_rejected"] >= 0.9 * r["sent"]  # every garbage command counted
+    elif key == "radio":
+        assert stats["radio_rejected"] >= 0.9 * r["sent"]
+    else:  # obs: the robot's login may not publish there; zenoh's access rules drop it
+        assert stats == {"radio_rejected": 0, "radio_dropped": 0, "step_rejected": 0,
+                         "stale": 0}
