@@ -50,7 +50,7 @@ from transport.auth import write_credentials
 from transport.channels import radio_key
 from transport.codec import decode_packet
 from transport.config import EXTERNAL_RUN_ID, reachable, split_endpoint
-from transport.errors import MalformedMessageError, quiet_reactions
+from transport.errors import IntruderError, MalformedMessageError, quiet_reactions
 from transport.liveliness import Peer, Peers, alive_key
 from transport.steplink import ControllerError, ZenohStepServer
 from transport.waiting import wait_until
@@ -129,6 +129,8 @@ class SupervisorEmitterReceiver(SupervisorEnv):
         self.processes: dict[str, ControllerProcess] = {}
         self.bus = None
         self._credential_files: list[Path] = []
+        self._sessions: set[str] | None = None
+        self._session_limit = 0
         launched = launched_transport() if transport is None else None
         self._launched = launched is not None
         if self._launched:
@@ -149,6 +151,10 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                                           self.transport.max_step_ms, self.host.check, hint)
             self.emitter, self.receiver = self.initialize_comms(emitter_name, receiver_name)
             self.bus.token(alive_key(self.bus.prefix, SUPERVISOR))
+            # zenbots' per-run logins are one per robot, so one session per robot: a
+            # further session holds a login twice (a file's own logins may be shared)
+            self._sessions = self.bus.watch_sessions() if self.transport.secret else None
+            self._session_limit = len(refs)
             _UNCLOSED.add(self)
             quiet_reactions()
             self._join(refs, join_timeout)
@@ -302,7 +308,23 @@ class SupervisorEmitterReceiver(SupervisorEnv):
 
     def _round(self, ms: int | None, kind: str) -> None:
         relay = self._relay if self._outbox is not None else None
-        self._guard(self.server.serve, self.host.round, ms, kind, self.host.clock, relay)
+        self._guard(self.server.serve, self._advance_checked, ms, kind, self.host.clock,
+                    relay)
+
+    def _advance_checked(self, commands: dict, ms: int) -> dict:
+        """The world's round, once no second session holds a robot's login: commands
+        that may be an intruder's are never applied."""
+        self._check_sessions()
+        return self.host.round(commands, ms)
+
+    def _check_sessions(self) -> None:
+        if self._sessions is not None and len(self._sessions) > self._session_limit:
+            raise IntruderError(
+                f"run {self.transport.run_id!r}: {len(self._sessions)} sessions hold the "
+                f"logins of its {self._session_limit} robot(s); one login was used twice, "
+                "so a robot's messages could be another session's. The run stops; the "
+                "logins are in the credentials files (0600) and the controllers' "
+                "environments: find who else read them")
         for dev in self._radio.values():
             if isinstance(dev, Emitter):
                 dev.step = self.simulator.steps
@@ -351,6 +373,8 @@ class SupervisorEmitterReceiver(SupervisorEnv):
             while True:
                 p, dropped = self.receiver.take(lambda p: (p.episode, p.step) == now)
                 self.stale += dropped
+                if p is not None:
+                    self._check_sessions()  # not a packet an intruder could have sent
                 if p is None or robot is None or p.sender == robot:
                     return p if p is not None else self._check_reports()
                 held.append(p)

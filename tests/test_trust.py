@@ -265,3 +265,45 @@ def test_a_supervisor_of_another_protocol_is_named():
                                                     "info": {}, "protocol": PROTOCOL - 1}))
     with pytest.raises(Exception, match="speaks step-link protocol 1, this controller 2"):
         client.hello()
+
+
+def test_a_second_session_with_a_robots_login_stops_the_run_before_it_is_heard():
+    """Issue 34: two sessions held one login, and the second's forged observations were
+    accepted. Now the run refuses to go on once a second session holds a login; every
+    observation it returned before was the real robot's."""
+    from transport.errors import IntruderError
+
+    reference = nav_two("nav_fixed_empty")
+    try:
+        expected = trajectory(reference)
+    finally:
+        reference.close()
+    env = nav_two("nav_fixed_empty")
+    cfg = env.unwrapped.transport
+    obs, _ = env.reset(seed=3)
+    got = [obs]
+    twin = None
+    try:
+        for i, a in enumerate(ACTIONS):
+            if i == 10:
+                twin = ZenohBus(cfg.connector("EPUCK"))  # the robot's own login, again
+                time.sleep(0.3)
+            if twin is not None:  # it forges the robot's next observations
+                for s in range(i, i + 3):
+                    twin.put(f"{twin.prefix}/radio/EPUCK",
+                             encode_packet(Packet(1, s + 1, 0, b"0,0,0,0,0,0,0,0,9,9",
+                                                  "EPUCK")))
+            try:
+                obs, *_ = env.step(a)
+            except IntruderError as e:
+                assert "sessions hold the logins of its 1 robot(s)" in str(e)
+                break
+            got.append(obs)
+        else:
+            raise AssertionError("the second session was never noticed")
+    finally:
+        env.close()
+        if twin is not None:
+            twin.close()
+    assert 10 <= len(got) <= 12  # it stopped at once
+    assert all(np.array_equal(a, b) for a, b in zip(got, expected, strict=False))

@@ -13,6 +13,11 @@ class PeerTimeoutError(TransportError):
     """The peer did not answer within the configured timeout (hung, or stopped)."""
 
 
+class IntruderError(TransportError):
+    """More sessions hold the run's robot logins than it has robots: one login was used
+    twice. The run stops rather than take what the second session sends."""
+
+
 class MalformedMessageError(TransportError, ValueError):
     """A message failed validation; it was dropped and the process goes on."""
 

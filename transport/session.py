@@ -280,6 +280,21 @@ class ZenohBus:
         self._handles.append(sub)
         return sub.undeclare
 
+    def watch_sessions(self) -> set[str]:
+        """The ids of the sessions connected to this one, kept up to date by zenoh (a
+        set that its transport events change)."""
+        peers: set[str] = set()
+
+        def on_event(event) -> None:
+            zid = str(event.transport.zid)
+            if event.kind == zenoh.SampleKind.PUT:
+                peers.add(zid)
+            else:
+                peers.discard(zid)
+        self._handles.append(self.session.info.declare_transport_events_listener(
+            on_event, history=True))
+        return peers
+
     def close(self) -> None:
         if self.session is not None:
             with self._ticker:
