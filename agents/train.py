@@ -269,13 +269,14 @@ class Trainer:
         """Log, evaluate, checkpoint and print when the steps since ``prev`` crossed their
         periods."""
         tc, step = self.tc, self.step
-        if self._due(tc.log_every, prev) and self.losses:
-            self.metrics.log("train", step, **{k: float(np.mean(v))
-                                               for k, v in self.losses.items()})
-            self.losses = {}
+        if self._due(tc.log_every, prev):
+            if self.losses:  # none yet during the warm-up
+                self.metrics.log("train", step, **{k: float(np.mean(v))
+                                                   for k, v in self.losses.items()})
+                self.losses = {}
             stats = getattr(self.env.unwrapped, "transport_stats", None)
-            if stats and any(stats.values()):  # messages the transport dropped, if any
-                self.metrics.log("transport", step, **stats)
+            if stats and any(stats.values()):  # messages the transport dropped, if any,
+                self.metrics.log("transport", step, **stats)  # warm-up included
             self.metrics.flush()
         if self._due(tc.eval_every, prev):
             self._evaluate()

@@ -62,3 +62,21 @@ def test_another_runs_checkpoint_is_skipped_for_the_runs_own(tmp_path, capsys):
     err = capsys.readouterr().err
     assert f"resuming from {a / 'checkpoints' / 'step_000000060.pt'}" in err
     assert f"{foreign}: not this run's checkpoint" in err and "Traceback" not in err
+
+
+def test_transport_rows_reach_the_metrics_during_the_warm_up(tmp_path):
+    """Drops during the warm-up (no losses yet) were never logged."""
+    from corridor import SMALL, Corridor
+
+    from agents.metrics import read_metrics
+    from agents.train import TrainConfig, Trainer
+
+    class Dropping(Corridor):
+        transport_stats = {"radio_rejected": 7, "radio_dropped": 0, "step_rejected": 0,
+                           "stale": 0}
+
+    cfg = SMALL.replace(warmup_steps=10_000)  # the whole run is warm-up
+    Trainer(Dropping, tmp_path, cfg, TrainConfig(120, eval_every=0, log_every=40),
+            progress=False).run()
+    rows = [r for r in read_metrics(tmp_path) if r["kind"] == "transport"]
+    assert [r["step"] for r in rows] == [40, 80, 120] and rows[0]["radio_rejected"] == 7
