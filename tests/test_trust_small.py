@@ -80,3 +80,21 @@ def test_transport_rows_reach_the_metrics_during_the_warm_up(tmp_path):
             progress=False).run()
     rows = [r for r in read_metrics(tmp_path) if r["kind"] == "transport"]
     assert [r["step"] for r in rows] == [40, 80, 120] and rows[0]["radio_rejected"] == 7
+
+
+def test_the_zenbots_program_exits_with_its_commands_code_and_its_output_whole(tmp_path):
+    """``zenbots`` ends with os._exit once its command and exit hooks are done (fast:
+    bench/kill_timing.py); its output, exit codes and hooks are a normal exit's."""
+    import json
+
+    run = [sys.executable, "-m", "zenbots"]
+    out = subprocess.run([*run, "worlds", "--json"], capture_output=True, text=True,
+                         timeout=60)
+    assert out.returncode == 0 and len(json.loads(out.stdout)) >= 10  # all of it, flushed
+    assert subprocess.run([*run, "--help"], capture_output=True, timeout=60).returncode == 0
+    bad = subprocess.run([*run, "train", "--steps", "-1"], capture_output=True, text=True,
+                         timeout=60)
+    assert bad.returncode == 2 and "expected a positive integer" in bad.stderr
+    missing = subprocess.run([*run, "eval", "--run", str(tmp_path / "none")],
+                             capture_output=True, text=True, timeout=60)
+    assert missing.returncode == 2 and "no run.json" in missing.stderr

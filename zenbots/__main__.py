@@ -1,4 +1,4 @@
 # the package's __init__ has taken the working directory off the path (see there)
-from zenbots.cli import main
+from zenbots.cli import entry
 
-raise SystemExit(main())
+entry()

@@ -597,6 +597,31 @@ def main(argv: list[str] | None = None) -> int:
         return _main(sys.argv[1:] if argv is None else argv)
 
 
+def entry() -> None:
+    """The ``zenbots`` program: :func:`main`, then a prompt exit. Once the command is done
+    (its files written and closed, its sessions closed, the exit hooks run), the process
+    ends without tearing down every loaded module: PyTorch's teardown alone took 2 s on
+    a loaded 2-core machine, which a user (or a scheduler) waited for after a run's
+    error had already been printed."""
+    import atexit
+
+    try:
+        code = main()
+    except SystemExit as e:  # argparse's --help and usage errors
+        code = e.code if isinstance(e.code, int) else (0 if e.code is None else 2)
+        if e.code is not None and not isinstance(e.code, int):
+            print(e.code, file=sys.stderr)
+    import threading
+
+    with contextlib.suppress(Exception):  # what a normal exit runs first: non-daemon
+        threading._shutdown()  # threads joined, threading's exit hooks (unclosed envs)
+    atexit._run_exitfuncs()  # then the session and file hooks
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    os._exit(code)
+
+
 def _main(argv: list[str]) -> int:
     own = OWN_PARSERS.get(argv[0]) if argv else None
     if own is not None:  # a command with a parser of its own (many options)
