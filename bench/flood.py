@@ -1,10 +1,14 @@
-"""Floods on a robot's own keys during a two-process run: a second session with the
-robot's own login publishes garbage (or oversized frames) on one of its keys at a fixed
-rate while the env steps, and the run must end with a named error or carry on with a drop
-count, within its timeout, and never hang.
+"""Floods on a robot's own keys during a two-process run: a second session publishes
+garbage (or oversized frames) on one of the robot's keys at a fixed rate while the env
+steps, and the run must end with a named error or carry on with a drop count, within its
+timeout, and never hang.
+
+With the per-run logins (``--auth``) the second session holds the robot's login, and
+the run stops at once with IntruderError (one session per login). Without them (the
+default here) the run admits it, so the flood reaches the transport and measures it.
 
     .venv/bin/python bench/flood.py [--key cmd|radio|obs|all] [--rate 10000]
-        [--seconds 10] [--size 64] [--runs 1] [--out FILE]
+        [--seconds 10] [--size 64] [--runs 1] [--busy-ms 5] [--auth] [--out FILE]
 
 Prints one JSON object per run: what was sent, how the run ended (``carried on`` with the
 env's transport counters, or the error's type and message), and its wall clock.
@@ -43,15 +47,17 @@ def flood(cfg, key: str, rate: float, seconds: float, size: int, sent) -> None:
         sent.value = n
 
 
-def one_run(key: str, rate: float, seconds: float, size: int, busy_ms: float = 0.0) -> dict:
+def one_run(key: str, rate: float, seconds: float, size: int, busy_ms: float = 0.0,
+            auth: bool = False) -> dict:
     import numpy as np
 
     from supervisor_env.registration import make
     from supervisor_env.tasks import NavigationTask
+    from transport import TransportConfig
     from transport.errors import TransportError
 
     env = make(NavigationTask, "nav_fixed_empty", "two-process", max_episode_steps=10**9,
-               terminate_on_collision=False)
+               terminate_on_collision=False, transport=TransportConfig.listener(auth=auth))
     cfg = env.unwrapped.transport
     keys = list(KEYS.values()) if key == "all" else [KEYS[key]]
     sent = [mp.get_context("spawn").Value("q", 0) for _ in keys]
@@ -80,6 +86,7 @@ def one_run(key: str, rate: float, seconds: float, size: int, busy_ms: float = 0
             if p.is_alive():
                 p.kill()
     return {"key": key, "rate": rate, "seconds": seconds, "size": size, "busy_ms": busy_ms,
+            "auth": auth,
             "sent": sum(n.value for n in sent), "steps": steps, "outcome": outcome, "stats": stats,
             "wall_s": round(time.monotonic() - t0, 2)}
 
@@ -95,11 +102,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--runs", type=int, default=1)
     p.add_argument("--busy-ms", type=float, default=5.0, help="the main thread's work per "
                    "step, as a learner's update (nobody waits on the session meanwhile)")
+    p.add_argument("--auth", action="store_true", help="the per-run logins: the flooder "
+                   "holds the robot's (the run then stops: one session per login)")
     p.add_argument("--out")
     args = p.parse_args(argv)
     rows = []
     for _ in range(args.runs):
-        rows.append(one_run(args.key, args.rate, args.seconds, args.size, args.busy_ms))
+        rows.append(one_run(args.key, args.rate, args.seconds, args.size, args.busy_ms,
+                            args.auth))
         print(json.dumps(rows[-1]), flush=True)
     if args.out:
         Path(args.out).write_text("".join(json.dumps(r) + "\n" for r in rows))

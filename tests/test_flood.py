@@ -1,8 +1,9 @@
-"""Floods on a robot's own keys (issue 34), from a second session with the robot's own
-login, while a two-process env steps with a busy main thread (as a learner's): 10,000
-garbage messages a second for 10 s on each key, and 1 MiB frames. The run carries on,
-its counters hold the drops, and nothing hangs (bench/flood.py; 10 runs of each in
-docs/results/flood.jsonl)."""
+"""Floods on a robot's keys (issue 34) from a second session, while a two-process env
+steps with a busy main thread (as a learner's): 10,000 garbage messages a second for
+10 s on each key, and 1 MiB frames. Admitted (authentication off, so that the flood
+reaches the transport), the run carries on with its drops counted and nothing hangs;
+with the robot's own login, the run stops at once with IntruderError (bench/flood.py;
+10 runs of each in docs/results/flood.jsonl)."""
 
 import sys
 from pathlib import Path
@@ -31,3 +32,11 @@ def test_a_flood_on_a_robots_own_key_costs_the_run_nothing(key, rate, size):
     else:  # obs: the robot's login may not publish there; zenoh's access rules drop it
         assert stats == {"radio_rejected": 0, "radio_dropped": 0, "step_rejected": 0,
                          "stale": 0}
+
+
+def test_a_flood_from_a_second_session_with_the_robots_login_stops_the_run_named():
+    import flood
+
+    r = flood.one_run("radio", 10_000, 5, 64, busy_ms=5, auth=True)
+    assert r["outcome"].startswith("IntruderError: run "), r
+    assert "one login was used twice" in r["outcome"] and r["wall_s"] < 15
