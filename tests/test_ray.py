@@ -14,9 +14,16 @@ KW = {"world": "nav_all_random", "scheme": "two-process", "max_episode_steps": 3
 
 @pytest.fixture(scope="module")
 def cluster():
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    import signal
+
+    from zenbots.ray_envs import init_ray
+
+    before = signal.getsignal(signal.SIGTERM)
+    init_ray(num_cpus=2)
+    assert signal.getsignal(signal.SIGTERM) is before  # Ray's handler stays out of pytest
     yield
     ray.shutdown()
+    assert signal.getsignal(signal.SIGTERM) is before
 
 
 def test_envs_on_ray_workers_step_as_on_one_machine(cluster):

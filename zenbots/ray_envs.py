@@ -31,6 +31,24 @@ from gymnasium.vector.utils import batch_space, concatenate, create_empty_array
 from transport.errors import PeerDiedError
 
 
+def init_ray(**kw) -> None:
+    """``ray.init`` (no dashboard, no worker logs on the driver, plus ``kw``) that keeps
+    this process's SIGTERM and SIGINT handlers: Ray's own would turn a ``kill`` of
+    ``zenbots train`` into ``SystemExit`` instead of the interrupt that saves its
+    checkpoint (and, in a test process, end the whole test session)."""
+    import contextlib
+    import signal
+
+    import ray
+
+    saved = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGINT)}
+    ray.init(include_dashboard=False, log_to_driver=False, **kw)
+    for sig, handler in saved.items():
+        if handler is not None:
+            with contextlib.suppress(ValueError):  # not the main thread: Ray set none
+                signal.signal(sig, handler)
+
+
 class WorkerLostError(PeerDiedError):
     """A Ray worker holding some of the envs is gone."""
 
@@ -89,7 +107,7 @@ class RayVecEnv(gym.vector.VectorEnv):
             raise ValueError(f"num_workers={num_workers!r}: expected an int in [1, num_envs="
                              f"{num_envs}]")
         if not ray.is_initialized():
-            ray.init(include_dashboard=False, log_to_driver=False)
+            init_ray()
         self._ray = ray
         self.num_envs = num_envs
         share = [num_envs // num_workers + (w < num_envs % num_workers)
