@@ -146,9 +146,11 @@ class SupervisorEmitterReceiver(SupervisorEnv):
                 "in the zero-delay lockstep a supervisor emits before it steps (deepbots' "
                 "step-then-emit order needs stepping='webots', which zenbots.deepbots' "
                 "classes have)")
+            basic = int(self.simulator.getBasicTimeStep())  # a robot's step: the world's
+            longest = min(self.transport.max_step_ms,  # control step, unless it allows more
+                          self.world.simulation.max_step_ms or basic)
             self.server = ZenohStepServer(self.bus, list(refs), self.transport.timeout_s,
-                                          self.peers, int(self.simulator.getBasicTimeStep()),
-                                          self.transport.max_step_ms, self.host.check, hint)
+                                          self.peers, basic, longest, self.host.check, hint)
             self.emitter, self.receiver = self.initialize_comms(emitter_name, receiver_name)
             self.bus.token(alive_key(self.bus.prefix, SUPERVISOR))
             # zenbots' per-run logins are one per robot, so one session per robot: a

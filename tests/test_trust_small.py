@@ -5,6 +5,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+import pytest
+
 from zenbots.cli import main
 
 
@@ -98,3 +100,55 @@ def test_the_zenbots_program_exits_with_its_commands_code_and_its_output_whole(t
     missing = subprocess.run([*run, "eval", "--run", str(tmp_path / "none")],
                              capture_output=True, text=True, timeout=60)
     assert missing.returncode == 2 and "no run.json" in missing.stderr
+
+
+def test_a_robots_step_is_bounded_by_the_worlds_control_step():
+    """A robot's own key asked for ms=9,984 (under the 10 s cap) and changed the
+    trajectory: a step is now at most the world's basic step, unless the world allows
+    more."""
+    import pytest
+
+    from transport.errors import MalformedMessageError
+    from transport.steplink import check_command
+
+    cmd = {"e": 0, "s": 1, "ms": 9984, "cmd": {}}
+    with pytest.raises(MalformedMessageError, match=r"ms=9984 is longer than the world "
+                                                    r"allows \(32 ms"):
+        check_command(dict(cmd), "k", 32, 32)
+    assert check_command({**cmd, "ms": 64}, "k", 32, 64)["ms"] == 64
+
+
+def test_a_world_that_allows_longer_steps_serves_them(tmp_path):
+    import shutil
+
+    import numpy as np
+
+    from supervisor_env import make
+    from worlds import WorldError, load_world
+
+    folder = tmp_path / "r"
+    shutil.copytree(Path(__file__).resolve().parents[1] / "examples" / "my_robot", folder)
+    ctl = (folder / "controller.py").read_text()
+    (folder / "controller.py").write_text(ctl.replace("super().__init__()",
+                                                      "super().__init__(timestep=64)"))
+    world = (folder / "world.toml").read_text()
+    (folder / "world.toml").write_text(world.replace(
+        'name = "my_world"', 'name = "my_world"\n\n[simulation]\nmax_step_ms = 64'))
+    assert load_world(folder / "world.toml").simulation.max_step_ms == 64
+    sys.modules.pop("task", None)
+    sys.path.insert(0, str(folder))
+    try:
+        env = make("task:MyTask", folder / "world.toml", scheme="two-process")
+        try:
+            env.reset(seed=0)
+            env.step(np.zeros(2, np.float32))
+            assert env.unwrapped.simulator.steps == 2  # one 64 ms step: two basic steps
+        finally:
+            env.close()
+    finally:
+        sys.path.remove(str(folder))
+        sys.modules.pop("task", None)
+    (folder / "world.toml").write_text(world.replace(
+        'name = "my_world"', 'name = "my_world"\n\n[simulation]\nmax_step_ms = 50'))
+    with pytest.raises(WorldError, match="max_step_ms: 50 is not a multiple"):
+        load_world(folder / "world.toml")

@@ -120,6 +120,11 @@ def check_command(msg: dict, where: str, basic_ms: int | None = None,
         if not isinstance(msg["error"], str):
             raise MalformedMessageError(f"message on {where}: error must be a str")
         return msg
+    ms = msg.get("ms")
+    if max_ms and type(ms) is int and ms > max_ms:
+        raise MalformedMessageError(f"message on {where}: ms={ms} is longer than the "
+                                    f"world allows ({max_ms} ms; a world file's [simulation] "
+                                    "max_step_ms allows more)")
     ms = _int(msg, "ms", where, 1, max_ms or MAX_SEQ)
     if basic_ms and ms % basic_ms:
         raise MalformedMessageError(f"message on {where}: ms={ms} is not a multiple of the "

@@ -44,14 +44,20 @@ SHAPES = ("box", "cylinder")
 def _simulation(t: _Table | None) -> Simulation:
     if t is None:
         return Simulation()
-    t.check_keys(("basic_time_step_ms", "physics_step_ms", "gravity"))
+    t.check_keys(("basic_time_step_ms", "physics_step_ms", "gravity", "max_step_ms"))
     d = Simulation()  # the defaults live in worlds.spec only
     basic = t.integer("basic_time_step_ms", d.basic_time_step_ms, lo=1)
     phys = t.integer("physics_step_ms", d.physics_step_ms, lo=1)
     if basic % phys:
         t.fail("physics_step_ms", f"{phys} does not divide basic_time_step_ms={basic}",
                "a divisor of basic_time_step_ms (e.g. 4 for 32)")
-    return Simulation(basic, phys, t.number("gravity", d.gravity))
+    longest = None
+    if t.raw("max_step_ms", None) is not None:
+        longest = t.integer("max_step_ms", lo=basic)
+        if longest % basic:
+            t.fail("max_step_ms", f"{longest} is not a multiple of basic_time_step_ms={basic}",
+                   "a multiple of the basic time step")
+    return Simulation(basic, phys, t.number("gravity", d.gravity), longest)
 
 
 def _arena(t: _Table | None) -> Arena:

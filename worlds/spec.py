@@ -21,6 +21,7 @@ class Simulation:
     basic_time_step_ms: int = 32
     physics_step_ms: int = 4
     gravity: float = -9.81
+    max_step_ms: int | None = None  # the longest step a robot may ask for; None: the basic
 
     @property
     def substeps(self) -> int:
