@@ -31,6 +31,7 @@ nav:
       - results/detours.md
       - results/urdf_robots.md
       - results/own_robot.md
+      - results/trust.md
       - results/deepbots_tutorials.md
       - results/deepworlds.md
       - results/slam.md
