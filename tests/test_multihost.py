@@ -15,17 +15,15 @@ from transport import PeerTimeoutError, TransportConfig
 from transport.config import free_loopback_port
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "zenoh"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 SPAWN = mp.get_context("spawn")
 
 
 def render(name: str, tmp: Path, **subs) -> Path:
     """A docs config with its placeholders filled in for this machine."""
-    text = (DOCS / name).read_text()
-    for old, new in subs.items():
-        text = text.replace(old, new)
-    out = tmp / name
-    out.write_text(text)
-    return out
+    import netns_train
+
+    return netns_train.render(name, tmp, subs)
 
 
 def robot_cli(run_id: str, config: Path, timeout: float = 30) -> subprocess.Popen:

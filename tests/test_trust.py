@@ -33,6 +33,15 @@ def trajectory(env, forge=None) -> list[np.ndarray]:
     return out
 
 
+def undisturbed() -> list[np.ndarray]:
+    """The reference trajectory: the same run with nobody else on the wire."""
+    env = nav_two("nav_fixed_empty")
+    try:
+        return trajectory(env)
+    finally:
+        env.close()
+
+
 def junk(rng: random.Random, prefix: str, i: int) -> tuple[str, bytes]:
     """A hostile message for a key of the run: forged but well-formed, or garbage."""
     keys = [f"{prefix}/radio/supervisor", f"{prefix}/radio/EPUCK", f"{prefix}/step/EPUCK/cmd",
@@ -52,11 +61,7 @@ def junk(rng: random.Random, prefix: str, i: int) -> tuple[str, bytes]:
 
 
 def test_an_outsider_without_credentials_reads_and_changes_nothing():
-    reference = nav_two("nav_fixed_empty")
-    try:
-        expected = trajectory(reference)
-    finally:
-        reference.close()
+    expected = undisturbed()
     env = nav_two("nav_fixed_empty")
     cfg = env.unwrapped.transport
     assert cfg.secret is not None  # authenticated by default
@@ -273,11 +278,7 @@ def test_a_second_session_with_a_robots_login_stops_the_run_before_it_is_heard()
     observation it returned before was the real robot's."""
     from transport.errors import IntruderError
 
-    reference = nav_two("nav_fixed_empty")
-    try:
-        expected = trajectory(reference)
-    finally:
-        reference.close()
+    expected = undisturbed()
     env = nav_two("nav_fixed_empty")
     cfg = env.unwrapped.transport
     obs, _ = env.reset(seed=3)
