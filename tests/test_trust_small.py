@@ -152,3 +152,40 @@ def test_a_world_that_allows_longer_steps_serves_them(tmp_path):
         'name = "my_world"', 'name = "my_world"\n\n[simulation]\nmax_step_ms = 50'))
     with pytest.raises(WorldError, match="max_step_ms: 50 is not a multiple"):
         load_world(folder / "world.toml")
+
+
+def test_queue_limits_and_the_send_deadline_are_settings():
+    """A key's queue keeps at most TransportConfig.queue_messages messages and
+    queue_bytes bytes, dropping the oldest and counting; a blocked send waits at most
+    send_deadline_s (zenoh's wait_before_close)."""
+    import json
+
+    from transport import Receiver, TransportConfig
+    from transport.codec import Packet, encode_packet
+    from transport.session import LocalBus
+    from transport.steplink import _Inbox, encode_message
+
+    bus = LocalBus("zenbots/q")
+    bus.config = TransportConfig(queue_messages=3, queue_bytes=200)
+    inbox = _Inbox(bus, "zenbots/q/k", ("e", "s"))
+    for s in range(1, 6):
+        bus.put("zenbots/q/k", encode_message({"e": 0, "s": s}))
+    assert [m["s"] for m in inbox.items] == [3, 4, 5] and inbox.rejected == 2
+    bus.put("zenbots/q/k", encode_message({"e": 0, "s": 6, "pad": "x" * 160}))
+    assert [m["s"] for m in inbox.items] == [5, 6]  # 3 messages, then 200 bytes, at most
+    assert inbox.bytes <= 200 and inbox.rejected == 4
+
+    rx = Receiver(bus, node="supervisor")
+    rx.enable(32)
+    for i in range(3):
+        bus.put("zenbots/q/radio/R", encode_packet(Packet(0, i, 0, b"y" * 90, "R")))
+    assert rx.getQueueLength() == 2 and rx.dropped == 1  # 3 x 90 bytes > 200
+
+    cfg = TransportConfig.listener(send_deadline_s=1.5)
+    zcfg, cleanup = cfg.zenoh_config(["R"])
+    for p in cleanup:
+        p.unlink()
+    block = json.loads(zcfg.get_json("transport/link/tx/queue/congestion_control/block"))
+    assert block["wait_before_close"] == 1_500_000
+    with pytest.raises(ValueError, match="queue_bytes=0: expected an int >= 1"):
+        TransportConfig(queue_bytes=0)

@@ -87,6 +87,8 @@ class Receiver:
         self.key = f"{bus.prefix}/radio/*"
         self.queue: collections.deque[Packet] = collections.deque()
         self.queue_size = queue_size
+        self.queue_bytes = getattr(getattr(bus, "config", None), "queue_bytes",
+                                   MAX_QUEUED_BYTES)  # the session's setting, if it has one
         self.dropped = 0
         self.rejects = Rejects(log, f"receiver {name!r}" + (f" of {node!r}" if node else ""))
         self._episode = 0
@@ -239,7 +241,7 @@ class Receiver:
             if p.episode < self._episode:
                 return
             while self.queue and (len(self.queue) >= self.queue_size or len(p.payload)
-                                  + sum(len(q.payload) for q in self.queue) > MAX_QUEUED_BYTES):
+                                  + sum(len(q.payload) for q in self.queue) > self.queue_bytes):
                 self.queue.popleft()
                 self.dropped += 1
             self.queue.append(p)

@@ -130,9 +130,25 @@ class TransportConfig:
     timeout_s: float = 10.0  # how long a wait may last before PeerTimeoutError
     max_step_ms: int = 10_000  # the longest step a controller may ask for
     express: bool = False  # zenoh's express puts: sent at once, never batched
+    # what one key's messages may hold while they wait to be read (more: the oldest are
+    # dropped and counted), and how long a send may block on a peer that does not read
+    # before zenoh closes the link to it
+    queue_messages: int = 4096
+    queue_bytes: int = 32 << 20
+    send_deadline_s: float = 5.0
     secret: str | None = field(default=None, repr=False)  # a listener's: it admits robots
     user: str | None = None  # a connector's login (its robot's)
     password: str | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        for name in ("queue_messages", "queue_bytes"):
+            v = getattr(self, name)
+            if not (type(v) is int and v >= 1):
+                raise ValueError(f"TransportConfig.{name}={v!r}: expected an int >= 1")
+        for name in ("timeout_s", "send_deadline_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and 0 < v < float("inf")):
+                raise ValueError(f"TransportConfig.{name}={v!r}: expected seconds > 0")
 
     @classmethod
     def listener(cls, run_id: str | None = None, auth: bool = True,
@@ -218,6 +234,10 @@ class TransportConfig:
         # after timeout_s, a dead one (its connection closed) at once.
         lease_ms = int(max(10.0, 3 * self.timeout_s) * 1000)
         cfg.insert_json5("transport/link/tx/lease", str(lease_ms))
+        # a send that blocks (BLOCK congestion control) on a peer that does not read waits
+        # this long, then zenoh closes the link to that peer: no send blocks forever
+        cfg.insert_json5("transport/link/tx/queue/congestion_control/block/wait_before_close",
+                         str(int(self.send_deadline_s * 1e6)))
         if self.listen or self.connect or not path:  # a connector listens only if told
             cfg.insert_json5("listen/endpoints", json.dumps(list(self.listen)))
         if self.connect or not path:

@@ -240,8 +240,9 @@ class _Inbox:
         self.bus, self.key, self.required, self.check = bus, key, required, check
         self.items: collections.deque[dict] = collections.deque()
         self.sizes: collections.deque[int] = collections.deque()  # bytes of each item
-        self.limit = limit  # a flood cannot grow the queue without bound: neither in
-        self.byte_limit = MAX_QUEUED_BYTES  # messages nor in bytes
+        config = getattr(bus, "config", None)  # a ZenohBus's TransportConfig sets both
+        self.limit = getattr(config, "queue_messages", limit)  # a flood cannot grow the
+        self.byte_limit = getattr(config, "queue_bytes", MAX_QUEUED_BYTES)  # queue unbounded
         self.bytes = 0
         self.rejects = Rejects(log, f"step link {key}")
         self.cond = threading.RLock()  # the queue is shared with the delivering thread
@@ -267,7 +268,7 @@ class _Inbox:
             while self.items and (len(self.items) >= self.limit
                                   or self.bytes + len(data) > self.byte_limit):
                 self.rejects(f"{key}: more than {self.limit} messages or "
-                             f"{self.byte_limit >> 20} MiB waiting; dropped the oldest", "full")
+                             f"{self.byte_limit:,} bytes waiting; dropped the oldest", "full")
                 self.pop_oldest()
             self.items.append(msg)
             self.sizes.append(len(data))
