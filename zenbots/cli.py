@@ -14,6 +14,7 @@ from pathlib import Path
 from transport.auth import read_credentials
 from transport.errors import TransportError
 from worlds import WorldError, bundled_worlds, load_world
+from zenbots.hosts import add_host_flags, host_options, serves_hosts
 
 
 def _cmd_worlds(args: argparse.Namespace) -> int:
@@ -90,50 +91,6 @@ def _cmd_run(args: argparse.Namespace) -> int:
     ns, passed = own.parse_known_args(args.args[:cut])
     return run_world(args.world, passed + args.args[cut + 1:], ns.timeout,
                      listen=ns.listen, config=ns.config)
-
-
-def _add_host_flags(p: argparse.ArgumentParser, external: bool = True) -> None:
-    """The flags that serve robots on other hosts (docs/another-host.md)."""
-    p.add_argument("--listen", metavar="ENDPOINT", help="zenoh endpoint the supervisor "
-                   "listens on, e.g. tls/0.0.0.0:7447 (port 0: a free one); default: the "
-                   "--config file's, else a loopback port")
-    p.add_argument("--config", metavar="FILE", help="the supervisor's zenoh json5 file "
-                   "(TLS, logins, routers; default: $ZENOH_CONFIG); see docs/zenoh/")
-    if external:
-        p.add_argument("--external", action="store_true", help="every robot waits for "
-                       "`zenbots robot` to join it (default: the world file's external)")
-
-
-def _serves_hosts(args: argparse.Namespace, world) -> bool:
-    """Whether the run serves robots beyond its own children: flags, ZENOH_CONFIG or an
-    external robot in the world."""
-    return bool(args.listen or args.config or os.environ.get("ZENOH_CONFIG")
-                or getattr(args, "external", False) or any(r.external for r in world.robots))
-
-
-def _host_options(args: argparse.Namespace, scheme: str):
-    """A function giving the env options that serve robots on other hosts (a fresh
-    listener each call), or None when the command has none of those flags."""
-    from transport import TransportConfig
-    from transport.config import file_config, split_endpoint
-
-    if not (args.listen or args.config or getattr(args, "external", False)):
-        return None
-    if scheme != "two-process":
-        raise ValueError("--listen, --config and --external serve the robots of the "
-                         "two-process scheme; drop --scheme single-process")
-    if args.listen:
-        split_endpoint(args.listen)  # a malformed endpoint fails before anything starts
-    if args.config:
-        file_config(args.config)
-
-    def options() -> dict:
-        opts = {"transport": TransportConfig.listener(endpoint=args.listen,
-                                                      config_file=args.config)}
-        if getattr(args, "external", False):
-            opts["external"] = True
-        return opts
-    return options
 
 
 def _task_options(args: argparse.Namespace, recipe: dict) -> dict:
@@ -268,8 +225,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
                                recipe=args.recipe)
         load_world(spec.world)  # fail on a bad world before anything is written
     tc = spec.train_config()  # every setting checked before anything is written
-    hosts = _host_options(args, spec.scheme)
-    remote = spec.scheme == "two-process" and _serves_hosts(args, load_world(spec.world))
+    hosts = host_options(args, spec.scheme)
+    remote = spec.scheme == "two-process" and serves_hosts(args, load_world(spec.world))
     if remote and tc.num_envs > 1:
         raise ValueError(f"--envs {tc.num_envs}: a run that serves robots on other hosts "
                          "trains one env; drop --envs")
@@ -327,7 +284,7 @@ def _cmd_eval(args: argparse.Namespace) -> int:
     spec = RunSpec.load(Path(args.run))
     spec.check_trust(Path(args.run), args.world, args.trust_run)
     extra = {"max_episode_steps": args.max_episode_steps} if args.max_episode_steps else {}
-    hosts = _host_options(args, args.scheme or spec.scheme)
+    hosts = host_options(args, args.scheme or spec.scheme)
     env = spec.make_env(args.world, args.scheme, **extra, **(hosts() if hosts else {}))
     try:
         agent, path, step = load_agent(Path(args.run), env, args.checkpoint)
@@ -468,7 +425,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "(the supervisor's too) as its own program")
     u.add_argument("world", help="bundled world name or path")
     u.add_argument("--timeout", type=_positive_float, help="stop the run after this many s")
-    _add_host_flags(u, external=False)
+    add_host_flags(u, external=False)
     u.add_argument("args", nargs=argparse.REMAINDER,
                    help="arguments of the supervisor's controller (after --; zenbots run's "
                         "own options may come before or after the world)")
@@ -506,7 +463,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--reward", help="the task's reward preset (e.g. seed, progress)")
     t.add_argument("--warmup", type=_count, help="random steps before learning (preset's)")
     t.add_argument("--quiet", action="store_true", help="no progress line")
-    _add_host_flags(t)
+    add_host_flags(t)
     t.set_defaults(func=_cmd_train)
 
     e = sub.add_parser("eval", help="evaluate a run's policy without noise on fresh seeds")
@@ -522,7 +479,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "the best periodic evaluation (default: the latest)")
     e.add_argument("--json", action="store_true")
     e.add_argument("--trust-run", action="store_true", help=TRUST_HELP)
-    _add_host_flags(e)
+    add_host_flags(e)
     e.set_defaults(func=_cmd_eval)
 
     g = sub.add_parser("render", help="a GIF of one evaluation episode, top view")
