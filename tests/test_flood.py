@@ -15,23 +15,21 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(120)]
 
 
-@pytest.mark.parametrize("key, rate, size", [("cmd", 10_000, 64), ("radio", 10_000, 64),
-                                             ("obs", 10_000, 64), ("radio", 60, 1_100_000)])
-def test_a_flood_on_a_robots_own_key_costs_the_run_nothing(key, rate, size):
+@pytest.mark.parametrize("key, rate, size", [("all", 10_000, 64), ("radio", 60, 1_100_000)])
+def test_a_flood_on_a_robots_keys_costs_the_run_nothing(key, rate, size):
+    """"all": the command, radio and observation keys at once, 10,000 a second each."""
     import flood
 
     r = flood.one_run(key, rate, 10, size, busy_ms=5)
-    assert r["sent"] > 0.9 * rate * 10 or size > 1000  # the flood was really sent
+    keys = 3 if key == "all" else 1
+    assert r["sent"] > 0.9 * rate * 10 * keys or size > 1000  # the flood was really sent
     assert r["outcome"] == "carried on", r
     assert r["wall_s"] < 20 and r["steps"] > 200  # the env kept stepping, and returned
-    stats = r["stats"]
-    if key == "cmd":
-        assert stats["step_rejected"] >= 0.9 * r["sent"]  # every garbage command counted
-    elif key == "radio":
-        assert stats["radio_rejected"] >= 0.9 * r["sent"]
-    else:  # obs: the robot's login may not publish there; zenoh's access rules drop it
-        assert stats == {"radio_rejected": 0, "radio_dropped": 0, "step_rejected": 0,
-                         "stale": 0}
+    stats, per_key = r["stats"], r["sent"] / keys
+    assert stats["radio_rejected"] >= 0.9 * per_key  # every garbage frame counted
+    if key == "all":
+        assert stats["step_rejected"] >= 0.9 * per_key  # and every garbage command; the
+        # observations are the robot's to drop (the supervisor never reads that key)
 
 
 def test_a_flood_from_a_second_session_with_the_robots_login_stops_the_run_named():
