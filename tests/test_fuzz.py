@@ -67,9 +67,8 @@ def test_any_json_message_is_checked_or_rejected(msg):
 
 
 @FAST
-@given(st.integers(min_value=1, max_value=5000), st.sampled_from("[{"),
-       st.sampled_from([b"", b'"x":', b"1,"]))
-def test_nesting_bombs_are_rejected_before_parsing(depth, opener, filler):
+@given(st.integers(min_value=1, max_value=5000), st.sampled_from("[{"))
+def test_nesting_bombs_are_rejected_before_parsing(depth, opener):
     closer = {"[": "]", "{": "}"}[opener]
     body = (opener * depth + closer * depth).encode()
     data = b'{"e":0,"s":1,"a":' + body + b"}"

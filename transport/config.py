@@ -178,10 +178,10 @@ class TransportConfig:
         path = self.config_file or os.environ.get("ZENOH_CONFIG")
         if not path:
             return ()
-        value = json.loads(file_config(path).get_json("listen/endpoints"))
+        file = file_config(path)
+        value = json.loads(file.get_json("listen/endpoints"))
         if isinstance(value, dict):  # zenoh's per-mode defaults
-            mode = json.loads(file_config(path).get_json("mode")) or "peer"
-            value = value.get(mode, [])
+            value = value.get(json.loads(file.get_json("mode")) or "peer", [])
         return tuple(value or ())
 
     def connector(self, robot: str | None = None, remote: bool = False) -> TransportConfig:

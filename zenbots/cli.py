@@ -93,18 +93,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
                      listen=ns.listen, config=ns.config)
 
 
-def _task_options(args: argparse.Namespace, recipe: dict) -> dict:
+def _task_options(args: argparse.Namespace, recipe: dict, world) -> dict:
     """The env options of a new run: the recipe's task options that the world's task takes
     (the others are named and left out: a recipe's learner suits any task), then the
-    flags, which the task must take."""
+    flags, which the task must take; the task checks them before anything is written."""
+    from supervisor_env.registration import ENV_KEYS
     from zenbots.runs import task_parameters
 
-    world = load_world(args.world)
     env = dict(recipe.get("env", {}))
-    if world.task is None:  # deepbots-style classes: the options go to them as they are
-        takes, name = None, "its env class"
-    else:
-        name, takes = task_parameters(world)
+    cls, name, takes = (None, "its env class", None) if world.task is None else \
+        task_parameters(world)  # deepbots-style classes: the options go as they are
     if takes is not None:
         left = sorted(k for k in env if k not in takes)
         if left:
@@ -116,19 +114,13 @@ def _task_options(args: argparse.Namespace, recipe: dict) -> dict:
         env["max_episode_steps"] = args.max_episode_steps
     if args.reward:
         if takes is not None and "reward" not in takes:
-            from supervisor_env.registration import ENV_KEYS
-
             own = ", ".join(sorted(takes - ENV_KEYS - {"history"})) or "none"
             raise ValueError(f"--reward {args.reward}: task {name} takes no 'reward' option "
                              f"(its options: {own}); drop --reward and set the task's own "
                              "options in its code or world")
         env["reward"] = args.reward
-    if world.task is not None and takes is not None:  # the task checks its options now,
-        from supervisor_env.registration import ENV_KEYS  # before anything is written
-        from zenbots.runs import task_class
-
-        task_class(world)(**{k: v for k, v in env.items()
-                             if k not in ENV_KEYS and k != "history"})
+    if cls is not None and takes is not None:
+        cls(**{k: v for k, v in env.items() if k not in ENV_KEYS and k != "history"})
     return env
 
 
@@ -214,7 +206,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
             raise ValueError(f"--out {run_dir} already holds a run; continue it with "
                              f"--resume {run_dir}, or choose another --out")
         r = _recipe(args.recipe, args.preset) if args.recipe else {}
-        env = _task_options(args, r)
+        world = load_world(args.world)  # a bad world fails before anything is written
+        env = _task_options(args, r, world)
         overrides = dict(r.get("overrides", {}))
         if args.warmup is not None:
             overrides["warmup_steps"] = args.warmup
@@ -223,10 +216,11 @@ def _cmd_train(args: argparse.Namespace) -> int:
         spec = RunSpec.resolve(args.world, args.scheme or "two-process",
                                r.get("preset", args.preset or "seed"), overrides, train, env,
                                recipe=args.recipe)
-        load_world(spec.world)  # fail on a bad world before anything is written
     tc = spec.train_config()  # every setting checked before anything is written
     hosts = host_options(args, spec.scheme)
-    remote = spec.scheme == "two-process" and serves_hosts(args, load_world(spec.world))
+    if args.resume:
+        world = load_world(spec.world)  # once check_trust has accepted it
+    remote = spec.scheme == "two-process" and serves_hosts(args, world)
     if remote and tc.num_envs > 1:
         raise ValueError(f"--envs {tc.num_envs}: a run that serves robots on other hosts "
                          "trains one env; drop --envs")
@@ -544,6 +538,17 @@ def missing_extra(command: str, module: str | None) -> str | None:
     return extra
 
 
+def _missing(command: str, e: ModuleNotFoundError) -> int:
+    """Name the extra that installs a missing package of zenbots'; a user's own missing
+    import is re-raised with its traceback."""
+    extra = missing_extra(command, e.name)
+    if extra is None:
+        raise e
+    print(f"zenbots {command}: error: it needs {e.name}, which is not installed: "
+          f"pip install 'zenbots[{extra}]'", file=sys.stderr)
+    return 2
+
+
 # commands whose module parses its own arguments: name -> module with main(argv)
 OWN_PARSERS = {"table2": "zenbots.table2", "time-to-success": "zenbots.time_to_success",
                "plan": "zenbots.plan", "slam": "zenbots.slam_eval"}
@@ -587,12 +592,7 @@ def _main(argv: list[str]) -> int:
         try:
             return importlib.import_module(own).main(argv[1:])
         except ModuleNotFoundError as e:
-            extra = missing_extra(argv[0], e.name)
-            if extra is None:
-                raise
-            print(f"zenbots {argv[0]}: error: it needs {e.name}, which is not installed: "
-                  f"pip install 'zenbots[{extra}]'", file=sys.stderr)
-            return 2
+            return _missing(argv[0], e)
         except (WorldError, ValueError) as e:
             print(f"zenbots {argv[0]}: error: {e}", file=sys.stderr)
             return 2
@@ -600,12 +600,7 @@ def _main(argv: list[str]) -> int:
     try:
         return args.func(args)
     except ModuleNotFoundError as e:
-        extra = missing_extra(args.command, e.name)
-        if extra is None:
-            raise
-        print(f"zenbots {args.command}: error: it needs {e.name}, which is not installed: "
-              f"pip install 'zenbots[{extra}]'", file=sys.stderr)
-        return 2
+        return _missing(args.command, e)
     except KeyboardInterrupt:
         print(f"zenbots {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -236,22 +236,21 @@ def task_class(world: World):
     return import_ref(ref, "task class") if isinstance(ref, str) else ref
 
 
-def task_parameters(world: World) -> tuple[str, frozenset[str] | None]:
-    """The name of the world's Task class and the options it takes (None: any, or not a
+def task_parameters(world: World) -> tuple[type | None, str, frozenset[str] | None]:
+    """The world's Task class, its name, and the options it takes (None: any, or not a
     Task), so that options meant for another task are named, not a ``TypeError``."""
     import inspect
 
-    import zenbots  # noqa: F401  (registers the bundled tasks)
     from supervisor_env.registration import ENV_KEYS
 
     cls = task_class(world)
     if cls is None:
-        return str(world.task), None
+        return None, str(world.task), None
     params = inspect.signature(cls.__init__).parameters.values()
     if any(p.kind is p.VAR_KEYWORD for p in params):
-        return cls.__name__, None
+        return cls, cls.__name__, None
     names = {p.name for p in params if p.name != "self"}
-    return cls.__name__, frozenset(names | ENV_KEYS | {"history"})
+    return cls, cls.__name__, frozenset(names | ENV_KEYS | {"history"})
 
 
 def make_env(world: str | Path | World, scheme: str, **options):
