@@ -10,6 +10,10 @@ default here) the run admits it, so the flood reaches the transport and measures
     .venv/bin/python bench/flood.py [--key cmd|radio|obs|all] [--rate 10000]
         [--seconds 10] [--size 64] [--runs 1] [--busy-ms 5] [--auth] [--out FILE]
 
+Past ``TransportConfig.rate_limit`` messages a second on a key (5,000 by default) the
+run stops with FloodError naming the sender; ``--rate-limit 0`` lifts the limit, and the
+flood is then only dropped and counted.
+
 Prints one JSON object per run: what was sent, how the run ended (``carried on`` with the
 env's transport counters, or the error's type and message), and its wall clock.
 """
@@ -48,7 +52,7 @@ def flood(cfg, key: str, rate: float, seconds: float, size: int, sent) -> None:
 
 
 def one_run(key: str, rate: float, seconds: float, size: int, busy_ms: float = 0.0,
-            auth: bool = False) -> dict:
+            auth: bool = False, rate_limit: int | None = None) -> dict:
     import numpy as np
 
     from supervisor_env.registration import make
@@ -56,8 +60,9 @@ def one_run(key: str, rate: float, seconds: float, size: int, busy_ms: float = 0
     from transport import TransportConfig
     from transport.errors import TransportError
 
+    limit = {} if rate_limit is None else {"rate_limit": rate_limit}
     env = make(NavigationTask, "nav_fixed_empty", "two-process", max_episode_steps=10**9,
-               terminate_on_collision=False, transport=TransportConfig.listener(auth=auth))
+               terminate_on_collision=False, transport=TransportConfig.listener(auth=auth, **limit))
     cfg = env.unwrapped.transport
     keys = list(KEYS.values()) if key == "all" else [KEYS[key]]
     sent = [mp.get_context("spawn").Value("q", 0) for _ in keys]
@@ -65,7 +70,7 @@ def one_run(key: str, rate: float, seconds: float, size: int, busy_ms: float = 0
         target=flood, args=(cfg.connector("EPUCK"), k, rate, seconds, size, n))
         for k, n in zip(keys, sent, strict=True)]
     t0 = time.monotonic()
-    steps, outcome = 0, "carried on"
+    steps, outcome, ended = 0, "carried on", None
     try:
         env.reset(seed=0)
         for p in flooders:
@@ -79,6 +84,7 @@ def one_run(key: str, rate: float, seconds: float, size: int, busy_ms: float = 0
         stats = env.unwrapped.transport_stats
     except TransportError as e:
         outcome, stats = f"{type(e).__name__}: {e}", None
+        ended = time.monotonic() - t0
     finally:
         env.close()
         for p in flooders:
@@ -86,9 +92,10 @@ def one_run(key: str, rate: float, seconds: float, size: int, busy_ms: float = 0
             if p.is_alive():
                 p.kill()
     return {"key": key, "rate": rate, "seconds": seconds, "size": size, "busy_ms": busy_ms,
-            "auth": auth,
+            "auth": auth, "rate_limit": cfg.rate_limit,
             "sent": sum(n.value for n in sent), "steps": steps, "outcome": outcome, "stats": stats,
-            "wall_s": round(time.monotonic() - t0, 2)}
+            "wall_s": round(time.monotonic() - t0, 2),
+            "error_s": None if ended is None else round(ended, 2)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -104,12 +111,15 @@ def main(argv: list[str] | None = None) -> int:
                    "step, as a learner's update (nobody waits on the session meanwhile)")
     p.add_argument("--auth", action="store_true", help="the per-run logins: the flooder "
                    "holds the robot's (the run then stops: one session per login)")
+    p.add_argument("--rate-limit", type=int, help="messages a second per key before the "
+                   "run stops with FloodError (default: TransportConfig's; 0: no limit, "
+                   "the flood is only dropped and counted)")
     p.add_argument("--out")
     args = p.parse_args(argv)
     rows = []
     for _ in range(args.runs):
         rows.append(one_run(args.key, args.rate, args.seconds, args.size, args.busy_ms,
-                            args.auth))
+                            args.auth, args.rate_limit))
         print(json.dumps(rows[-1]), flush=True)
     if args.out:
         Path(args.out).write_text("".join(json.dumps(r) + "\n" for r in rows))

@@ -4,11 +4,20 @@ codecs. It knows nothing of PyBullet."""
 from transport.channels import Emitter, Receiver
 from transport.codec import Packet, decode_packet, encode_packet, format_csv, parse_csv
 from transport.config import TransportConfig, new_run_id
-from transport.errors import MalformedMessageError, PeerDiedError, PeerTimeoutError, TransportError
+from transport.errors import (
+    FloodError,
+    IntruderError,
+    MalformedMessageError,
+    PeerDiedError,
+    PeerTimeoutError,
+    TransportError,
+)
 from transport.session import LocalBus, ZenohBus
 
 __all__ = [
     "Emitter",
+    "FloodError",
+    "IntruderError",
     "LocalBus",
     "MalformedMessageError",
     "Packet",

@@ -136,6 +136,9 @@ class TransportConfig:
     queue_messages: int = 4096
     queue_bytes: int = 32 << 20
     send_deadline_s: float = 5.0
+    # the most messages one key may bring in a second (0: no limit); beyond it the
+    # key's excess is dropped and the run stops with FloodError, naming the sender
+    rate_limit: int = 5000
     secret: str | None = field(default=None, repr=False)  # a listener's: it admits robots
     user: str | None = None  # a connector's login (its robot's)
     password: str | None = field(default=None, repr=False)
@@ -145,6 +148,9 @@ class TransportConfig:
             v = getattr(self, name)
             if not (type(v) is int and v >= 1):
                 raise ValueError(f"TransportConfig.{name}={v!r}: expected an int >= 1")
+        if not (type(self.rate_limit) is int and self.rate_limit >= 0):
+            raise ValueError(f"TransportConfig.rate_limit={self.rate_limit!r}: expected "
+                             "messages a second, an int >= 0 (0: no limit)")
         for name in ("timeout_s", "send_deadline_s"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and 0 < v < float("inf")):

@@ -18,6 +18,12 @@ class IntruderError(TransportError):
     twice. The run stops rather than take what the second session sends."""
 
 
+class FloodError(TransportError):
+    """One key brought more messages in a second than ``TransportConfig.rate_limit``:
+    the peer that owns the key sent too much (a controller's loop that sends on every
+    pass, or a hostile session). Its excess was dropped, and the run stops, named."""
+
+
 class MalformedMessageError(TransportError, ValueError):
     """A message failed validation; it was dropped and the process goes on."""
 

@@ -28,6 +28,7 @@ from collections.abc import Callable, Sequence
 import zenoh
 
 from transport.config import TransportConfig
+from transport.meter import RateMeter
 
 Callback = Callable[[bytes, str], None]  # (payload, key)
 
@@ -135,6 +136,7 @@ class ZenohBus:
         self._pump_started = 0.0
         self._ticker_idle = True
         self._closed = False
+        self.meter = RateMeter(self.prefix, config.rate_limit)
 
     def _publisher(self, key: str) -> zenoh.Publisher:
         pub = self._publishers.get(key)
@@ -174,7 +176,10 @@ class ZenohBus:
 
     def wait(self, timeout: float) -> None:
         """Deliver what arrives; return after the first delivery, or within about
-        ``timeout`` (a ticker wakes a receive that has been blocked for 50 ms)."""
+        ``timeout`` (a ticker wakes a receive that has been blocked for 50 ms). Raises
+        :class:`~transport.errors.FloodError` once a key brought more than the config's
+        ``rate_limit`` in a second."""
+        self.meter.check()
         if self._mailbox is None or self._closed:
             time.sleep(min(max(timeout, 0.0), 0.01))
             return
@@ -205,7 +210,8 @@ class ZenohBus:
                 self._delivered.notify_all()
 
     def poll(self) -> None:
-        """Deliver what has already arrived, without blocking."""
+        """Deliver what has already arrived, without blocking (raises as ``wait``)."""
+        self.meter.check()
         if self._mailbox is not None and not self._closed and self._pump.acquire(blocking=False):
             try:
                 self._drain()
@@ -243,7 +249,7 @@ class ZenohBus:
     def _dispatch(self, sample: zenoh.Sample) -> None:
         key = str(sample.key_expr)
         callbacks = [*self._routes.get(key, ()), *self._routes.get(_wildcard(key), ())]
-        if callbacks:
+        if callbacks and self.meter.admit(key):  # a key nobody reads costs nothing
             data = sample.payload.to_bytes()
             for cb in callbacks:
                 cb(data, key)
