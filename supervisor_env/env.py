@@ -131,7 +131,11 @@ class SupervisorEnv(gym.Env, abc.ABC):
         self.episode += 1
         self.episode_steps = 0
         self._begin_episode()
-        return self._checked(self.get_observations()), self._info()
+        obs = self._checked(self.get_observations())
+        info = self._info()
+        if self.simulator.randomization:  # the episode's drawn dynamics, per robot
+            info = {**info, "randomization": self.simulator.randomization}
+        return obs, info
 
     def step(self, action):
         ahead, self._ahead = self._ahead, None

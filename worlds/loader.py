@@ -18,6 +18,7 @@ else:  # pragma: no cover
 
 from worlds import devices as dv
 from worlds.distance import TYPES
+from worlds.effects import parse_effects
 from worlds.layout import Layout, LayoutError, check_feasible
 from worlds.models import MODELS, model_class
 from worlds.scene import _fields, _names, _node, _object
@@ -386,7 +387,8 @@ def _obstacle_rand(t: _Table | None, arena: Arena) -> ObstacleRandomization | No
 def _randomization(t: _Table | None, arena: Arena) -> Randomization:
     if t is None:
         return Randomization()
-    t.check_keys(("robot", "target", "obstacles", "min_robot_target_distance", "max_tries"))
+    t.check_keys(("robot", "target", "obstacles", "dynamics", "min_robot_target_distance",
+                  "max_tries"))
     d = Randomization()
     return Randomization(
         _pose_rand(t.table("robot", None), True, arena),
@@ -401,7 +403,7 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
     """Validate a decoded TOML document and build a :class:`World`."""
     top = _Table(source, "", data)
     top.check_keys(("name", "description", "simulation", "arena", "obstacle", "object",
-                    "node", "target", "robot", "supervisor", "randomize"))
+                    "node", "target", "robot", "supervisor", "randomize", "effects"))
     default_name = path.stem if path else "world"
     if path is not None and str(path.parent.resolve()) not in sys.path:
         # modules the world names beside it (a model, a task) import, as its controller
@@ -422,13 +424,15 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
         robot_sup = sup.string("robot_supervisor", None, pattern=_REF,
                                what="a class reference 'module:Class'")
     robots = tuple(_robot(r) for r in top.tables("robot"))
+    simulation = _simulation(top.table("simulation", None))
+    randomize = top.table("randomize", None)
     if not robots:
         top.fail("robot", "no [[robot]] table", "at least one robot")
     world = World(
         name=top.string("name", default_name),
         description=top.string("description", ""),
         path=path,
-        simulation=_simulation(top.table("simulation", None)),
+        simulation=simulation,
         arena=arena,
         obstacles=tuple(_obstacle(o) for o in top.tables("obstacle")),
         objects=tuple(_object(o) for o in top.tables("object")),
@@ -440,9 +444,13 @@ def parse_world(data: dict, source: str = "<world>", path: Path | None = None) -
         task=task,
         supervisor_controller=controller,
         max_episode_steps=limit,
-        randomization=_randomization(top.table("randomize", None), arena),
+        randomization=_randomization(randomize, arena),
+        effects=parse_effects(top.table("effects", None),
+                              randomize.table("dynamics", None) if randomize else None,
+                              simulation.basic_time_step_ms),
     )
     _check_names(top, world)
+    _check_wheels(top, world)
     owners = [i for i, r in enumerate(world.robots) if r.supervisor]
     if len(owners) > 1:
         top.fail(f"robot[{owners[1]}].supervisor", "a second robot with supervisor = true",
@@ -484,6 +492,19 @@ def _check_names(top: _Table, world: World) -> None:
             top.fail(f"node[{i}].devices", f"node {n.def_name} is in the children of "
                      f"{len(owners)} robots", "one robot's children = [...] naming it, whose "
                      "devices these are")
+
+
+def _check_wheels(top: _Table, world: World) -> None:
+    """Wheel radius and axle errors need a differential drive: a model with ``wheels``."""
+    if not world.effects.needs_wheels:
+        return
+    for i, r in enumerate(world.robots):
+        if r.controller is not None and not model_class(r.model).wheels:
+            key = "wheel_radius" if world.effects.dynamics.wheel_radius else "axle_length"
+            top.fail(f"randomize.dynamics.{key}", f"robot[{i}] {r.def_name!r} (model "
+                     f"{r.model!r}) has no wheels declared", "a robot whose RobotModel sets "
+                     "wheels = (left motor, right motor, left sensor, right sensor), as the "
+                     "e-puck's does; or leave the key out")
 
 
 def _check_layout(top: _Table, world: World) -> None:

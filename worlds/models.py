@@ -36,10 +36,13 @@ class RobotModel:
     Class attributes a subclass may set: ``urdf`` (a path or pybullet_data name, when
     the world file gives none), ``footprint`` (m, the radius the layout keeps clear),
     ``fixed_base``, ``spawn_height`` (m of the base origin above the ground; None: from the
-    collision shapes, so the robot stands on the floor).
+    collision shapes, so the robot stands on the floor), ``wheels`` (a differential
+    drive's left and right motor and their position sensors, for the wheel-radius and
+    axle randomisation).
     """
 
     urdf: str | None = None
+    wheels: tuple[str, str, str | None, str | None] | None = None
     footprint: float | None = None
     fixed_base: bool = False
     spawn_height: float | None = None
@@ -75,6 +78,8 @@ class EpuckModel(RobotModel):
 
     footprint = 0.037
     spawn_height = 0.0  # its origin is the ground point under the axle
+    wheels = ("left wheel motor", "right wheel motor", "left wheel sensor",
+              "right wheel sensor")
 
     def urdf_path(self) -> str:
         from worlds.epuck import urdf_path

@@ -241,8 +241,10 @@ class SimRobot:
         if torque is not None:
             m.torque = dv.clamp(float(torque), m.max_force)
 
-    def apply_motors(self) -> None:
-        for m in self.motors.values():
+    def apply_motors(self, states: dict[str, MotorState] | None = None) -> None:
+        """Send the motors' commands to PyBullet (``states``: the ones in force instead,
+        after the world's latency and actuator effects)."""
+        for m in (self.motors if states is None else states).values():
             if m.torque is not None:
                 pb.setJointMotorControl2(self.body, m.joint, pb.VELOCITY_CONTROL, force=0.0,
                                          physicsClientId=self.client)

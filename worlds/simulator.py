@@ -50,6 +50,12 @@ class Simulator:
             *([world.target] if world.target else [])) if n.fields}
         self.fields = {k: dict(v) for k, v in self._declared_fields.items()}
         self._build(self.layout)
+        self.reality = None  # the world's sim-to-real effects (worlds.reality), if any
+        self.randomization: dict[str, dict[str, float]] = {}  # the episode's drawn values
+        if world.effects.active:
+            from worlds.reality import Reality
+
+            self.reality = Reality(self, world.effects)
 
     # --- life cycle --------------------------------------------------------------
     def close(self) -> None:
@@ -213,9 +219,11 @@ class Simulator:
         self.layout = layout
 
     def _seed(self, seed: int | None) -> None:
-        """Separate streams for layouts and sensor noise, both from one seed."""
+        """Separate streams for layouts, sensor noise and the sim-to-real effects, all
+        from one seed."""
         self.layout_rng = np.random.default_rng(None if seed is None else [seed, 0])
         self.rng = np.random.default_rng(None if seed is None else [seed, 1])
+        self.effects_rng = np.random.default_rng(None if seed is None else [seed, 2])
 
     # --- stepping ----------------------------------------------------------------
     def reset(self, seed: int | None = None, sense: bool = True) -> Layout:
@@ -242,14 +250,19 @@ class Simulator:
         self._place(layout)
         self.fields = {k: dict(v) for k, v in self._declared_fields.items()}
         self.steps = 0
+        if self.reality is not None:
+            self.randomization = self.reality.begin_episode(self.effects_rng)
         if sense:
             self._sense()
         return layout
 
     def step(self) -> None:
         """Advance one basic time step (all physics substeps) and refresh the sensor cache."""
-        for robot in self.robots.values():
-            robot.apply_motors()
+        if self.reality is not None:
+            self.reality.before_step(self.steps, self.effects_rng)
+        else:
+            for robot in self.robots.values():
+                robot.apply_motors()
         pb.stepSimulation(physicsClientId=self.client)
         self.steps += 1
         self._sense()
@@ -261,6 +274,8 @@ class Simulator:
     def _sense(self) -> None:
         for robot in self.robots.values():
             robot.update(self.rng, self.in_collision(robot))
+        if self.reality is not None:
+            self.reality.after_sense(self.steps)
 
     def in_collision(self, robot: SimRobot) -> bool:
         """True when the robot's body or wheels penetrate anything but the ground."""

@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from worlds.effects import Effects
+
 
 class WorldError(ValueError):
     """A world file is invalid. The message names the file, the key and what was expected."""
@@ -248,6 +250,7 @@ class World:
     supervisor_controller: str | None = None  # what ``zenbots run`` starts: module or .py
     max_episode_steps: int | None = None  # the task env's step limit ([supervisor])
     randomization: Randomization = field(default_factory=Randomization)
+    effects: Effects = field(default_factory=Effects)  # [effects], [randomize.dynamics]
 
     def robot(self, def_name: str | None = None) -> RobotSpec:
         """The robot with this DEF name, or the only one."""

@@ -1,0 +1,257 @@
+"""Sim-to-real effects in the simulator (:mod:`worlds.effects` declares them), all in
+simulated time: a delayed reading is a property of the world's step, not a sleep.
+
+Per control step, in this order: each robot's motor commands enter a delay line (a command
+may be lost; the newest one that has arrived holds), then pass the actuator model
+(resolution, dead band, the episode's gains and wheel errors, lag and acceleration
+limit) into PyBullet; after the physics, each robot's fresh readings pass the sensor
+model (gains, bias, dropout, ADC) into a second delay line, and the controller reads the
+newest reading that has arrived. Readings never arrive out of order.
+
+Every random draw comes from the simulator's effects stream (seeded from the reset seed,
+apart from the layout and the lookup-table noise), drawn per step in a fixed order, so a
+seed gives the same run in both schemes, and a world without effects is unchanged.
+"""
+
+from __future__ import annotations
+
+import collections
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+import pybullet as pb
+
+from worlds import devices as dv
+from worlds.effects import Effects
+from worlds.robots import MotorState, SimRobot
+
+
+@dataclass
+class _Reading:
+    stamp: int  # the step it was made at
+    arrives: int  # the step from which the controller sees it
+    lost: bool
+    values: dict
+
+
+class RobotReality:
+    """One robot's delay lines, actuator state and the episode's drawn values."""
+
+    def __init__(self, robot: SimRobot, effects: Effects, dt: float):
+        self.robot, self.fx, self.dt = robot, effects, dt
+        names = dict(robot.spec.rename)
+        wheels = robot.model.wheels if effects.needs_wheels else None
+        self.wheels = tuple(names.get(n, n) if n else None for n in wheels) if wheels else None
+        self.distance = [n for n, d in robot.devices.items() if d.kind == dv.DISTANCE_SENSOR]
+        self.encoders = [n for n, d in robot.devices.items() if d.kind == dv.POSITION_SENSOR]
+        self.table_span = {n: (robot.devices[n].params["min_value"],
+                               robot.devices[n].params["max_value"]) for n in self.distance}
+        self.far = {n: _far_value(robot, n) for n in self.distance}
+        c = robot.client
+        self.nominal_mass = pb.getDynamicsInfo(robot.body, -1, physicsClientId=c)[0]
+        self.nominal_friction = {link: pb.getDynamicsInfo(robot.body, link,
+                                                          physicsClientId=c)[1]
+                                 for link in range(pb.getNumJoints(robot.body,
+                                                                   physicsClientId=c))}
+        if effects.sensors.noise_scale != 1.0:
+            for n in self.distance:
+                rows = robot.distance_sensor_params(n).get("lookup")
+                if rows is not None:
+                    robot.configure_distance_sensor(n, lookup=[
+                        [d, v, noise * effects.sensors.noise_scale] for d, v, noise in rows])
+        self.values: dict[str, float] = {}
+        self.begin({})
+
+    # --- episodes --------------------------------------------------------------------
+    def draw(self, rng: np.random.Generator) -> dict[str, float]:
+        """The episode's randomised values, in a fixed order."""
+        out: dict[str, float] = {}
+        for name, dist in self.fx.dynamics.drawn().items():
+            if name == "motor_gain":
+                for m in self.robot.motors:
+                    out[f"motor_gain[{m}]"] = dist.sample(rng)
+            elif name == "sensor_gain":
+                for s in self.distance:
+                    out[f"sensor_gain[{s}]"] = dist.sample(rng)
+            else:
+                out[name] = dist.sample(rng)
+        return out
+
+    def begin(self, values: dict[str, float]) -> None:
+        """Start an episode with these drawn values: masses and frictions set, lines empty."""
+        r, c = self.robot, self.robot.client
+        self.values = values
+        if "mass" in values:  # only what is randomised is touched
+            pb.changeDynamics(r.body, -1, mass=self.nominal_mass * values["mass"],
+                              physicsClientId=c)
+        if "wheel_friction" in values:
+            for link, friction in self.nominal_friction.items():
+                pb.changeDynamics(r.body, link, physicsClientId=c,
+                                  lateralFriction=friction * values["wheel_friction"])
+        self.readings: collections.deque[_Reading] = collections.deque()  # not yet seen
+        self.observed: _Reading | None = None  # the newest reading that has arrived
+        self.next_delay, self.next_lost = 0, False
+        self.commands: collections.deque[tuple[int, bool, dict]] = collections.deque()
+        self.held: dict[str, tuple] = {}  # the command in force, per motor
+        self.speed: dict[str, float] = {}  # each velocity motor's actual speed
+        self.dropped: set[str] = set()
+
+    # --- each step -------------------------------------------------------------------
+    def draw_step(self, step: int, rng: np.random.Generator) -> None:
+        """This step's draws, before the physics: the command's delay and loss, and the
+        coming reading's delay, loss and dropouts."""
+        lat, s = self.fx.latency, self.fx.sensors
+        delay = lat.action_steps + _jitter(lat.action_jitter_steps, rng)
+        lost = lat.packet_loss > 0 and rng.random() < lat.packet_loss
+        command = {n: (m.position, m.velocity, m.torque) for n, m in self.robot.motors.items()}
+        self.commands.append((step + delay, bool(lost), command))
+        self.next_delay = lat.observation_steps + _jitter(lat.observation_jitter_steps, rng)
+        self.next_lost = bool(lat.packet_loss > 0 and rng.random() < lat.packet_loss)
+        self.dropped = ({n for n, u in zip(self.distance, rng.random(len(self.distance)),
+                                           strict=True) if u < s.dropout}
+                        if s.dropout > 0 else set())
+
+    def actuate(self, step: int) -> dict[str, MotorState]:
+        """The motor states in force at ``step``, through the delay line and the actuators."""
+        while self.commands and self.commands[0][0] <= step:
+            _, lost, command = self.commands.popleft()
+            if not lost:
+                self.held = command
+        a, v = self.fx.actuators, self.values
+        out = {}
+        wheel_speed = {}
+        for name, m in self.robot.motors.items():
+            position, velocity, torque = self.held.get(name, (math.inf, 0.0, None))
+            if a.resolution > 0:
+                velocity = round(velocity / a.resolution) * a.resolution
+            if abs(velocity) < a.dead_band:
+                velocity = 0.0
+            velocity *= v.get(f"motor_gain[{name}]", 1.0)
+            wheel_speed[name] = velocity
+            out[name] = replace(m, position=position, velocity=velocity, torque=torque)
+        if self.wheels:  # the wheels' radius and the axle, as the speeds that give the motion
+            left, right = self.wheels[0], self.wheels[1]
+            radius = 1.0 + v.get("wheel_radius", 0.0)
+            axle = 1.0 + v.get("axle_length", 0.0)
+            mean = (wheel_speed[left] + wheel_speed[right]) / 2
+            half = (wheel_speed[right] - wheel_speed[left]) / 2 / axle
+            out[left].velocity, out[right].velocity = (mean - half) * radius, \
+                (mean + half) * radius
+        for name, m in out.items():
+            if m.torque is not None or not math.isinf(m.position):
+                continue
+            before = self.speed.get(name, 0.0)
+            target = m.velocity
+            if a.time_constant_s > 0:
+                target = before + (target - before) * (1 - math.exp(-self.dt / a.time_constant_s))
+            if a.max_acceleration > 0:
+                step_max = a.max_acceleration * self.dt
+                target = before + max(-step_max, min(step_max, target - before))
+            m.velocity = self.speed[name] = target
+        return out
+
+    def sense(self, step: int) -> None:
+        """Turn the fresh readings into the ones the controller sees at ``step``."""
+        fresh = self.robot.readings
+        values = dict(fresh)
+        s, v = self.fx.sensors, self.values
+        for n in self.distance:
+            if n not in values:
+                continue
+            x = values[n] * v.get(f"sensor_gain[{n}]", 1.0) + s.bias
+            if n in self.dropped:
+                x = self.far[n]
+            if s.bits:
+                lo, hi = self.table_span[n]
+                q = (hi - lo) / (2 ** s.bits - 1)
+                x = lo + round((min(max(x, lo), hi) - lo) / q) * q
+            values[n] = x
+        if s.encoder_resolution > 0 or self.wheels:
+            values.update(self._encoders(values))
+        last = self.readings[-1] if self.readings else self.observed
+        if last is not None and last.stamp == step:  # sensed again at the same step
+            last.values = values
+        elif last is None:  # the episode's first reading is seen at once
+            self.readings.append(_Reading(step, step, False, values))
+        else:
+            self.readings.append(_Reading(step, step + self.next_delay, self.next_lost, values))
+        while self.readings and self.readings[0].arrives <= step:
+            r = self.readings.popleft()
+            if not r.lost:
+                self.observed = r
+        if self.observed is not None:
+            fresh.update(self.observed.values)  # a device enabled since shows its own
+
+    def _encoders(self, values: dict) -> dict:
+        """What the encoders read: the joints turn at the speeds that emulate the episode's
+        wheel errors, so their angles are mapped back to the wheels' own turns."""
+        out = {}
+        if self.wheels and self.wheels[2] in values and self.wheels[3] in values:
+            left, right = values[self.wheels[2]], values[self.wheels[3]]
+            radius = 1.0 + self.values.get("wheel_radius", 0.0)
+            axle = 1.0 + self.values.get("axle_length", 0.0)
+            mean, half = (left + right) / 2 / radius, (right - left) / 2 / radius * axle
+            out[self.wheels[2]], out[self.wheels[3]] = mean - half, mean + half
+        q = self.fx.sensors.encoder_resolution
+        if q > 0:
+            for n in self.encoders:
+                if n in values:
+                    out[n] = round(out.get(n, values[n]) / q) * q
+        return out
+
+
+class Reality:
+    """The world's effects over all its robots, and the world-level ones (floor friction,
+    the control period's jitter)."""
+
+    def __init__(self, sim, effects: Effects):
+        self.sim, self.fx = sim, effects
+        dt = sim.world.simulation.dt
+        self.robots = {name: RobotReality(r, effects, dt) for name, r in sim.robots.items()}
+        c = sim.client
+        self.floor_friction = pb.getDynamicsInfo(sim.ground, -1, physicsClientId=c)[1]
+        self.values: dict[str, dict[str, float]] = {}
+
+    def begin_episode(self, rng: np.random.Generator) -> dict[str, dict[str, float]]:
+        """Draw and apply the episode's values; returns them per robot (and ``world``)."""
+        world: dict[str, float] = {}
+        if self.fx.dynamics.floor_friction is not None:
+            world["floor_friction"] = self.fx.dynamics.floor_friction.sample(rng)
+            pb.changeDynamics(self.sim.ground, -1, physicsClientId=self.sim.client,
+                              lateralFriction=self.floor_friction * world["floor_friction"])
+        self.values = {"world": world} if world else {}
+        for name, r in self.robots.items():
+            drawn = {k: x for k, x in r.draw(rng).items() if k != "floor_friction"}
+            r.begin(drawn)
+            if drawn:
+                self.values[name] = drawn
+        return self.values
+
+    def before_step(self, step: int, rng: np.random.Generator) -> None:
+        """Draw this step's randomness, then apply each robot's motors in force."""
+        for r in self.robots.values():
+            r.draw_step(step, rng)
+        jitter = self.fx.latency.control_jitter
+        if jitter > 0:
+            sim = self.sim.world.simulation
+            dt = sim.dt * (1 + rng.uniform(-jitter, jitter))
+            pb.setPhysicsEngineParameter(fixedTimeStep=dt, physicsClientId=self.sim.client)
+        for r in self.robots.values():
+            r.robot.apply_motors(r.actuate(step))
+
+    def after_sense(self, step: int) -> None:
+        for r in self.robots.values():
+            r.sense(step)
+
+
+def _jitter(steps: int, rng: np.random.Generator) -> int:
+    return int(rng.integers(-steps, steps + 1)) if steps else 0
+
+
+def _far_value(robot: SimRobot, name: str) -> float:
+    """A distance sensor's value when it sees nothing: its table's value at full range."""
+    rows = robot.distance_sensor_params(name).get("lookup")
+    if rows is None:
+        return float(robot.devices[name].params["max_range"])
+    return float(max(rows, key=lambda row: row[0])[1])
