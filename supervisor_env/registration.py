@@ -7,8 +7,10 @@
 Keyword arguments: ``world`` (a bundled world's name, a .toml path or a World; default: the
 world ``zenbots run`` started this process in, else the task's), ``scheme``
 (``"two-process"`` or ``"single-process"``), ``history`` (stack the last k observations
-with gymnasium's ``FrameStackObservation``), the scheme env's own options (:data:`ENV_KEYS`),
-and the rest to the task. ``max_episode_steps`` is gymnasium's ``TimeLimit``.
+with gymnasium's ``FrameStackObservation``), ``effects`` (sim-to-real effects over the
+world's: a dict in the world file's syntax, ``{"latency": {...}, "dynamics": {...}}``, or
+a :class:`~worlds.effects.Effects`), the scheme env's own options (:data:`ENV_KEYS`), and
+the rest to the task. ``max_episode_steps`` is gymnasium's ``TimeLimit``.
 """
 
 from __future__ import annotations
@@ -42,7 +44,7 @@ TASKS = {
 
 
 def make(task: str | type[Task], world: str | Path | World | None = None,
-         scheme: str = "two-process", history: int = 1, **kw) -> gym.Env:
+         scheme: str = "two-process", history: int = 1, effects=None, **kw) -> gym.Env:
     """The env of ``task`` (a Task class or ``"module:Class"``) in ``scheme``."""
     from robot_controller.launch import import_ref
     from supervisor_env.env import WORLD_VARIABLE, resolve_world
@@ -52,6 +54,8 @@ def make(task: str | type[Task], world: str | Path | World | None = None,
     w = resolve_world(given) if given is not None else None  # its folder joins sys.path,
     cls = import_ref(task, "task class") if isinstance(task, str) else task  # for the task
     world = w or resolve_world(None, cls.default_world)
+    if effects is not None:
+        world = with_effects(world, effects)
     if not (isinstance(history, int) and not isinstance(history, bool) and history >= 1):
         raise ValueError(f"history={history!r}: expected a number of frames >= 1")
     env_kw = {k: kw.pop(k) for k in list(kw) if k in ENV_KEYS}
@@ -59,6 +63,30 @@ def make(task: str | type[Task], world: str | Path | World | None = None,
     if history > 1:
         env = FlattenObservation(FrameStackObservation(env, history, padding_type="reset"))
     return env
+
+
+def with_effects(world: World, effects) -> World:
+    """``world`` with ``effects`` (an Effects, or a dict in the world file's syntax whose
+    sections replace the world's)."""
+    import dataclasses
+
+    from worlds.effects import Effects, effects_from
+
+    if not isinstance(effects, Effects):
+        if not isinstance(effects, dict):
+            raise TypeError(f"effects={effects!r}: expected a dict of the world file's "
+                            "[effects] sections (and 'dynamics'), or an Effects")
+        effects = effects_from(effects, f"effects over world {world.name!r}",
+                               world.simulation.basic_time_step_ms, world.effects)
+    if world.effects.needs_wheels or effects.needs_wheels:
+        from worlds.models import model_class
+
+        bare = [r.def_name for r in world.robots if r.controller is not None
+                and not model_class(r.model).wheels]
+        if bare and effects.needs_wheels:
+            raise ValueError(f"effects over world {world.name!r}: the wheel radius and axle "
+                             f"errors need robots with wheels; {', '.join(bare)} have none")
+    return dataclasses.replace(world, effects=effects)
 
 
 def register_envs() -> None:

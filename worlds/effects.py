@@ -250,3 +250,19 @@ def parse_effects(effects: _Table | None, dynamics: _Table | None, step_ms: int)
     sub = (lambda k: effects.table(k, None)) if effects is not None else (lambda k: None)
     return Effects(_latency(sub("latency"), step_ms), _actuators(sub("actuators")),
                    _sensors(sub("sensors")), _dynamics(dynamics))
+
+
+def effects_from(table: dict, source: str, step_ms: int, base: Effects | None = None) -> Effects:
+    """Effects from a dict in the world file's syntax (``latency``, ``actuators``,
+    ``sensors`` and ``dynamics``: ``[randomize.dynamics]``), as a recipe or ``zenbots eval
+    --perturb`` gives them. Its sections replace ``base``'s; the others stay."""
+    from worlds.tables import _Table
+
+    t = _Table(source, "", table)
+    t.check_keys(("latency", "actuators", "sensors", "dynamics"))
+    given = {k: v for k, v in table.items() if k != "dynamics"}
+    parsed = parse_effects(_Table(source, "effects", given) if given else None,
+                           t.table("dynamics", None), step_ms)
+    base = base or Effects()
+    return Effects(*(getattr(parsed if name in table else base, name)
+                     for name in ("latency", "actuators", "sensors", "dynamics")))

@@ -114,13 +114,14 @@ def _task_options(args: argparse.Namespace, recipe: dict, world) -> dict:
         env["max_episode_steps"] = args.max_episode_steps
     if args.reward:
         if takes is not None and "reward" not in takes:
-            own = ", ".join(sorted(takes - ENV_KEYS - {"history"})) or "none"
+            own = ", ".join(sorted(takes - ENV_KEYS - {"history", "effects"})) or "none"
             raise ValueError(f"--reward {args.reward}: task {name} takes no 'reward' option "
                              f"(its options: {own}); drop --reward and set the task's own "
                              "options in its code or world")
         env["reward"] = args.reward
     if cls is not None and takes is not None:
-        cls(**{k: v for k, v in env.items() if k not in ENV_KEYS and k != "history"})
+        cls(**{k: v for k, v in env.items()
+               if k not in ENV_KEYS and k not in ("history", "effects")})
     return env
 
 

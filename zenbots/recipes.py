@@ -30,11 +30,24 @@ TUNED_DRIVE = {"drive": "gas_wheel", "reverse": False}  # tuned's drive (the def
 SEED_TUNED_REWARD = {**SEED_ENV, **{k: TUNED_ENV[k] for k in ("reward", "clearance",
                                                             "clearance_from")},
                      "terminate_on_collision": True}
+# tuned+dr's sim-to-real effects (docs/sim-to-real.md): each reading 0-4 control steps
+# late (2 +- 2, in order), a tenth of readings and commands lost, the IR tables' noise
+# doubled, and per episode the floor's and wheels' friction, the mass, the wheels' radius
+# and axle, each motor's and each IR sensor's gain drawn anew
+DR_EFFECTS = {
+    "latency": {"observation_steps": 2, "observation_jitter_steps": 2, "packet_loss": 0.1},
+    "sensors": {"noise_scale": 2.0},
+    "dynamics": {"floor_friction": [0.4, 1.6], "wheel_friction": [0.8, 1.2],
+                 "mass": [0.8, 1.2], "wheel_radius": [-0.06, 0.06],
+                 "axle_length": [-0.05, 0.05], "motor_gain": [0.95, 1.05],
+                 "sensor_gain": [0.9, 1.1]}}
 RECIPES: dict[str, dict] = {
     "seed": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN},
     # the report's text alone, ambiguities settled without its code (zenbots' first reading)
     "seed_literal": {"preset": "seed_literal", "env": {}},
     "tuned": {"preset": "tuned", "env": TUNED_ENV},
+    # tuned, trained under domain randomisation (its evaluations too: the same world)
+    "tuned+dr": {"preset": "tuned", "env": {**TUNED_ENV, "effects": DR_EFFECTS}},
     "sb3_td3": {"sb3": "TD3", "env": TUNED_ENV},
     # the lidar robot with its own SLAM (zenbots/SlamNavigation-v0, whose defaults are
     # tuned's task options): the map's potential shapes the reward, or does not
