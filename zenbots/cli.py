@@ -279,6 +279,8 @@ def _cmd_eval(args: argparse.Namespace) -> int:
     spec = RunSpec.load(Path(args.run))
     spec.check_trust(Path(args.run), args.world, args.trust_run)
     extra = {"max_episode_steps": args.max_episode_steps} if args.max_episode_steps else {}
+    if args.perturb is not None:
+        return _eval_perturbed(args, spec, extra)
     hosts = host_options(args, args.scheme or spec.scheme)
     env = spec.make_env(args.world, args.scheme, **extra, **(hosts() if hosts else {}))
     try:
@@ -294,6 +296,39 @@ def _cmd_eval(args: argparse.Namespace) -> int:
               f"{result['success_rate']:.0%}, collision {result['collision_rate']:.0%}, "
               f"timeout {result['timeout_rate']:.0%}, mean return {result['mean_return']:.1f}, "
               f"mean length {result['mean_episode_steps']:.0f} steps")
+    return 0
+
+
+def _eval_perturbed(args: argparse.Namespace, spec, extra: dict) -> int:
+    """``eval --perturb``: the robustness grid of one policy (zenbots/robustness.py)."""
+    from worlds.loader import load_world
+    from zenbots import robustness
+    from zenbots.runs import load_agent
+
+    grid = robustness.cells([f for f in args.perturb.split(",") if f] or None)
+    if args.out and not args.out.endswith(".json"):
+        raise ValueError(f"--out {args.out}: expected a .json file (the table and the plot "
+                         "are written beside it)")
+    world = args.world or spec.world
+    step_ms = load_world(world).simulation.basic_time_step_ms
+    loaded: dict = {}
+
+    def policy_for(env):
+        if "agent" not in loaded:
+            loaded["agent"], loaded["path"], loaded["step"] = load_agent(
+                Path(args.run), env, args.checkpoint)
+        return loaded["agent"].act
+
+    rows = robustness.evaluate_grid(
+        lambda fx: spec.make_env(args.world, args.scheme or "single-process", effects=fx,
+                                 **extra),
+        policy_for, args.episodes, args.seed, grid, step_ms,
+        log=lambda m: print(f"zenbots eval --perturb: {m}", file=sys.stderr, flush=True))
+    title = (f"{Path(args.run).name}: {spec.recipe or spec.preset} on {world}, policy of step "
+             f"{loaded['step']}, {args.episodes} episodes per cell, seed {args.seed}")
+    if args.out:
+        robustness.write(rows, Path(args.out), title)
+    print(json.dumps(rows, indent=2) if args.json else robustness.table(rows, title))
     return 0
 
 
@@ -473,6 +508,13 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--checkpoint", help="a checkpoint file, or 'best' for the policy of "
                    "the best periodic evaluation (default: the latest)")
     e.add_argument("--json", action="store_true")
+    e.add_argument("--perturb", nargs="?", const="", metavar="FACTORS",
+                   help="evaluate over a grid of sim-to-real perturbations, each factor "
+                   "alone and then all at once (a comma list of latency, ir_noise, "
+                   "friction, wheel_radius, packet_loss, all; default: every one); "
+                   "--episodes per cell")
+    e.add_argument("--out", help="with --perturb: write the grid's JSON here, and its table "
+                   "(.md) and plot (.png) beside it")
     e.add_argument("--trust-run", action="store_true", help=TRUST_HELP)
     add_host_flags(e)
     e.set_defaults(func=_cmd_eval)
