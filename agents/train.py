@@ -131,7 +131,9 @@ class Trainer:
 
     def _start_episode(self, replay: list | None = None) -> None:
         self.obs = None
-        obs, _ = self.env.reset(seed=train_seed(self.tc.seed, self.episode))
+        obs, info = self.env.reset(seed=train_seed(self.tc.seed, self.episode))
+        # an env's per-episode randomisation (zenbots' sim-to-real effects) joins the log
+        self.ep_randomization = info.get("randomization")
         for a in replay or ():  # bring the env back to where the checkpoint left it
             obs, *_ = self.env.step(a)
         self.obs = obs
@@ -236,9 +238,11 @@ class Trainer:
             return
         success = bool(info.get("success", False))
         self.recent.append((self.ep_return, success))
+        extra = {"randomization": self.ep_randomization} if self.ep_randomization else {}
         self.metrics.log("episode", self.step, episode=self.episode, ret=self.ep_return,
                          length=len(self.ep_actions), success=success,
-                         collision=bool(info.get("collision", False)), truncated=truncated)
+                         collision=bool(info.get("collision", False)), truncated=truncated,
+                         **extra)
         self.episode += 1
         self.ep_return, self.ep_actions = 0.0, []
         self.noise.reset()

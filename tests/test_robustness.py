@@ -63,3 +63,12 @@ def test_a_bad_out_or_factor_is_a_one_line_error(dr_run, capsys):
     assert "--perturb gravity: unknown factor" in capsys.readouterr().err
     assert main(["eval", "--run", str(dr_run), "--perturb", "--out", "x.csv"]) == 2
     assert "--out x.csv: expected a .json file" in capsys.readouterr().err
+
+
+def test_the_episode_log_holds_each_episodes_drawn_dynamics(dr_run):
+    rows = [json.loads(line) for line in (dr_run / "metrics.jsonl").read_text().splitlines()]
+    episodes = [r for r in rows if r["kind"] == "episode"]
+    assert episodes and all("randomization" in r for r in episodes)
+    masses = [r["randomization"]["EPUCK"]["mass"] for r in episodes]
+    assert all(0.8 <= m <= 1.2 for m in masses) and len(set(masses)) == len(masses)
+    assert all(0.4 <= r["randomization"]["world"]["floor_friction"] <= 1.6 for r in episodes)
