@@ -294,3 +294,33 @@ sensor_gain = {loguniform = [0.9, 1.1]}
     assert fx.actuators.resolution == 0.00628 and fx.sensors.bits == 12
     assert fx.dynamics.floor_friction == Distribution("uniform", 0.5, 1.5)
     assert fx.dynamics.sensor_gain == Distribution("loguniform", 0.9, 1.1)
+
+
+def test_an_encoder_bias_in_the_world_reads_as_zenbots_slam_applies_its_flag():
+    """The calibration error of ``zenbots slam --encoder-bias`` moved into the world file:
+    the left encoder reads 1 + b of its turns, the right 1 - b."""
+    fx = Effects(sensors=SensorEffects(encoder_bias=0.02))
+    base, poses, *_ = run(Effects(), world=bare_world())
+    biased, biased_poses, *_ = run(fx, world=bare_world())
+    assert biased[:, 8] == pytest.approx(base[:, 8] * 1.02)
+    assert biased[:, 9] == pytest.approx(base[:, 9] * 0.98)
+    assert np.array_equal(biased_poses, poses)  # the motion is the same
+
+
+def test_a_urdf_robot_declares_its_wheels_in_the_world_file():
+    import tomllib
+
+    text = load_world("slam_room").path.read_text()
+    data = tomllib.loads(text)
+    robot = data["robot"][0]
+    assert robot.pop("wheels")  # the bundled lidar robot's worlds declare them
+    data["effects"] = {"sensors": {"encoder_bias": 0.02}}
+    with pytest.raises(WorldError, match="effects.sensors.encoder_bias: robot.* has no wheels"):
+        parse_world(dict(data), str(load_world("slam_room").path))
+    robot["wheels"] = ["left wheel motor", "right wheel motor", "left wheel sensor",
+                       "right wheel sensor"]
+    w = parse_world(data, str(load_world("slam_room").path))
+    assert w.robots[0].wheels[2] == "left wheel sensor"
+    robot["wheels"] = ["left wheel motor", "right wheel motor", "left wheel sensor", "lidar"]
+    with pytest.raises(WorldError, match=r"robot\[0\].wheels: a Lidar, not a PositionSensor"):
+        parse_world(data, str(load_world("slam_room").path))

@@ -22,13 +22,15 @@ simulator, in simulated time.
     dropout = 0.01                # a value lost this often reads the table's far value
     bits = 12                     # ADC: values on 2^bits levels over the table's span
     encoder_resolution = 0.00628  # rad: position sensors round to multiples
+    encoder_bias = 0.02           # the left encoder reads 2 % more than its wheel turned,
+                                  # the right 2 % less (a calibration error; needs wheels)
 
     [randomize.dynamics]          # drawn per episode: [lo, hi] uniform, or a table
     mass = [0.8, 1.2]             # x the base's mass
     floor_friction = [0.5, 1.5]   # x the floor's friction
     wheel_friction = [0.8, 1.2]   # x the wheels' (every non-base link's) friction
-    wheel_radius = [-0.05, 0.05]  # relative error of the wheels' radius (a model's wheels)
-    axle_length = [-0.05, 0.05]   # relative error of the axle (a model's wheels)
+    wheel_radius = [-0.05, 0.05]  # relative error of the wheels' radius (needs wheels)
+    axle_length = [-0.05, 0.05]   # relative error of the axle (needs wheels)
     motor_gain = [0.9, 1.1]       # x each motor's speed, drawn per motor
     sensor_gain = {normal = [1.0, 0.05]}  # x each distance sensor's value, per sensor
 
@@ -102,6 +104,7 @@ class SensorEffects:
     dropout: float = 0.0
     bits: int = 0  # 0: no quantisation
     encoder_resolution: float = 0.0
+    encoder_bias: float = 0.0  # the left wheel's encoder reads 1 + this, the right's 1 - this
 
 
 @dataclass(frozen=True)
@@ -132,7 +135,8 @@ class Effects:
 
     @property
     def needs_wheels(self) -> bool:
-        return self.dynamics.wheel_radius is not None or self.dynamics.axle_length is not None
+        return (self.dynamics.wheel_radius is not None or self.dynamics.axle_length is not None
+                or self.sensors.encoder_bias != 0)
 
 
 # the bounds of each randomised factor: (lowest, highest) a draw may reach
@@ -193,13 +197,15 @@ def _actuators(t: _Table | None) -> Actuators:
 def _sensors(t: _Table | None) -> SensorEffects:
     if t is None:
         return SensorEffects()
-    t.check_keys(("noise_scale", "bias", "dropout", "bits", "encoder_resolution"))
+    t.check_keys(("noise_scale", "bias", "dropout", "bits", "encoder_resolution",
+                  "encoder_bias"))
     bits = t.integer("bits", 0, lo=0)
     if bits > 32:
         t.fail("bits", f"got {bits}", "an ADC of 1 to 32 bits (0: none)")
     return SensorEffects(t.number("noise_scale", 1.0, lo=0.0), t.number("bias", 0.0),
                          _probability(t, "dropout"), bits,
-                         t.number("encoder_resolution", 0.0, lo=0.0))
+                         t.number("encoder_resolution", 0.0, lo=0.0),
+                         t.number("encoder_bias", 0.0, lo=-0.5, hi=0.5))
 
 
 def distribution(t: _Table, k: str) -> Distribution:

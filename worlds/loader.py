@@ -150,7 +150,7 @@ def _script(t: _Table, k: str, pattern: re.Pattern, what: str) -> str | None:
 def _robot(t: _Table) -> RobotSpec:
     t.check_keys(("def", "model", "urdf", "position", "yaw_deg", "controller", "external",
                   "lidar", "device", "fixed_base", "footprint", "defs", "supervisor",
-                  "rename", "fields", "children"))
+                  "rename", "fields", "children", "wheels"))
     has_urdf = "urdf" in t.data
     models = ", ".join(repr(m) for m in MODELS) + " or a RobotModel class 'module:Class'"
     model = t.string("model", "urdf" if has_urdf else _MISSING, pattern=_MODEL,
@@ -201,8 +201,27 @@ def _robot(t: _Table) -> RobotSpec:
         _lidar(t.table("lidar", None)),
         urdf=urdf, devices=devices, fixed_base=fixed, footprint=float(footprint), defs=defs,
         supervisor=t.boolean("supervisor", False), rename=_rename(t, cls, model, devices),
-        fields=_fields(t), children=_names(t, "children"),
+        fields=_fields(t), children=_names(t, "children"), wheels=_wheels(t, devices),
     )
+
+
+def _wheels(t: _Table, devices) -> tuple[str, str, str, str] | None:
+    """``wheels = [left motor, right motor, left sensor, right sensor]``: a differential
+    drive among the robot's declared devices."""
+    v = t.raw("wheels", None)
+    if v is None:
+        return None
+    expected = ("[left motor, right motor, left position sensor, right position sensor], "
+                "names of its [[robot.device]] tables")
+    if not (isinstance(v, list) and len(v) == 4 and all(isinstance(x, str) for x in v)):
+        t.fail("wheels", f"got {v!r}", expected)
+    kinds = {d.name: d.kind for d in devices}
+    want = (dv.ROTATIONAL_MOTOR, dv.ROTATIONAL_MOTOR, dv.POSITION_SENSOR, dv.POSITION_SENSOR)
+    for name, kind in zip(v, want, strict=True):
+        if kinds.get(name) != kind:
+            what = "no device" if name not in kinds else f"a {kinds[name]}, not a {kind}:"
+            t.fail("wheels", f"{what} {name!r}", expected)
+    return tuple(v)
 
 
 def _rename(t: _Table, cls, model: str, devices) -> tuple[tuple[str, str], ...]:
@@ -499,12 +518,14 @@ def _check_wheels(top: _Table, world: World) -> None:
     if not world.effects.needs_wheels:
         return
     for i, r in enumerate(world.robots):
-        if r.controller is not None and not model_class(r.model).wheels:
-            key = "wheel_radius" if world.effects.dynamics.wheel_radius else "axle_length"
-            top.fail(f"randomize.dynamics.{key}", f"robot[{i}] {r.def_name!r} (model "
-                     f"{r.model!r}) has no wheels declared", "a robot whose RobotModel sets "
-                     "wheels = (left motor, right motor, left sensor, right sensor), as the "
-                     "e-puck's does; or leave the key out")
+        if r.controller is not None and not (r.wheels or model_class(r.model).wheels):
+            d = world.effects.dynamics
+            key = "wheel_radius" if d.wheel_radius else "axle_length" if d.axle_length else ""
+            where = f"randomize.dynamics.{key}" if key else "effects.sensors.encoder_bias"
+            top.fail(where, f"robot[{i}] {r.def_name!r} (model {r.model!r}) has no wheels "
+                     "declared", "a robot with wheels = [left motor, right motor, left "
+                     "sensor, right sensor] in its [[robot]] table, or a RobotModel that "
+                     "sets them, as the e-puck's does; or leave the key out")
 
 
 def _check_layout(top: _Table, world: World) -> None:

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import collections
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import pybullet as pb
@@ -25,6 +25,8 @@ import pybullet as pb
 from worlds import devices as dv
 from worlds.effects import Effects
 from worlds.robots import MotorState, SimRobot
+
+BLOCK = 256  # steps of uniforms drawn at once
 
 
 @dataclass
@@ -40,14 +42,17 @@ class RobotReality:
 
     def __init__(self, robot: SimRobot, effects: Effects, dt: float):
         self.robot, self.fx, self.dt = robot, effects, dt
-        names = dict(robot.spec.rename)
-        wheels = robot.model.wheels if effects.needs_wheels else None
-        self.wheels = tuple(names.get(n, n) if n else None for n in wheels) if wheels else None
+        names = dict(robot.spec.rename)  # the world's names for a model's devices
+        model = tuple(names.get(n, n) for n in robot.model.wheels or ()) or None
+        self.wheels = (robot.spec.wheels or model) if effects.needs_wheels else None
         self.distance = [n for n, d in robot.devices.items() if d.kind == dv.DISTANCE_SENSOR]
         self.encoders = [n for n, d in robot.devices.items() if d.kind == dv.POSITION_SENSOR]
         self.table_span = {n: (robot.devices[n].params["min_value"],
                                robot.devices[n].params["max_value"]) for n in self.distance}
         self.far = {n: _far_value(robot, n) for n in self.distance}
+        bits = effects.sensors.bits
+        self.adc = [(lo, hi, (hi - lo) / (2 ** bits - 1) if bits else 0.0)
+                    for lo, hi in self.table_span.values()]
         c = robot.client
         self.nominal_mass = pb.getDynamicsInfo(robot.body, -1, physicsClientId=c)[0]
         self.nominal_friction = {link: pb.getDynamicsInfo(robot.body, link,
@@ -60,6 +65,11 @@ class RobotReality:
                 if rows is not None:
                     robot.configure_distance_sensor(n, lookup=[
                         [d, v, noise * effects.sensors.noise_scale] for d, v, noise in rows])
+        a = effects.actuators
+        self.alpha = 1 - math.exp(-dt / a.time_constant_s) if a.time_constant_s > 0 else None
+        self.step_max = a.max_acceleration * dt if a.max_acceleration > 0 else None
+        self.states = {n: MotorState(m.joint, m.max_velocity, m.max_force)
+                       for n, m in robot.motors.items()}  # what is in force, reused
         self.values: dict[str, float] = {}
         self.begin({})
 
@@ -82,6 +92,11 @@ class RobotReality:
         """Start an episode with these drawn values: masses and frictions set, lines empty."""
         r, c = self.robot, self.robot.client
         self.values = values
+        self.gains = {m: values[f"motor_gain[{m}]"] for m in r.motors
+                      if f"motor_gain[{m}]" in values}
+        self.sensor_gains = [values.get(f"sensor_gain[{n}]", 1.0) for n in self.distance]
+        self.radius = 1.0 + values.get("wheel_radius", 0.0)
+        self.axle = 1.0 + values.get("axle_length", 0.0)
         if "mass" in values:  # only what is randomised is touched
             pb.changeDynamics(r.body, -1, mass=self.nominal_mass * values["mass"],
                               physicsClientId=c)
@@ -95,22 +110,31 @@ class RobotReality:
         self.commands: collections.deque[tuple[int, bool, dict]] = collections.deque()
         self.held: dict[str, tuple] = {}  # the command in force, per motor
         self.speed: dict[str, float] = {}  # each velocity motor's actual speed
-        self.dropped: set[str] = set()
+        self.dropped: set[str] | tuple = ()
+        self._block: list[list[float]] = []  # this episode's uniforms still to use
 
     # --- each step -------------------------------------------------------------------
     def draw_step(self, step: int, rng: np.random.Generator) -> None:
-        """This step's draws, before the physics: the command's delay and loss, and the
-        coming reading's delay, loss and dropouts."""
-        lat, s = self.fx.latency, self.fx.sensors
-        delay = lat.action_steps + _jitter(lat.action_jitter_steps, rng)
-        lost = lat.packet_loss > 0 and rng.random() < lat.packet_loss
+        """This step's draws, before the physics, in one call: the command's delay and
+        loss, and the coming reading's delay, loss and dropouts."""
+        lat, dropout = self.fx.latency, self.fx.sensors.dropout
+        u = self._uniforms(rng)
+        ja, jo, p = lat.action_jitter_steps, lat.observation_jitter_steps, lat.packet_loss
+        delay = lat.action_steps + (int(u[0] * (2 * ja + 1)) - ja if ja else 0)
         command = {n: (m.position, m.velocity, m.torque) for n, m in self.robot.motors.items()}
-        self.commands.append((step + delay, bool(lost), command))
-        self.next_delay = lat.observation_steps + _jitter(lat.observation_jitter_steps, rng)
-        self.next_lost = bool(lat.packet_loss > 0 and rng.random() < lat.packet_loss)
-        self.dropped = ({n for n, u in zip(self.distance, rng.random(len(self.distance)),
-                                           strict=True) if u < s.dropout}
-                        if s.dropout > 0 else set())
+        self.commands.append((step + delay, u[1] < p, command))
+        self.next_delay = lat.observation_steps + (int(u[2] * (2 * jo + 1)) - jo if jo else 0)
+        self.next_lost = u[3] < p
+        self.dropped = {n for n, x in zip(self.distance, u[4:], strict=True)
+                        if x < dropout} if dropout > 0 else ()
+
+    def _uniforms(self, rng: np.random.Generator) -> list[float]:
+        """This step's uniforms: a row of a block drawn BLOCK steps at a time (the draws
+        per step are fixed, so a seed still gives one sequence)."""
+        if not self._block:
+            n = 4 + (len(self.distance) if self.fx.sensors.dropout > 0 else 0)
+            self._block = rng.random((BLOCK, n)).tolist()[::-1]
+        return self._block.pop()
 
     def actuate(self, step: int) -> dict[str, MotorState]:
         """The motor states in force at ``step``, through the delay line and the actuators."""
@@ -118,56 +142,49 @@ class RobotReality:
             _, lost, command = self.commands.popleft()
             if not lost:
                 self.held = command
-        a, v = self.fx.actuators, self.values
-        out = {}
-        wheel_speed = {}
-        for name, m in self.robot.motors.items():
-            position, velocity, torque = self.held.get(name, (math.inf, 0.0, None))
+        a, out, gains = self.fx.actuators, self.states, self.gains
+        for name, m in out.items():
+            m.position, velocity, m.torque = self.held.get(name, (math.inf, 0.0, None))
             if a.resolution > 0:
                 velocity = round(velocity / a.resolution) * a.resolution
             if abs(velocity) < a.dead_band:
                 velocity = 0.0
-            velocity *= v.get(f"motor_gain[{name}]", 1.0)
-            wheel_speed[name] = velocity
-            out[name] = replace(m, position=position, velocity=velocity, torque=torque)
-        if self.wheels:  # the wheels' radius and the axle, as the speeds that give the motion
-            left, right = self.wheels[0], self.wheels[1]
-            radius = 1.0 + v.get("wheel_radius", 0.0)
-            axle = 1.0 + v.get("axle_length", 0.0)
-            mean = (wheel_speed[left] + wheel_speed[right]) / 2
-            half = (wheel_speed[right] - wheel_speed[left]) / 2 / axle
-            out[left].velocity, out[right].velocity = (mean - half) * radius, \
-                (mean + half) * radius
-        for name, m in out.items():
-            if m.torque is not None or not math.isinf(m.position):
-                continue
-            before = self.speed.get(name, 0.0)
-            target = m.velocity
-            if a.time_constant_s > 0:
-                target = before + (target - before) * (1 - math.exp(-self.dt / a.time_constant_s))
-            if a.max_acceleration > 0:
-                step_max = a.max_acceleration * self.dt
-                target = before + max(-step_max, min(step_max, target - before))
-            m.velocity = self.speed[name] = target
+            m.velocity = velocity * gains.get(name, 1.0)
+        if self.wheels and (self.radius != 1.0 or self.axle != 1.0):
+            # the wheels' radius and the axle, as the speeds that give the motion
+            left, right = out[self.wheels[0]], out[self.wheels[1]]
+            mean = (left.velocity + right.velocity) / 2
+            half = (right.velocity - left.velocity) / 2 / self.axle
+            left.velocity, right.velocity = (mean - half) * self.radius, \
+                (mean + half) * self.radius
+        if self.alpha is not None or self.step_max is not None:
+            for name, m in out.items():
+                if m.torque is not None or m.position != math.inf:
+                    continue
+                before = self.speed.get(name, 0.0)
+                target = m.velocity
+                if self.alpha is not None:
+                    target = before + (target - before) * self.alpha
+                if self.step_max is not None:
+                    target = before + max(-self.step_max, min(self.step_max, target - before))
+                m.velocity = self.speed[name] = target
         return out
 
     def sense(self, step: int) -> None:
         """Turn the fresh readings into the ones the controller sees at ``step``."""
         fresh = self.robot.readings
         values = dict(fresh)
-        s, v = self.fx.sensors, self.values
-        for n in self.distance:
-            if n not in values:
+        bias, dropped = self.fx.sensors.bias, self.dropped
+        for n, gain, (lo, hi, q) in zip(self.distance, self.sensor_gains, self.adc,
+                                        strict=True):
+            x = values.get(n)
+            if x is None:
                 continue
-            x = values[n] * v.get(f"sensor_gain[{n}]", 1.0) + s.bias
-            if n in self.dropped:
-                x = self.far[n]
-            if s.bits:
-                lo, hi = self.table_span[n]
-                q = (hi - lo) / (2 ** s.bits - 1)
+            x = self.far[n] if n in dropped else x * gain + bias
+            if q:
                 x = lo + round((min(max(x, lo), hi) - lo) / q) * q
             values[n] = x
-        if s.encoder_resolution > 0 or self.wheels:
+        if self.fx.sensors.encoder_resolution > 0 or self.wheels:
             values.update(self._encoders(values))
         last = self.readings[-1] if self.readings else self.observed
         if last is not None and last.stamp == step:  # sensed again at the same step
@@ -189,10 +206,12 @@ class RobotReality:
         out = {}
         if self.wheels and self.wheels[2] in values and self.wheels[3] in values:
             left, right = values[self.wheels[2]], values[self.wheels[3]]
-            radius = 1.0 + self.values.get("wheel_radius", 0.0)
-            axle = 1.0 + self.values.get("axle_length", 0.0)
-            mean, half = (left + right) / 2 / radius, (right - left) / 2 / radius * axle
-            out[self.wheels[2]], out[self.wheels[3]] = mean - half, mean + half
+            radius, axle = self.radius, self.axle
+            if radius != 1.0 or axle != 1.0:
+                mean, half = (left + right) / 2 / radius, (right - left) / 2 / radius * axle
+                left, right = mean - half, mean + half
+            b = self.fx.sensors.encoder_bias
+            out[self.wheels[2]], out[self.wheels[3]] = left * (1 + b), right * (1 - b)
         q = self.fx.sensors.encoder_resolution
         if q > 0:
             for n in self.encoders:
@@ -243,10 +262,6 @@ class Reality:
     def after_sense(self, step: int) -> None:
         for r in self.robots.values():
             r.sense(step)
-
-
-def _jitter(steps: int, rng: np.random.Generator) -> int:
-    return int(rng.integers(-steps, steps + 1)) if steps else 0
 
 
 def _far_value(robot: SimRobot, name: str) -> float:

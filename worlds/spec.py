@@ -182,6 +182,9 @@ class RobotSpec:
     rename: tuple[tuple[str, str], ...] = ()  # (model's device name, the world's name)
     fields: Fields = ()
     children: tuple[str, ...] = ()  # DEF names of [[node]]s: its children field
+    # a differential drive's left and right motor and position sensor (the world's names),
+    # for the wheel and encoder effects; None: the model's own, if it has them
+    wheels: tuple[str, str, str, str] | None = None
 
     @property
     def passive(self) -> bool:

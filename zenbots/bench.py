@@ -59,11 +59,26 @@ def _echo(run_id: str, endpoint: str) -> None:
             pub.put(data)
 
 
+# every sim-to-real effect at once (worlds/effects.py): what a step costs with them all on
+EVERY_EFFECT = {
+    "latency": {"observation_steps": 3, "observation_jitter_steps": 1, "action_steps": 1,
+                "action_jitter_steps": 1, "packet_loss": 0.1, "control_jitter": 0.1},
+    "actuators": {"time_constant_s": 0.05, "max_acceleration": 60.0, "dead_band": 0.05,
+                  "resolution": 0.00628},
+    "sensors": {"noise_scale": 2.0, "bias": 1.0, "dropout": 0.01, "bits": 12,
+                "encoder_resolution": 0.00628},
+    "dynamics": {"mass": [0.8, 1.2], "floor_friction": [0.5, 1.5],
+                 "wheel_friction": [0.8, 1.2], "wheel_radius": [-0.05, 0.05],
+                 "axle_length": [-0.05, 0.05], "motor_gain": [0.95, 1.05],
+                 "sensor_gain": [0.9, 1.1]}}
+
+
 # --- the measurements -------------------------------------------------------------------
 class Steps:
-    """raw, single-process and two-process steps of nav_all_random (the two-process one
-    authenticated, as every run is, without authentication, and with Webots' stepping: one
-    round trip a step), and the zenoh floor."""
+    """raw, single-process (also with every sim-to-real effect on) and two-process steps of
+    nav_all_random (the two-process one authenticated, as every run is, without
+    authentication, and with Webots' stepping: one round trip a step), and the zenoh
+    floor."""
 
     def __init__(self, world: str = "nav_all_random"):
         import zenoh
@@ -82,6 +97,8 @@ class Steps:
         self.robot = next(iter(self.sim.robots.values()))
         self.robot.enabled.update([n for n, *_ in IR_SENSORS] + ["touch"])
         self.single = make(NavigationTask, world, "single-process", **big)
+        self.effects = make(NavigationTask, world, "single-process", effects=EVERY_EFFECT,
+                            **big)
         self.two = make(NavigationTask, world, "two-process", **big)
         self.two_open = make(NavigationTask, world, "two-process",
                              transport=TransportConfig.listener(auth=False), **big)
@@ -127,6 +144,9 @@ class Steps:
     def single_step(self) -> float:
         return self._env(self.single)
 
+    def effects_step(self) -> float:
+        return self._env(self.effects)
+
     def two_step(self) -> float:
         return self._env(self.two)
 
@@ -138,7 +158,7 @@ class Steps:
 
     @property
     def envs(self) -> tuple:
-        return self.single, self.two, self.two_open, self.two_webots
+        return self.single, self.effects, self.two, self.two_open, self.two_webots
 
     def rtt(self) -> float:
         t = time.perf_counter()
@@ -382,10 +402,11 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     log("steps: raw PyBullet, single-process, two-process, bare zenoh ping-pong (interleaved)")
     s = Steps()
     try:
-        raw, single, two, two_open, webots, rtt = [], [], [], [], [], []
+        raw, single, effects, two, two_open, webots, rtt = [], [], [], [], [], [], []
         for _ in range(reps):
             raw.append(_block(s.raw, n_step) * 1e6)
             single.append(_block(s.single_step, n_step) * 1e6)
+            effects.append(_block(s.effects_step, n_step) * 1e6)
             two.append(_block(s.two_step, n_step) * 1e6)
             two_open.append(_block(s.two_open_step, n_step) * 1e6)
             webots.append(_block(s.two_webots_step, n_step) * 1e6)
@@ -395,6 +416,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     finally:
         s.close()
     out.update(raw_step_us=_med(raw), single_process_step_us=_med(single),
+               single_process_effects_step_us=_med(effects),
                two_process_step_us=_med(two), two_process_no_auth_step_us=_med(two_open),
                two_process_webots_step_us=_med(webots), zenoh_rtt_us=_med(rtt))
     log("robots: a single-process step of each bundled robot, one camera frame")
@@ -440,6 +462,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     pair = lambda a, b: statistics.median(x / y for x, y in zip(a, b, strict=True))  # noqa: E731
     out["ratios"] = {
         "single_over_raw": pair(single, raw),
+        "effects_over_single": pair(effects, single),
         "two_over_raw": pair(two, raw),
         "auth_cost": pair(two, two_open),
         "webots_over_lockstep": pair(webots, two),
@@ -449,6 +472,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     }
     out["targets"] = {
         "single_over_raw <= 1.15": out["ratios"]["single_over_raw"] <= 1.15,
+        "effects_over_single <= 1.05": out["ratios"]["effects_over_single"] <= 1.05,
         "two_process_step_us <= raw_step_us + 2 zenoh_rtt_us":
             m["two_process_step_us"] <= m["raw_step_us"] + 2 * m["zenoh_rtt_us"],
         "auth_cost <= 1.10": out["ratios"]["auth_cost"] <= 1.10,

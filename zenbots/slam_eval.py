@@ -94,15 +94,22 @@ def _dilate(mask: np.ndarray) -> np.ndarray:
 
 
 def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
-        resolution: float = 0.02, png: str | None = None, encoder_bias: float = 0.02,
+        resolution: float = 0.02, png: str | None = None, encoder_bias: float | None = None,
         gif: str | None = None) -> dict:
     """``encoder_bias``: the left encoder reads that much more than its wheel turned and
     the right that much less (a calibration error, as worn or unequal wheels give): the
-    odometry drifts, and the filter must hold the pose with its scans."""
+    odometry drifts, and the filter must hold the pose with its scans. None: the world's
+    ``[effects.sensors] encoder_bias`` (the simulator's encoders then carry it), else
+    0.02."""
     from slam import RBPF, OccupancyGrid, OdometryModel
     from worlds import Simulator, load_world
 
     world = load_world(world_ref)
+    declared = world.effects.sensors.encoder_bias
+    if encoder_bias is None:  # the world's, applied by the simulator, else 2 % here
+        encoder_bias, applied = (declared, 0.0) if declared else (0.02, 0.02)
+    else:
+        applied = encoder_bias
     sim = Simulator(world, seed=seed)
     try:
         layout = sim.reset(seed=seed)
@@ -147,8 +154,8 @@ def run(world_ref: str, steps: int = 1875, seed: int = 0, particles: int = 30,
             robot.set_motor("right wheel motor", math.inf, wr)
             sim.step()
             new = (robot.readings[LEFT], robot.readings[RIGHT])
-            dl = (new[0] - enc[0]) * (1 + encoder_bias)
-            dr = (new[1] - enc[1]) * (1 - encoder_bias)
+            dl = (new[0] - enc[0]) * (1 + applied)
+            dr = (new[1] - enc[1]) * (1 - applied)
             t = time.perf_counter()
             out = f.update(dl, dr, np.array(robot.readings[LIDAR]), angles)
             spent += time.perf_counter() - t
@@ -255,8 +262,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--resolution", type=float, default=0.02)
     ap.add_argument("--png", help="write the map with the true and estimated paths")
     ap.add_argument("--gif", help="write a GIF of the map growing")
-    ap.add_argument("--encoder-bias", type=float, default=0.02,
-                    help="left encoder reads this much more, right this much less (0.02)")
+    ap.add_argument("--encoder-bias", type=float,
+                    help="left encoder reads this much more, right this much less (default: "
+                    "the world's [effects.sensors] encoder_bias, else 0.02)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     r = run(args.world, args.steps, args.seed, args.particles, args.resolution, args.png,
