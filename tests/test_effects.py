@@ -324,3 +324,22 @@ def test_a_urdf_robot_declares_its_wheels_in_the_world_file():
     robot["wheels"] = ["left wheel motor", "right wheel motor", "left wheel sensor", "lidar"]
     with pytest.raises(WorldError, match=r"robot\[0\].wheels: a Lidar, not a PositionSensor"):
         parse_world(data, str(load_world("slam_room").path))
+
+
+def test_control_jitter_varies_the_physics_per_step_and_not_the_clock():
+    import pybullet as pb
+
+    w = dataclasses.replace(load_world("nav_all_random"),
+                            effects=Effects(latency=Latency(control_jitter=0.2)))
+    with Simulator(w) as sim:
+        sim.reset(seed=0)
+        steps = []
+        for _ in range(20):
+            sim.step()
+            steps.append(pb.getPhysicsEngineParameters(physicsClientId=sim.client)
+                         ["fixedTimeStep"])
+        assert sim.getTime() == pytest.approx(20 * 0.032)  # the controller's clock: nominal
+    assert all(0.032 * 0.8 <= s <= 0.032 * 1.2 for s in steps) and len(set(steps)) == 20
+    _, poses, *_ = run(Effects())
+    _, jittered, *_ = run(Effects(latency=Latency(control_jitter=0.2)))
+    assert not np.array_equal(poses, jittered)  # the robot moved for other durations
