@@ -75,9 +75,12 @@ class RobotReality:
 
     # --- episodes --------------------------------------------------------------------
     def draw(self, rng: np.random.Generator) -> dict[str, float]:
-        """The episode's randomised values, in a fixed order."""
+        """The episode's randomised values of this robot, in a fixed order (the floor's
+        friction is the world's: :class:`Reality` draws it)."""
         out: dict[str, float] = {}
         for name, dist in self.fx.dynamics.drawn().items():
+            if name == "floor_friction":
+                continue
             if name == "motor_gain":
                 for m in self.robot.motors:
                     out[f"motor_gain[{m}]"] = dist.sample(rng)
@@ -241,7 +244,7 @@ class Reality:
                               lateralFriction=self.floor_friction * world["floor_friction"])
         self.values = {"world": world} if world else {}
         for name, r in self.robots.items():
-            drawn = {k: x for k, x in r.draw(rng).items() if k != "floor_friction"}
+            drawn = r.draw(rng)
             r.begin(drawn)
             if drawn:
                 self.values[name] = drawn
