@@ -9,7 +9,8 @@ world ``zenbots run`` started this process in, else the task's), ``scheme``
 (``"two-process"`` or ``"single-process"``), ``history`` (stack the last k observations
 with gymnasium's ``FrameStackObservation``), ``effects`` (sim-to-real effects over the
 world's: a dict in the world file's syntax, ``{"latency": {...}, "dynamics": {...}}``, or
-a :class:`~worlds.effects.Effects`), the scheme env's own options (:data:`ENV_KEYS`), and
+a :class:`~worlds.effects.Effects`), ``difficulty`` (of a generated family's layouts:
+``world="family:clutter", difficulty="hard"``), the scheme env's own options (:data:`ENV_KEYS`), and
 the rest to the task. ``max_episode_steps`` is gymnasium's ``TimeLimit``.
 """
 
@@ -44,7 +45,8 @@ TASKS = {
 
 
 def make(task: str | type[Task], world: str | Path | World | None = None,
-         scheme: str = "two-process", history: int = 1, effects=None, **kw) -> gym.Env:
+         scheme: str = "two-process", history: int = 1, effects=None,
+         difficulty: float | str | None = None, **kw) -> gym.Env:
     """The env of ``task`` (a Task class or ``"module:Class"``) in ``scheme``."""
     from robot_controller.launch import import_ref
     from supervisor_env.env import WORLD_VARIABLE, resolve_world
@@ -56,6 +58,8 @@ def make(task: str | type[Task], world: str | Path | World | None = None,
     world = w or resolve_world(None, cls.default_world)
     if effects is not None:
         world = with_effects(world, effects)
+    if difficulty is not None:
+        world = with_difficulty(world, difficulty)
     if not (isinstance(history, int) and not isinstance(history, bool) and history >= 1):
         raise ValueError(f"history={history!r}: expected a number of frames >= 1")
     env_kw = {k: kw.pop(k) for k in list(kw) if k in ENV_KEYS}
@@ -87,6 +91,22 @@ def with_effects(world: World, effects) -> World:
             raise ValueError(f"effects over world {world.name!r}: the wheel radius and axle "
                              f"errors need robots with wheels; {', '.join(bare)} have none")
     return dataclasses.replace(world, effects=effects)
+
+
+def with_difficulty(world: World, difficulty: float | str) -> World:
+    """A family world (``world="family:NAME"`` or ``[randomize.family]``) at another
+    difficulty (0-1, or easy / medium / hard)."""
+    import dataclasses
+
+    from worlds.families import difficulty_value
+
+    rz = world.randomization
+    if rz.family is None:
+        raise ValueError(f"difficulty={difficulty!r}: world {world.name!r} generates no "
+                         "layouts; use world='family:NAME' (clutter, corridor, wall_gap, "
+                         "utrap, maze, mixed) or a world with [randomize.family]")
+    family = dataclasses.replace(rz.family, difficulty=difficulty_value(difficulty))
+    return dataclasses.replace(world, randomization=dataclasses.replace(rz, family=family))
 
 
 def register_envs() -> None:

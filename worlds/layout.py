@@ -149,6 +149,10 @@ def sample_layout(world: World, rng: np.random.Generator) -> Layout:
     base = Layout.declared(world)
     if not rz.active:
         return base
+    if rz.family is not None:
+        from worlds.families import generate
+
+        return generate(rz.family.name, rz.family.difficulty, rng, world)
     for _ in range(rz.max_tries):
         layout = _draw(world, base, rng)
         if layout is None:

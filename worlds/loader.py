@@ -25,6 +25,7 @@ from worlds.scene import _fields, _names, _node, _object
 from worlds.spec import (
     Arena,
     DeviceSpec,
+    FamilySpec,
     LidarSpec,
     Obstacle,
     ObstacleRandomization,
@@ -403,12 +404,37 @@ def _obstacle_rand(t: _Table | None, arena: Arena) -> ObstacleRandomization | No
     )
 
 
+def _family(t: _Table | None) -> FamilySpec | None:
+    """``[randomize.family]``: ``name`` and ``difficulty`` (0-1, or easy/medium/hard)."""
+    from worlds.families import FAMILIES, LEVELS
+
+    if t is None:
+        return None
+    t.check_keys(("name", "difficulty"))
+    name = t.string("name", choices=FAMILIES)
+    d = t.raw("difficulty", 0.5)
+    if isinstance(d, str):
+        if d not in LEVELS:
+            t.fail("difficulty", f"got {d!r}", f"a number in [0, 1] or one of "
+                   f"{', '.join(LEVELS)}")
+        return FamilySpec(name, LEVELS[d])
+    return FamilySpec(name, t.number("difficulty", 0.5, lo=0.0, hi=1.0))
+
+
 def _randomization(t: _Table | None, arena: Arena) -> Randomization:
     if t is None:
         return Randomization()
-    t.check_keys(("robot", "target", "obstacles", "dynamics", "min_robot_target_distance",
-                  "max_tries"))
+    t.check_keys(("robot", "target", "obstacles", "dynamics", "family",
+                  "min_robot_target_distance", "max_tries"))
     d = Randomization()
+    family = _family(t.table("family", None))
+    if family is not None:
+        for k in ("robot", "target", "obstacles"):
+            if k in t.data:
+                t.fail(k, "given with randomize.family", "one of them: a family generates "
+                       "the robot's pose, the target and the obstacles")
+        return Randomization(family=family, max_tries=t.integer("max_tries", d.max_tries,
+                                                                 lo=1))
     return Randomization(
         _pose_rand(t.table("robot", None), True, arena),
         _pose_rand(t.table("target", None), False, arena),
@@ -546,7 +572,15 @@ def bundled_worlds() -> list[Path]:
 
 
 def load_world(name_or_path: str | Path) -> World:
-    """Load a bundled world by name (``"nav_fixed_empty"``) or any world file by path."""
+    """Load a bundled world by name (``"nav_fixed_empty"``), a generated family
+    (``"family:clutter"``: :mod:`worlds.families`) or any world file by path."""
+    if isinstance(name_or_path, str) and name_or_path.startswith("family:"):
+        from worlds.families import family_world
+
+        try:
+            return family_world(name_or_path.partition(":")[2])
+        except ValueError as e:
+            raise WorldError(f"{name_or_path}: {e}") from None
     p = Path(name_or_path)
     if p.suffix != ".toml" and not p.exists():
         candidate = DATA_DIR / f"{name_or_path}.toml"

@@ -223,16 +223,27 @@ class ObstacleRandomization:
 
 
 @dataclass(frozen=True)
+class FamilySpec:
+    """Generated layouts (``[randomize.family]``, or ``world="family:NAME"``): a new one of
+    family ``name`` each episode, at ``difficulty`` in [0, 1] (:mod:`worlds.families`)."""
+
+    name: str
+    difficulty: float = 0.5
+
+
+@dataclass(frozen=True)
 class Randomization:
     robot: PoseRandomization | None = None
     target: PoseRandomization | None = None
     obstacles: ObstacleRandomization | None = None
     min_robot_target_distance: float = 0.2
     max_tries: int = 1000
+    family: FamilySpec | None = None  # a generated layout per episode (worlds.families)
 
     @property
     def active(self) -> bool:
-        return any(p is not None for p in (self.robot, self.target, self.obstacles))
+        return any(p is not None for p in (self.robot, self.target, self.obstacles,
+                                           self.family))
 
 
 @dataclass(frozen=True)

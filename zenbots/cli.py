@@ -18,6 +18,8 @@ from zenbots.hosts import add_host_flags, host_options, serves_hosts
 
 
 def _cmd_worlds(args: argparse.Namespace) -> int:
+    if args.action == "generate":
+        return _generate_world(args)
     rows = []
     for path in bundled_worlds():
         w = load_world(path)
@@ -28,6 +30,33 @@ def _cmd_worlds(args: argparse.Namespace) -> int:
         width = max(len(r["name"]) for r in rows)
         for r in rows:
             print(f"{r['name']:<{width}}  {r['description']}")
+    return 0
+
+
+def _generate_world(args: argparse.Namespace) -> int:
+    """``zenbots worlds generate FAMILY``: one generated layout as a world file."""
+    import numpy as np
+
+    from worlds.families import FAMILIES, family_world, generate, metrics, world_toml
+
+    if not args.family or not args.out:
+        raise ValueError("zenbots worlds generate: expected FAMILY and --out W.toml, e.g. "
+                         "zenbots worlds generate clutter --seed 3 --out clutter3.toml")
+    if args.family not in FAMILIES:
+        raise ValueError(f"zenbots worlds generate {args.family}: unknown family; expected "
+                         f"one of {', '.join(FAMILIES)}")
+    if not args.out.endswith(".toml"):
+        raise ValueError(f"--out {args.out}: expected a .toml world file")
+    world = family_world(args.family, args.difficulty)
+    d = world.randomization.family.difficulty
+    layout = generate(args.family, d, np.random.default_rng(args.seed), world)
+    m = metrics(layout, world)
+    source = (f"zenbots worlds generate {args.family} --seed {args.seed} --difficulty {d:g}: "
+              f"path {m['path_ratio']:.2f}x the straight line, {m['blocking']:.0f} "
+              "obstacle(s) on it")
+    Path(args.out).write_text(world_toml(world, layout, source), encoding="utf-8")
+    load_world(args.out)  # what was written loads back (feasibility checked)
+    print(f"{args.out}: {source}")
     return 0
 
 
@@ -114,14 +143,15 @@ def _task_options(args: argparse.Namespace, recipe: dict, world) -> dict:
         env["max_episode_steps"] = args.max_episode_steps
     if args.reward:
         if takes is not None and "reward" not in takes:
-            own = ", ".join(sorted(takes - ENV_KEYS - {"history", "effects"})) or "none"
+            own = ", ".join(sorted(takes - ENV_KEYS - {"history", "effects", "difficulty"})) \
+                or "none"
             raise ValueError(f"--reward {args.reward}: task {name} takes no 'reward' option "
                              f"(its options: {own}); drop --reward and set the task's own "
                              "options in its code or world")
         env["reward"] = args.reward
     if cls is not None and takes is not None:
         cls(**{k: v for k, v in env.items()
-               if k not in ENV_KEYS and k not in ("history", "effects")})
+               if k not in ENV_KEYS and k not in ("history", "effects", "difficulty")})
     return env
 
 
@@ -336,6 +366,8 @@ def _cmd_render(args: argparse.Namespace) -> int:
     from zenbots.media import render_episode
     from zenbots.runs import RunSpec, load_agent
 
+    if args.run is None:
+        return _render_world(args)
     spec = RunSpec.load(Path(args.run))
     spec.check_trust(Path(args.run), args.world, args.trust_run)
     env = spec.make_env(args.world, "single-process", render_mode="rgb_array")
@@ -348,6 +380,22 @@ def _cmd_render(args: argparse.Namespace) -> int:
                else "timed out")
     print(f"{args.out}: {out['frames']} frames; the policy of step {step} {outcome} after "
           f"{out['steps']} steps")
+    return 0
+
+
+def _render_world(args: argparse.Namespace) -> int:
+    """``zenbots render --world W --out F.png``: the layout of W's reset at --seed."""
+    from PIL import Image
+
+    from worlds import Simulator
+
+    if not args.world or not args.out.endswith(".png"):
+        raise ValueError("zenbots render: without --run, give --world W and a .png --out "
+                         "(the world's layout, top view)")
+    with Simulator(load_world(args.world)) as sim:
+        layout = sim.reset(seed=args.seed)
+        Image.fromarray(sim.render(480, 480)).save(args.out)
+    print(f"{args.out}: {args.world}, seed {args.seed}: {len(layout.obstacles)} obstacles")
     return 0
 
 
@@ -426,7 +474,15 @@ TRUST_HELP = ("accept a run directory whose run.json names code (a world file ou
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="zenbots", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
-    w = sub.add_parser("worlds", help="list the bundled worlds")
+    w = sub.add_parser("worlds", help="list the bundled worlds, or generate one "
+                       "(zenbots worlds generate FAMILY --seed S --out W.toml)")
+    w.add_argument("action", nargs="?", choices=("list", "generate"), default="list")
+    w.add_argument("family", nargs="?", help="with generate: clutter, corridor, wall_gap, "
+                   "utrap, maze or mixed")
+    w.add_argument("--seed", type=int, default=0, help="with generate: the layout's seed")
+    w.add_argument("--difficulty", default="medium", help="with generate: 0-1, or easy, "
+                   "medium, hard (default medium)")
+    w.add_argument("--out", help="with generate: the .toml to write")
     w.add_argument("--json", action="store_true", help="print name, description and path")
     w.set_defaults(func=_cmd_worlds)
     s = sub.add_parser("sim", help="run a short headless simulation with a scripted e-puck")
@@ -519,9 +575,10 @@ def build_parser() -> argparse.ArgumentParser:
     add_host_flags(e)
     e.set_defaults(func=_cmd_eval)
 
-    g = sub.add_parser("render", help="a GIF of one evaluation episode, top view")
-    g.add_argument("--run", required=True)
-    g.add_argument("--out", required=True, help="the .gif to write")
+    g = sub.add_parser("render", help="a GIF of one evaluation episode, top view; without "
+                       "--run, a PNG of a world's layout")
+    g.add_argument("--run", help="a run directory (without it: --world and a .png --out)")
+    g.add_argument("--out", required=True, help="the .gif to write (a .png without --run)")
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--world")
     g.add_argument("--checkpoint", help="as for eval: a file, or 'best'")

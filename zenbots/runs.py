@@ -250,7 +250,7 @@ def task_parameters(world: World) -> tuple[type | None, str, frozenset[str] | No
     if any(p.kind is p.VAR_KEYWORD for p in params):
         return cls, cls.__name__, None
     names = {p.name for p in params if p.name != "self"}
-    return cls, cls.__name__, frozenset(names | ENV_KEYS | {"history", "effects"})
+    return cls, cls.__name__, frozenset(names | ENV_KEYS | {"history", "effects", "difficulty"})
 
 
 def make_env(world: str | Path | World, scheme: str, **options):
