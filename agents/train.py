@@ -23,6 +23,7 @@ import torch
 
 from agents.buffer import ReplayBuffer
 from agents.checkpoint import clean_stale, resume_point, save_best, save_checkpoint
+from agents.curriculum import Curriculum
 from agents.ddpg import DDPG
 from agents.evaluate import evaluate, train_seed
 from agents.lock import RunLock
@@ -42,10 +43,20 @@ class TrainConfig:
     total_episodes: int = 0  # > 0: also stop after this many episodes (the seed's budget)
     num_envs: int = 1  # > 1: agents.vec_train.VecTrainer steps this many envs at once
     utd: float = 0.0  # updates per env step with num_envs > 1 (0: the preset's)
+    # difficulty levels (agents.curriculum): the env's difficulty rises through them when
+    # a periodic evaluation reaches promote_at success; () for none
+    curriculum: tuple[float, ...] = ()
+    promote_at: float = 0.9
 
     def __post_init__(self) -> None:
         require_ints(self, total_steps=1, total_episodes=0, seed=0, eval_every=0,
                      eval_episodes=1, checkpoint_every=1, log_every=1, num_envs=1)
+        object.__setattr__(self, "curriculum", tuple(float(v) for v in self.curriculum))
+        if self.curriculum:
+            Curriculum(self.curriculum, self.promote_at)  # checks the levels and threshold
+            if not self.eval_every:
+                raise ValueError("a curriculum rises on the periodic evaluations: set "
+                                 "eval_every > 0")
         if not (type(self.utd) in (int, float) and 0 <= self.utd <= 64):
             raise ValueError(f"utd={self.utd!r}: expected updates per env step in [0, 64] "
                              "(0: the preset's)")
@@ -59,11 +70,11 @@ class TrainConfig:
 
 
 def _better(ev: dict, best: dict | None) -> bool:
-    """Whether evaluation ``ev`` beats ``best``: more successes, then fewer collisions, then
-    a higher mean return (SB3's EvalCallback keeps the best mean return alone; here the
-    outcome a user asks for comes first)."""
-    def key(e: dict) -> tuple:
-        return e["success_rate"], -e["collision_rate"], e["mean_return"]
+    """Whether evaluation ``ev`` beats ``best``: a harder curriculum level, then more
+    successes, then fewer collisions, then a higher mean return (SB3's EvalCallback keeps
+    the best mean return alone; here the outcome a user asks for comes first)."""
+    def key(e: dict) -> tuple:  # with a curriculum, a harder level's evaluation first
+        return e.get("level", 0.0), e["success_rate"], -e["collision_rate"], e["mean_return"]
     return best is None or key(ev) > key(best)
 
 
@@ -84,6 +95,8 @@ class Trainer:
         self.last_eval: dict | None = None
         self.eval_pending = False  # an evaluation due at this step has not finished
         self.best_eval: dict | None = None  # the evaluation whose policy is in best.pt
+        self.curriculum = Curriculum(train.curriculum, train.promote_at) \
+            if train.curriculum else None
 
     # --- set-up ----------------------------------------------------------------------
     def _build(self) -> None:
@@ -111,6 +124,8 @@ class Trainer:
                 "pending": [(o, a, r) for o, a, r in self.pending],
                 "recent": list(self.recent), "last_eval": self.last_eval,
                 "best_eval": self.best_eval, "eval_pending": self.eval_pending,
+                "curriculum": self.curriculum.index if self.curriculum else None,
+                "ep_level": getattr(self, "ep_level", 0),
                 "losses": {k: list(v) for k, v in self.losses.items()}}
 
     def _load(self, ck: dict) -> None:
@@ -127,10 +142,17 @@ class Trainer:
         self.last_eval = ck["last_eval"]
         self.best_eval = ck.get("best_eval")
         self.eval_pending = ck.get("eval_pending", False)
+        if self.curriculum is not None:
+            self.curriculum.index = ck.get("curriculum") or 0
+            self.ep_level = ck.get("ep_level", self.curriculum.index)
         self.losses = {k: list(v) for k, v in ck["losses"].items()}
 
-    def _start_episode(self, replay: list | None = None) -> None:
+    def _start_episode(self, replay: list | None = None, resumed: bool = False) -> None:
         self.obs = None
+        if self.curriculum is not None:  # an episode keeps the level it began at
+            if not resumed:
+                self.ep_level = self.curriculum.index
+            self.env.set_wrapper_attr("difficulty", self.curriculum.levels[self.ep_level])
         obs, info = self.env.reset(seed=train_seed(self.tc.seed, self.episode))
         # an env's per-episode randomisation (zenbots' sim-to-real effects) joins the log
         self.ep_randomization = info.get("randomization")
@@ -176,7 +198,10 @@ class Trainer:
         self.metrics = Metrics(self.run_dir, resume_step=self.step)
         t0, s0, interrupted = time.monotonic(), self.step, False
         try:
-            self._start_episode(self.ep_actions)
+            if self.curriculum is not None and ck is None:
+                self.metrics.log("curriculum", self.step, level=self.curriculum.level,
+                                 index=self.curriculum.index)
+            self._start_episode(self.ep_actions, resumed=ck is not None)
             if ck is not None and ck["obs"] is not None and not np.array_equal(self.obs,
                                                                                ck["obs"]):
                 raise RuntimeError("resume: replaying the interrupted episode did not reach "
@@ -296,13 +321,20 @@ class Trainer:
         self.eval_pending = True
         if self.eval_env is None:
             self.eval_env = self.eval_env_fn()
+        if self.curriculum is not None:
+            self.curriculum.apply(self.eval_env)  # evaluated at the level it trains on
         self.last_eval = evaluate(self.agent.act, self.eval_env, tc.eval_episodes, tc.seed)
+        if self.curriculum is not None:
+            self.last_eval["level"] = self.curriculum.level
         self.metrics.log("eval", step, **self.last_eval)
         if _better(self.last_eval, self.best_eval):
             self.best_eval = {**self.last_eval, "step": step}
             save_best(self.run_dir, {"format": 1, "step": step, "eval": self.best_eval,
                                      "ddpg": dataclasses.asdict(self.cfg),
                                      "agent": self.agent.state_dict()})
+        if self.curriculum is not None and self.curriculum.update(self.last_eval["success_rate"]):
+            self.metrics.log("curriculum", step, level=self.curriculum.level,  # from the
+                             index=self.curriculum.index)  # next episode on
         self.eval_pending = False
 
     def _print_progress(self, t0: float, s0: int) -> None:

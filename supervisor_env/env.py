@@ -261,6 +261,19 @@ class SupervisorEnv(gym.Env, abc.ABC):
                 return np.clip(a, space.low, space.high).astype(space.dtype)
         return action
 
+    @property
+    def difficulty(self) -> float | None:
+        """A family world's difficulty (None for a world that generates no layouts)."""
+        family = self.simulator.world.randomization.family
+        return None if family is None else family.difficulty
+
+    @difficulty.setter
+    def difficulty(self, value: float | str) -> None:
+        """From the next reset on, layouts at this difficulty (a curriculum sets it)."""
+        from supervisor_env.registration import with_difficulty
+
+        self.simulator.world = self.world = with_difficulty(self.simulator.world, value)
+
     def _info(self) -> dict:
         """The task's info; ``is_success`` (Stable-Baselines3's key) mirrors ``success``."""
         info = self.get_info()

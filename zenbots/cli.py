@@ -172,10 +172,21 @@ def _recipe(name: str, preset_flag: str | None) -> dict:
 TRAIN_FLAGS = {"steps": "total_steps", "episodes": "total_episodes", "seed": "seed",
                "eval_every": "eval_every", "eval_episodes": "eval_episodes",
                "checkpoint_every": "checkpoint_every", "log_every": "log_every",
-               "envs": "num_envs", "utd": "utd"}
+               "envs": "num_envs", "utd": "utd", "curriculum": "curriculum",
+               "promote_at": "promote_at"}
 FIXED_ON_RESUME = ("world", "scheme", "preset", "recipe", "seed", "out", "eval_every",
                    "eval_episodes", "checkpoint_every", "log_every", "max_episode_steps",
-                   "reward", "warmup", "envs", "utd")
+                   "reward", "warmup", "envs", "utd", "curriculum", "promote_at")
+
+
+def _levels(text: str) -> list[float]:
+    """--curriculum's comma list of difficulties (numbers in [0, 1] or easy/medium/hard)."""
+    from worlds.families import difficulty_value
+
+    try:
+        return [difficulty_value(v.strip()) for v in text.split(",") if v.strip()]
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
 
 
 def summary(doc: str) -> str:
@@ -238,6 +249,9 @@ def _cmd_train(args: argparse.Namespace) -> int:
                              f"--resume {run_dir}, or choose another --out")
         r = _recipe(args.recipe, args.preset) if args.recipe else {}
         world = load_world(args.world)  # a bad world fails before anything is written
+        if args.curriculum is not None and world.randomization.family is None:
+            raise ValueError(f"--curriculum: world {args.world!r} generates no layouts; use a "
+                             "family world (--world family:clutter, or [randomize.family])")
         env = _task_options(args, r, world)
         overrides = dict(r.get("overrides", {}))
         if args.warmup is not None:
@@ -548,6 +562,12 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--max-episode-steps", type=_positive_int, help="the env's step limit")
     t.add_argument("--reward", help="the task's reward preset (e.g. seed, progress)")
     t.add_argument("--warmup", type=_count, help="random steps before learning (preset's)")
+    t.add_argument("--curriculum", type=_levels, metavar="LEVELS",
+                   help="a family world's difficulty levels, easiest first (e.g. "
+                   "easy,medium,hard or 0.2,0.5,0.8): the next one once a periodic "
+                   "evaluation reaches --promote-at success")
+    t.add_argument("--promote-at", type=float, help="with --curriculum: the evaluation "
+                   "success that moves up a level (default 0.9)")
     t.add_argument("--quiet", action="store_true", help="no progress line")
     add_host_flags(t)
     t.set_defaults(func=_cmd_train)

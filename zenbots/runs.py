@@ -35,9 +35,13 @@ class UntrustedRunError(ValueError):
 
 
 def is_bundled(world: str) -> bool:
-    """Whether ``world`` names a world shipped with zenbots (by name or by its path)."""
+    """Whether ``world`` names a world shipped with zenbots (by name or by its path), or a
+    generated family (``family:NAME``: the bundled row 5 with generated obstacles)."""
+    from worlds.families import FAMILIES
     from worlds.loader import bundled_worlds
 
+    if world.startswith("family:") and world.partition(":")[2] in FAMILIES:
+        return True
     shipped = bundled_worlds()
     if world in {p.stem for p in shipped}:
         return True
