@@ -10,6 +10,7 @@ nav:
   - Getting started: getting-started.md
   - Write your own robot: own-robot.md
   - World files and the simulator: world-files.md
+  - Sim-to-real: sim-to-real.md
   - The deepbots classes and the process model: process-model.md
   - Transport: transport.md
   - The robot on another host: another-host.md
@@ -32,6 +33,7 @@ nav:
       - results/urdf_robots.md
       - results/own_robot.md
       - results/trust.md
+      - results/robustness.md
       - results/deepbots_tutorials.md
       - results/deepworlds.md
       - results/slam.md

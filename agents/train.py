@@ -57,6 +57,9 @@ class TrainConfig:
             if not self.eval_every:
                 raise ValueError("a curriculum rises on the periodic evaluations: set "
                                  "eval_every > 0")
+            if self.num_envs > 1:
+                raise ValueError(f"a curriculum trains one env, not num_envs="
+                                 f"{self.num_envs}: drop --envs")
         if not (type(self.utd) in (int, float) and 0 <= self.utd <= 64):
             raise ValueError(f"utd={self.utd!r}: expected updates per env step in [0, 64] "
                              "(0: the preset's)")

@@ -58,3 +58,12 @@ def test_a_curriculum_needs_a_family_world_and_good_levels(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["train", "--world", "family:maze", "--curriculum", "easy,brutal"])
     assert "difficulty 'brutal'" in capsys.readouterr().err
+
+
+def test_a_curriculum_is_refused_where_it_would_be_ignored():
+    from agents.train import TrainConfig
+
+    with pytest.raises(ValueError, match="a curriculum trains one env, not num_envs=4"):
+        TrainConfig(curriculum=(0.2, 0.5), num_envs=4)
+    with pytest.raises(ValueError, match="rises on the periodic evaluations"):
+        TrainConfig(curriculum=(0.2, 0.5), eval_every=0)
