@@ -1,0 +1,56 @@
+"""The generalisation benchmark (zenbots/generalisation.py, bench/generalisation.py): a
+fixed suite, test seeds that training never draws, and numbers a re-run reproduces."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from agents.evaluate import eval_seed, train_seed
+from worlds.families import family_world
+from worlds.layout import sample_layout
+from zenbots.generalisation import BUNDLED, SEED, SUITE_VERSION, cases
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+
+
+def test_the_suite_is_fixed_and_holds_every_required_case():
+    suite = cases()
+    names = [c["case"] for c in suite]
+    assert SUITE_VERSION == 1 and len(names) == len(set(names)) == 5 + 5 * 3
+    assert all(w in names for w in BUNDLED)
+    for family in ("clutter", "wall_gap", "utrap", "maze"):
+        assert {f"{family} {lv}" for lv in ("easy", "medium", "hard")} <= set(names)
+    assert sum("find_and_avoid_v2" in n for n in names) == 3
+
+
+def test_training_never_draws_a_test_layout():
+    """A family's layout is a function of its reset seed; training's seeds are even, the
+    suite's odd, so no training episode is a test one."""
+    train = {train_seed(s, e) for s in range(4) for e in range(20_000)}
+    test = {eval_seed(SEED, i) for i in range(1_000)}
+    assert not train & test and all(t % 2 for t in test)
+    world = family_world("maze", 0.8)  # and the seed alone decides the layout
+    a = sample_layout(world, np.random.default_rng([eval_seed(SEED, 3), 0]))
+    b = sample_layout(world, np.random.default_rng([eval_seed(SEED, 3), 0]))
+    assert a == b
+
+
+@pytest.mark.slow
+def test_the_benchmarks_numbers_match_a_rerun():
+    import generalisation
+
+    picked = ["wall_gap hard", "nav_detour_utrap"]
+    first = generalisation.run(None, "astar", 2, picked, max_episode_steps=300)
+    again = generalisation.run(None, "astar", 2, picked, max_episode_steps=300)
+    assert first == again and [r["case"] for r in first] == ["nav_detour_utrap",
+                                                              "wall_gap hard"]
+    assert all(r["suite"] == SUITE_VERSION and r["episodes"] == 2 for r in first)
+
+
+def test_an_unknown_case_is_named():
+    import generalisation
+
+    with pytest.raises(ValueError, match="--cases maze brutal: not in the suite"):
+        generalisation.run(None, "astar", 1, ["maze brutal"])
