@@ -27,7 +27,7 @@ def test_the_grid_names_each_factor_and_its_levels_and_all_together():
     assert set(factors) == {*robustness.FACTORS, "all"} and factors[-1] == "all"
     levels = {c["level"] for c in grid if c["factor"] == "latency"}
     assert {"0 steps", "4 steps", "3 +- 1 steps"} <= levels
-    assert [c["factor"] for c in robustness.cells(["friction"])] == ["friction"] * 5
+    assert [c["factor"] for c in robustness.cells(["friction"])] == ["friction"] * 6
     with pytest.raises(ValueError, match="--perturb wind: unknown factor; expected"):
         robustness.cells(["wind"])
 
@@ -38,7 +38,7 @@ def test_eval_perturb_writes_the_table_the_plot_and_rows_whose_nominal_is_plain_
     assert main(["eval", "--run", str(dr_run), "--perturb", "packet_loss,all", "--episodes",
                  "3", "--max-episode-steps", "60", "--out", str(out)]) == 0
     rows = json.loads(out.read_text())
-    assert [r["level"] for r in rows] == ["0%", "5%", "10%", "20%", "all together"]
+    assert [r["level"] for r in rows] == ["0%", "5%", "10%", "20%", "40%", "all together"]
     assert out.with_suffix(".png").stat().st_size > 1000
     assert "| packet_loss | 10% |" in out.with_suffix(".md").read_text()
     # the nominal cell is the policy without the run's own randomisation, on eval's seeds

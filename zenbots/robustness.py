@@ -1,9 +1,11 @@
 """How far a policy degrades under each sim-to-real effect: ``zenbots eval --perturb``.
 
 One policy is evaluated over a grid of perturbations, each factor alone with the others at
-nominal, and then all at once. A cell's effects replace the world's and the run's own (a
-policy trained under randomisation meets exactly the cell's perturbation), and every
-cell uses the same evaluation seeds, so the cells differ only by their perturbation.
+nominal, and then all at once. The grid runs past the issue's ranges (latency to 8 steps,
+IR noise x8, friction x0.25, wheel radius +-10 %, 40 % loss) to show where a policy breaks.
+A cell's effects replace the world's and the run's own (a policy trained under
+randomisation meets exactly the cell's perturbation), and every cell uses the same
+evaluation seeds, so the cells differ only by their perturbation.
 """
 
 from __future__ import annotations
@@ -13,16 +15,18 @@ from pathlib import Path
 
 # factor -> [(level label, numeric level for the plot, effects in the world file's syntax)]
 FACTORS: dict[str, list[tuple[str, float, dict]]] = {
-    "latency": [(f"{k} steps", k, {"latency": {"observation_steps": k}}) for k in range(5)]
+    "latency": [(f"{k} steps", k, {"latency": {"observation_steps": k}})
+                for k in (0, 1, 2, 3, 4, 6, 8)]
     + [("3 +- 1 steps", 3.0, {"latency": {"observation_steps": 3,
                                           "observation_jitter_steps": 1}})],
-    "ir_noise": [(f"x{k}", k, {"sensors": {"noise_scale": float(k)}}) for k in (1, 2, 3, 4)],
+    "ir_noise": [(f"x{k}", k, {"sensors": {"noise_scale": float(k)}})
+                 for k in (1, 2, 3, 4, 8)],
     "friction": [(f"x{k:g}", k, {"dynamics": {"floor_friction": [k, k]}})
-                 for k in (0.5, 0.75, 1.0, 1.25, 1.5)],
+                 for k in (0.25, 0.5, 0.75, 1.0, 1.25, 1.5)],
     "wheel_radius": [(f"{k:+.0%}", k, {"dynamics": {"wheel_radius": [k, k]}})
-                     for k in (-0.05, 0.0, 0.05)],
+                     for k in (-0.1, -0.05, 0.0, 0.05, 0.1)],
     "packet_loss": [(f"{k:.0%}", k, {"latency": {"packet_loss": k}})
-                    for k in (0.0, 0.05, 0.1, 0.2)],
+                    for k in (0.0, 0.05, 0.1, 0.2, 0.4)],
 }
 # the issue's goal, all at once: 3 +- 1 steps late, IR noise x2, friction x0.5-x1.5 and a
 # wheel radius error of +-5 % drawn per episode, 10 % of readings and commands lost
