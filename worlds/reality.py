@@ -243,6 +243,7 @@ class Reality:
             pb.changeDynamics(self.sim.ground, -1, physicsClientId=self.sim.client,
                               lateralFriction=self.floor_friction * world["floor_friction"])
         self.values = {"world": world} if world else {}
+        self._periods: list[float] = []  # this episode's control periods still to use
         for name, r in self.robots.items():
             drawn = r.draw(rng)
             r.begin(drawn)
@@ -255,10 +256,12 @@ class Reality:
         for r in self.robots.values():
             r.draw_step(step, rng)
         jitter = self.fx.latency.control_jitter
-        if jitter > 0:
-            sim = self.sim.world.simulation
-            dt = sim.dt * (1 + rng.uniform(-jitter, jitter))
-            pb.setPhysicsEngineParameter(fixedTimeStep=dt, physicsClientId=self.sim.client)
+        if jitter > 0:  # a block of BLOCK steps' periods at once, as the robots' draws
+            if not self._periods:
+                dt = self.sim.world.simulation.dt
+                self._periods = (dt * (1 + rng.uniform(-jitter, jitter, BLOCK))).tolist()[::-1]
+            pb.setPhysicsEngineParameter(fixedTimeStep=self._periods.pop(),
+                                         physicsClientId=self.sim.client)
         for r in self.robots.values():
             r.robot.apply_motors(r.actuate(step))
 
