@@ -234,6 +234,7 @@ class Reality:
         c = sim.client
         self.floor_friction = pb.getDynamicsInfo(sim.ground, -1, physicsClientId=c)[1]
         self.values: dict[str, dict[str, float]] = {}
+        self._periods: list[float] = []
 
     def begin_episode(self, rng: np.random.Generator) -> dict[str, dict[str, float]]:
         """Draw and apply the episode's values; returns them per robot (and ``world``)."""
