@@ -29,7 +29,7 @@ from worlds.robots import MotorState, SimRobot
 BLOCK = 256  # steps of uniforms drawn at once
 
 
-@dataclass
+@dataclass(slots=True)
 class _Reading:
     stamp: int  # the step it was made at
     arrives: int  # the step from which the controller sees it
@@ -65,6 +65,9 @@ class RobotReality:
                 if rows is not None:
                     robot.configure_distance_sensor(n, lookup=[
                         [d, v, noise * effects.sensors.noise_scale] for d, v, noise in rows])
+        lat = effects.latency
+        self._draws = (lat.action_steps, lat.action_jitter_steps, lat.observation_steps,
+                       lat.observation_jitter_steps, lat.packet_loss, effects.sensors.dropout)
         a = effects.actuators
         self.alpha = 1 - math.exp(-dt / a.time_constant_s) if a.time_constant_s > 0 else None
         self.step_max = a.max_acceleration * dt if a.max_acceleration > 0 else None
@@ -98,6 +101,11 @@ class RobotReality:
         self.gains = {m: values[f"motor_gain[{m}]"] for m in r.motors
                       if f"motor_gain[{m}]" in values}
         self.sensor_gains = [values.get(f"sensor_gain[{n}]", 1.0) for n in self.distance]
+        self.dist_params = [(n, g, lo, hi, q, self.far[n]) for n, g, (lo, hi, q) in
+                            zip(self.distance, self.sensor_gains, self.adc, strict=True)]
+        sfx = self.fx.sensors
+        self.sensor_fx = bool(sfx.bias or sfx.dropout or sfx.bits or any(
+            g != 1.0 for g in self.sensor_gains))
         self.radius = 1.0 + values.get("wheel_radius", 0.0)
         self.axle = 1.0 + values.get("axle_length", 0.0)
         if "mass" in values:  # only what is randomised is touched
@@ -120,23 +128,21 @@ class RobotReality:
     def draw_step(self, step: int, rng: np.random.Generator) -> None:
         """This step's draws, before the physics, in one call: the command's delay and
         loss, and the coming reading's delay, loss and dropouts."""
-        lat, dropout = self.fx.latency, self.fx.sensors.dropout
-        u = self._uniforms(rng)
-        ja, jo, p = lat.action_jitter_steps, lat.observation_jitter_steps, lat.packet_loss
-        delay = lat.action_steps + (int(u[0] * (2 * ja + 1)) - ja if ja else 0)
+        ka, ja, ko, jo, p, dropout = self._draws
+        u = self._block.pop() if self._block else self._uniforms(rng)
         command = {n: (m.position, m.velocity, m.torque) for n, m in self.robot.motors.items()}
-        self.commands.append((step + delay, u[1] < p, command))
-        self.next_delay = lat.observation_steps + (int(u[2] * (2 * jo + 1)) - jo if jo else 0)
+        self.commands.append((step + ka + (int(u[0] * (2 * ja + 1)) - ja if ja else 0),
+                              u[1] < p, command))
+        self.next_delay = ko + (int(u[2] * (2 * jo + 1)) - jo if jo else 0)
         self.next_lost = u[3] < p
-        self.dropped = {n for n, x in zip(self.distance, u[4:], strict=True)
-                        if x < dropout} if dropout > 0 else ()
+        if dropout > 0:
+            self.dropped = {n for n, x in zip(self.distance, u[4:], strict=True) if x < dropout}
 
     def _uniforms(self, rng: np.random.Generator) -> list[float]:
         """This step's uniforms: a row of a block drawn BLOCK steps at a time (the draws
         per step are fixed, so a seed still gives one sequence)."""
-        if not self._block:
-            n = 4 + (len(self.distance) if self.fx.sensors.dropout > 0 else 0)
-            self._block = rng.random((BLOCK, n)).tolist()[::-1]
+        n = 4 + (len(self.distance) if self.fx.sensors.dropout > 0 else 0)
+        self._block = rng.random((BLOCK, n)).tolist()[::-1]
         return self._block.pop()
 
     def actuate(self, step: int) -> dict[str, MotorState]:
@@ -176,17 +182,17 @@ class RobotReality:
     def sense(self, step: int) -> None:
         """Turn the fresh readings into the ones the controller sees at ``step``."""
         fresh = self.robot.readings
-        values = dict(fresh)
-        bias, dropped = self.fx.sensors.bias, self.dropped
-        for n, gain, (lo, hi, q) in zip(self.distance, self.sensor_gains, self.adc,
-                                        strict=True):
-            x = values.get(n)
-            if x is None:
-                continue
-            x = self.far[n] if n in dropped else x * gain + bias
-            if q:
-                x = lo + round((min(max(x, lo), hi) - lo) / q) * q
-            values[n] = x
+        values = fresh.copy()
+        if self.sensor_fx:
+            bias, dropped, get = self.fx.sensors.bias, self.dropped, values.get
+            for n, gain, lo, hi, q, far in self.dist_params:
+                x = get(n)
+                if x is None:
+                    continue
+                x = far if n in dropped else x * gain + bias
+                if q:
+                    x = lo + round(((hi if x > hi else lo if x < lo else x) - lo) / q) * q
+                values[n] = x
         if self.fx.sensors.encoder_resolution > 0 or self.wheels:
             values.update(self._encoders(values))
         last = self.readings[-1] if self.readings else self.observed
