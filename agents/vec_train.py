@@ -90,9 +90,10 @@ class VecTrainer(Trainer):
                            deque(tuple(p) for p in s["pending"])) for s in ck["slots"]]
 
     # --- episodes ----------------------------------------------------------------------
-    def _start_episode(self, replay: list | None = None) -> None:
+    def _start_episode(self, replay: list | None = None, resumed: bool = False) -> None:
         """Reset every sub-env (a fresh run: episodes 0 ... N-1; a resumed one: the
-        episodes in progress, each replayed to where the checkpoint left it)."""
+        episodes in progress, each replayed to where the checkpoint left it). A vector run
+        has no curriculum (TrainConfig refuses one), so ``resumed`` changes nothing."""
         if not self.slots:
             self.slots = [Slot(i) for i in range(self.n)]
             self.started = self.n

@@ -64,7 +64,9 @@ def run(run_dir: Path | None, planner: str | None, episodes: int,
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    from zenbots.cli import summary
+
+    p = argparse.ArgumentParser(description=summary(__doc__))
     who = p.add_mutually_exclusive_group(required=True)
     who.add_argument("--run", type=Path, help="a trained run directory")
     who.add_argument("--planner", help="a planner with the true map (astar: the ceiling)")

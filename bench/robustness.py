@@ -96,8 +96,9 @@ def main(argv: list[str] | None = None) -> int:
     from planners_table import write_keeping_prose
 
     from zenbots import robustness
+    from zenbots.cli import summary
 
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(description=summary(__doc__))
     p.add_argument("--runs", nargs="+", required=True, type=Path)
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--seed", type=int, default=1, help="1: Table 2's test seeds")
