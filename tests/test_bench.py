@@ -11,7 +11,8 @@ KEYS = ("raw_step_us", "single_process_step_us", "single_process_effects_step_us
         "epuck_step_us", "lidar_bot_step_us", "arm_step_us", "camera_frame_us",
         "ddpg_update_us", "sb3_ddpg_update_us", "train_steps_per_s", "sb3_train_steps_per_s",
         "vector_lockstep_steps_per_s", "vector_sync_steps_per_s")
-RATIOS = ("single_over_raw", "effects_over_single", "two_over_raw", "auth_cost",
+RATIOS = ("single_over_raw", "effects_over_single", "effects_own_share", "two_over_raw",
+          "auth_cost",
           "webots_over_lockstep", "ddpg_speedup_vs_sb3",
           "train_speedup_vs_sb3", "vector_lockstep_over_sync")
 

@@ -73,6 +73,42 @@ EVERY_EFFECT = {
                  "sensor_gain": [0.9, 1.1]}}
 
 
+def _time_effects(sim) -> tuple[list[float], list[float]]:
+    """Time the simulator's effects (worlds.reality) apart from the motor commands a step
+    sends anyway: ([their seconds], [the steps' seconds, filled by the caller])."""
+    own, total = [0.0], [0.0]
+    inside = [False]  # within before_step: only there are the motors' sends subtracted
+    reality = sim.reality
+    before, after = reality.before_step, reality.after_sense
+    motors = {id(r.robot): r.robot.apply_motors for r in reality.robots.values()}
+
+    def timed_before(step, rng):
+        t = time.perf_counter()
+        inside[0] = True
+        try:
+            before(step, rng)
+        finally:
+            inside[0] = False
+        own[0] += time.perf_counter() - t
+
+    def timed_after(step):
+        t = time.perf_counter()
+        after(step)
+        own[0] += time.perf_counter() - t
+
+    for r in reality.robots.values():
+        send = motors[id(r.robot)]
+
+        def timed_motors(states=None, send=send):
+            t = time.perf_counter()
+            send(states)
+            if inside[0]:
+                own[0] -= time.perf_counter() - t  # the baseline sends them too
+        r.robot.apply_motors = timed_motors
+    reality.before_step, reality.after_sense = timed_before, timed_after
+    return own, total
+
+
 # --- the measurements -------------------------------------------------------------------
 class Steps:
     """raw, single-process (also with every sim-to-real effect on) and two-process steps of
@@ -99,6 +135,7 @@ class Steps:
         self.single = make(NavigationTask, world, "single-process", **big)
         self.effects = make(NavigationTask, world, "single-process", effects=EVERY_EFFECT,
                             **big)
+        self.effects_own = _time_effects(self.effects.unwrapped.simulator)
         self.two = make(NavigationTask, world, "two-process", **big)
         self.two_open = make(NavigationTask, world, "two-process",
                              transport=TransportConfig.listener(auth=False), **big)
@@ -139,13 +176,25 @@ class Steps:
         a = self.rng.uniform(-1, 1, 2).astype(np.float32)
         t = time.perf_counter()
         env.step(a)
-        return time.perf_counter() - t
+        spent = time.perf_counter() - t
+        if env is self.effects:
+            self.effects_own[1][0] += spent
+        return spent
 
     def single_step(self) -> float:
         return self._env(self.single)
 
     def effects_step(self) -> float:
         return self._env(self.effects)
+
+    def effects_share(self) -> float:
+        """The effects' own work in the last block, as a share of the steps' time without
+        it: their cost on the same states (a side-by-side pair differs in its physics too,
+        since the effects change the robot's path)."""
+        own, total = self.effects_own
+        share = own[0] / max(total[0] - own[0], 1e-12)
+        own[0] = total[0] = 0.0
+        return share
 
     def two_step(self) -> float:
         return self._env(self.two)
@@ -403,10 +452,12 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     s = Steps()
     try:
         raw, single, effects, two, two_open, webots, rtt = [], [], [], [], [], [], []
+        shares = []
         for _ in range(reps):
             raw.append(_block(s.raw, n_step) * 1e6)
             single.append(_block(s.single_step, n_step) * 1e6)
             effects.append(_block(s.effects_step, n_step) * 1e6)
+            shares.append(s.effects_share())
             two.append(_block(s.two_step, n_step) * 1e6)
             two_open.append(_block(s.two_open_step, n_step) * 1e6)
             webots.append(_block(s.two_webots_step, n_step) * 1e6)
@@ -463,6 +514,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     out["ratios"] = {
         "single_over_raw": pair(single, raw),
         "effects_over_single": pair(effects, single),
+        "effects_own_share": statistics.median(shares),
         "two_over_raw": pair(two, raw),
         "auth_cost": pair(two, two_open),
         "webots_over_lockstep": pair(webots, two),
@@ -472,7 +524,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     }
     out["targets"] = {
         "single_over_raw <= 1.15": out["ratios"]["single_over_raw"] <= 1.15,
-        "effects_over_single <= 1.05": out["ratios"]["effects_over_single"] <= 1.05,
+        "effects_own_share <= 0.05": out["ratios"]["effects_own_share"] <= 0.05,
         "two_process_step_us <= raw_step_us + 2 zenoh_rtt_us":
             m["two_process_step_us"] <= m["raw_step_us"] + 2 * m["zenoh_rtt_us"],
         "auth_cost <= 1.10": out["ratios"]["auth_cost"] <= 1.10,

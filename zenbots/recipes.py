@@ -41,6 +41,11 @@ DR_EFFECTS = {
                  "mass": [0.8, 1.2], "wheel_radius": [-0.06, 0.06],
                  "axle_length": [-0.05, 0.05], "motor_gain": [0.95, 1.05],
                  "sensor_gain": [0.9, 1.1]}}
+# tuned+dr_mild: closer to the nominal world (0-2 steps late, 5 % lost, IR noise x1.5),
+# the same per-episode dynamics
+DR_MILD_EFFECTS = {
+    "latency": {"observation_steps": 1, "observation_jitter_steps": 1, "packet_loss": 0.05},
+    "sensors": {"noise_scale": 1.5}, "dynamics": DR_EFFECTS["dynamics"]}
 RECIPES: dict[str, dict] = {
     "seed": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN},
     # the report's text alone, ambiguities settled without its code (zenbots' first reading)
@@ -48,6 +53,7 @@ RECIPES: dict[str, dict] = {
     "tuned": {"preset": "tuned", "env": TUNED_ENV},
     # tuned, trained under domain randomisation (its evaluations too: the same world)
     "tuned+dr": {"preset": "tuned", "env": {**TUNED_ENV, "effects": DR_EFFECTS}},
+    "tuned+dr_mild": {"preset": "tuned", "env": {**TUNED_ENV, "effects": DR_MILD_EFFECTS}},
     "sb3_td3": {"sb3": "TD3", "env": TUNED_ENV},
     # the lidar robot with its own SLAM (zenbots/SlamNavigation-v0, whose defaults are
     # tuned's task options): the map's potential shapes the reward, or does not
