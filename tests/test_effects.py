@@ -343,3 +343,31 @@ def test_control_jitter_varies_the_physics_per_step_and_not_the_clock():
     _, poses, *_ = run(Effects())
     _, jittered, *_ = run(Effects(latency=Latency(control_jitter=0.2)))
     assert not np.array_equal(poses, jittered)  # the robot moved for other durations
+
+
+def test_a_randomised_light_changes_the_camera_image_and_nothing_else():
+    import base64
+
+    from worlds.loader import load_world as load
+
+    def frames(fx):
+        w = dataclasses.replace(load("lidar_nav"), effects=fx)
+        out = []
+        with Simulator(w) as sim:
+            for seed in (1, 2):
+                sim.reset(seed=seed, sense=False)
+                r = next(iter(sim.robots.values()))
+                r.enabled.update({"camera", "lidar"})
+                sim.sense()
+                img = np.frombuffer(base64.b64decode(r.readings["camera"]), np.uint8)
+                out.append((img.astype(float).mean(), r.readings["lidar"],
+                            sim.randomization))
+        return out
+    plain = frames(Effects())
+    dark = frames(Effects(dynamics=DynamicsRandomization(light=Distribution.fixed(0.3))))
+    bright = frames(Effects(dynamics=DynamicsRandomization(light=Distribution.fixed(2.0))))
+    for p, d, b in zip(plain, dark, bright, strict=True):
+        assert d[0] < p[0] and d[0] < b[0]  # darker with less light
+        assert d[1] == p[1] == b[1]  # the lidar sees the same
+    r = next(iter(dark[0][2].values()))
+    assert r["light"] == 0.3 and -180 <= r["light_azimuth_deg"] <= 180

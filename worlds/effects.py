@@ -33,6 +33,7 @@ simulator, in simulated time.
     axle_length = [-0.05, 0.05]   # relative error of the axle (needs wheels)
     motor_gain = [0.9, 1.1]       # x each motor's speed, drawn per motor
     sensor_gain = {normal = [1.0, 0.05]}  # x each distance sensor's value, per sensor
+    light = [0.6, 1.4]            # x the cameras' light, shone from a random direction
 
 A distribution is ``[lo, hi]`` (uniform), ``{uniform = [lo, hi]}``,
 ``{loguniform = [lo, hi]}`` (lo > 0) or ``{normal = [mean, std]}`` (clipped to 3 std).
@@ -116,6 +117,7 @@ class DynamicsRandomization:
     axle_length: Distribution | None = None
     motor_gain: Distribution | None = None
     sensor_gain: Distribution | None = None
+    light: Distribution | None = None  # x the cameras' light, from a random direction
 
     def drawn(self) -> dict[str, Distribution]:
         return {f.name: getattr(self, f.name) for f in fields(self)
@@ -143,7 +145,7 @@ class Effects:
 DYNAMICS_BOUNDS = {"mass": (0.01, 100.0), "floor_friction": (0.0, 10.0),
                    "wheel_friction": (0.0, 10.0), "wheel_radius": (-0.5, 0.5),
                    "axle_length": (-0.5, 0.5), "motor_gain": (0.0, 10.0),
-                   "sensor_gain": (0.0, 10.0)}
+                   "sensor_gain": (0.0, 10.0), "light": (0.0, 3.0)}
 
 
 def _steps(t: _Table, name: str, step_ms: int) -> int:

@@ -90,6 +90,10 @@ class RobotReality:
             elif name == "sensor_gain":
                 for s in self.distance:
                     out[f"sensor_gain[{s}]"] = dist.sample(rng)
+            elif name == "light":
+                out["light"] = dist.sample(rng)
+                out["light_azimuth_deg"] = float(rng.uniform(-180.0, 180.0))
+                out["light_elevation_deg"] = float(rng.uniform(20.0, 90.0))
             else:
                 out[name] = dist.sample(rng)
         return out
@@ -106,6 +110,11 @@ class RobotReality:
         sfx = self.fx.sensors
         self.sensor_fx = bool(sfx.bias or sfx.dropout or sfx.bits or any(
             g != 1.0 for g in self.sensor_gains))
+        if "light" in values:  # the cameras' light: its brightness and where it comes from
+            az, el = (math.radians(values[k]) for k in ("light_azimuth_deg",
+                                                        "light_elevation_deg"))
+            r.light = (values["light"], [math.cos(el) * math.cos(az),
+                                         math.cos(el) * math.sin(az), math.sin(el)])
         self.radius = 1.0 + values.get("wheel_radius", 0.0)
         self.axle = 1.0 + values.get("axle_length", 0.0)
         if "mass" in values:  # only what is randomised is touched

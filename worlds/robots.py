@@ -97,6 +97,7 @@ class SimRobot:
         self.readings: dict[str, float | tuple[float, ...] | str] = {}
         self.enabled: set[str] = set()
         self.collided = False
+        self.light: tuple[float, list[float]] | None = None  # cameras' (brightness, direction)
         self._readers: list[tuple[list[str], Callable[[np.random.Generator], dict]]] = []
         self._ray_groups: list[RayGroup] = []
         self._distance_specs: dict[str, tuple[DeviceSpec, _Mount]] = {}
@@ -486,9 +487,12 @@ class SimRobot:
             pos, rot = self._frame(m)
             view = pb.computeViewMatrix(pos.tolist(), (pos + rot[:, 0]).tolist(),
                                         rot[:, 2].tolist())
+            light = {} if self.light is None else {  # an episode's randomised light
+                "lightDirection": self.light[1], "lightAmbientCoeff": 0.6 * self.light[0],
+                "lightDiffuseCoeff": 0.35 * self.light[0]}
             _, _, rgba, _, _ = pb.getCameraImage(w, h, view, proj,
                                                  renderer=pb.ER_TINY_RENDERER,
-                                                 physicsClientId=self.client)
+                                                 physicsClientId=self.client, **light)
             rgb = np.asarray(rgba, np.uint8).reshape(h, w, 4)[:, :, :3]
             return {d.name: base64.b64encode(rgb.tobytes()).decode("ascii")}
         self._reader([d.name], read)
