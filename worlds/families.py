@@ -25,7 +25,14 @@ import math
 
 import numpy as np
 
-from worlds.layout import GRID, Layout, LayoutError, check_feasible, footprint_distance
+from worlds.layout import (
+    GRID,
+    Layout,
+    LayoutError,
+    check_feasible,
+    footprint_distance,
+    free_grid,
+)
 from worlds.spec import FamilySpec, Obstacle, World
 
 FAMILIES = ("clutter", "corridor", "wall_gap", "utrap", "maze", "mixed")
@@ -285,21 +292,7 @@ def metrics(layout: Layout, world: World) -> dict[str, float]:
 
 
 def _path_length(layout: Layout, world: World, start, goal, radius: float) -> float:
-    hx, hy = world.arena.half
-    xs = np.arange(-hx + GRID / 2, hx, GRID)
-    ys = np.arange(-hy + GRID / 2, hy, GRID)
-    gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
-    free = (np.abs(pts[:, 0]) <= hx - radius) & (np.abs(pts[:, 1]) <= hy - radius)
-    for ob in layout.obstacles:
-        free &= footprint_distance(pts, ob) >= radius
-    free = free.reshape(gx.shape)
-
-    def cell(p):
-        return (min(max(int((p[0] + hx) / GRID), 0), len(xs) - 1),
-                min(max(int((p[1] + hy) / GRID), 0), len(ys) - 1))
-    s, g = cell(start), cell(goal)
-    free[s] = free[g] = True
+    free, s, g = free_grid(world, layout, radius, start, goal)
     dist = np.full(free.shape, np.inf)
     dist[s] = 0.0
     h, w = free.shape

@@ -63,11 +63,9 @@ def _inside_arena(world: World, ob: Obstacle) -> bool:
     return abs(ob.position[0]) + ex <= hx and abs(ob.position[1]) + ey <= hy
 
 
-def reachable(world: World, layout: Layout, start: tuple[float, float],
-              goal: tuple[float, float], radius: float | None = None) -> bool:
-    """Whether a disc of ``radius`` (default: the first robot's footprint) can travel from
-    ``start`` to ``goal`` (4-connected grid)."""
-    radius = world.robots[0].footprint if radius is None else radius
+def free_grid(world: World, layout: Layout, radius: float, start, goal):
+    """The cells (x index, y index; GRID m each) where a disc of ``radius`` fits, and the
+    cells of ``start`` and ``goal`` (marked free: the caller checked both exactly)."""
     hx, hy = world.arena.half
     xs = np.arange(-hx + GRID / 2, hx, GRID)
     ys = np.arange(-hy + GRID / 2, hy, GRID)
@@ -79,12 +77,19 @@ def reachable(world: World, layout: Layout, start: tuple[float, float],
     free = free.reshape(gx.shape)
 
     def cell(p):
-        i = min(max(int((p[0] + hx) / GRID), 0), len(xs) - 1)
-        j = min(max(int((p[1] + hy) / GRID), 0), len(ys) - 1)
-        return i, j
+        return (min(max(int((p[0] + hx) / GRID), 0), len(xs) - 1),
+                min(max(int((p[1] + hy) / GRID), 0), len(ys) - 1))
+    s, g = cell(start), cell(goal)
+    free[s] = free[g] = True
+    return free, s, g
 
-    (si, sj), (ti, tj) = cell(start), cell(goal)
-    free[si, sj] = free[ti, tj] = True  # both points were checked exactly by the caller
+
+def reachable(world: World, layout: Layout, start: tuple[float, float],
+              goal: tuple[float, float], radius: float | None = None) -> bool:
+    """Whether a disc of ``radius`` (default: the first robot's footprint) can travel from
+    ``start`` to ``goal`` (4-connected grid)."""
+    radius = world.robots[0].footprint if radius is None else radius
+    free, (si, sj), (ti, tj) = free_grid(world, layout, radius, start, goal)
     reached = np.zeros_like(free)
     reached[si, sj] = True
     while not reached[ti, tj]:
