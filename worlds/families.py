@@ -29,7 +29,7 @@ from worlds.layout import (
     GRID,
     Layout,
     LayoutError,
-    check_feasible,
+    first_feasible,
     footprint_distance,
     free_grid,
 )
@@ -64,15 +64,12 @@ def generate(family: str, difficulty: float, rng: np.random.Generator,
     if family not in FAMILIES:
         raise ValueError(f"family {family!r}: expected one of {', '.join(FAMILIES)}")
     d = difficulty_value(difficulty)
-    for _ in range(MAX_TRIES):
+
+    def draw() -> Layout | None:
         name = FAMILIES[int(rng.integers(len(FAMILIES) - 1))] if family == "mixed" else family
-        layout = _GENERATORS[name](d, rng, world)
-        if layout is None:
-            continue
-        try:
-            check_feasible(layout, world)
-        except LayoutError:
-            continue
+        return _GENERATORS[name](d, rng, world)
+    layout = first_feasible(draw, world, MAX_TRIES)
+    if layout is not None:
         return layout
     raise LayoutError("randomize.family", f"family {family!r} at difficulty {d:g}: no "
                       f"solvable layout in {MAX_TRIES} tries for this arena",

@@ -148,6 +148,21 @@ def check_feasible(layout: Layout, world: World, clearance: float = 0.0) -> None
                               "obstacles that leave a path as wide as the robot")
 
 
+def first_feasible(draw, world: World, tries: int) -> Layout | None:
+    """The first of ``tries`` layouts from ``draw()`` (None: a failed draw) that passes
+    :func:`check_feasible`, or None: rejection sampling."""
+    for _ in range(tries):
+        layout = draw()
+        if layout is None:
+            continue
+        try:
+            check_feasible(layout, world)
+        except LayoutError:
+            continue
+        return layout
+    return None
+
+
 def sample_layout(world: World, rng: np.random.Generator) -> Layout:
     """Draw a feasible layout from the world's randomisation (the declared one if none)."""
     rz = world.randomization
@@ -158,14 +173,8 @@ def sample_layout(world: World, rng: np.random.Generator) -> Layout:
         from worlds.families import generate
 
         return generate(rz.family.name, rz.family.difficulty, rng, world)
-    for _ in range(rz.max_tries):
-        layout = _draw(world, base, rng)
-        if layout is None:
-            continue
-        try:
-            check_feasible(layout, world)
-        except LayoutError:
-            continue
+    layout = first_feasible(lambda: _draw(world, base, rng), world, rz.max_tries)
+    if layout is not None:
         return layout
     raise LayoutError("randomize", f"{world.path or world.name}: [randomize]: no feasible "
                       f"layout in {rz.max_tries} tries",
