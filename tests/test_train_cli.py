@@ -124,7 +124,10 @@ def test_ctrl_c_saves_stops_the_robot_and_resumes(tmp_path, how):
     out = tmp_path / "interrupted"
     cmd = [sys.executable, "-m", "zenbots", "train", *SHORT[:-1], "--steps", "100000",
            "--eval-every", "0", "--out", str(out)]
-    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    # a terminal's foreground job takes SIGINT; a shell's background job (this suite run
+    # with &) would hand the trainer an ignored SIGINT, so restore it as a terminal has it
+    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         for line in proc.stderr:  # progress lines
             if line.startswith("step 400/"):
