@@ -82,15 +82,15 @@ def with_effects(world: World, effects) -> World:
                             "[effects] sections (and 'dynamics'), or an Effects")
         effects = effects_from(effects, f"effects over world {world.name!r}",
                                world.simulation.basic_time_step_ms, world.effects)
-    if world.effects.needs_wheels or effects.needs_wheels:
-        from worlds.models import model_class
+    from worlds.loader import wheelless
 
-        bare = [r.def_name for r in world.robots if r.controller is not None
-                and not model_class(r.model).wheels]
-        if bare and effects.needs_wheels:
-            raise ValueError(f"effects over world {world.name!r}: the wheel radius and axle "
-                             f"errors need robots with wheels; {', '.join(bare)} have none")
-    return dataclasses.replace(world, effects=effects)
+    world = dataclasses.replace(world, effects=effects)
+    bare = [r.def_name for _, r in wheelless(world)]
+    if bare:
+        raise ValueError(f"effects over world {world.name!r}: the wheel radius and axle "
+                         f"errors and the encoder bias need robots with wheels; "
+                         f"{', '.join(bare)} have none")
+    return world
 
 
 def with_difficulty(world: World, difficulty: float | str) -> World:

@@ -67,3 +67,24 @@ def test_a_curriculum_is_refused_where_it_would_be_ignored():
         TrainConfig(curriculum=(0.2, 0.5), num_envs=4)
     with pytest.raises(ValueError, match="rises on the periodic evaluations"):
         TrainConfig(curriculum=(0.2, 0.5), eval_every=0)
+
+
+def test_the_level_reaches_the_simulator_through_the_wrappers():
+    import gymnasium
+
+    import zenbots  # noqa: F401
+
+    env = gymnasium.make("zenbots/EpuckNavigation-v0", world="family:maze",
+                         scheme="single-process")
+    try:
+        c = Curriculum((0.2, 0.8))
+        layouts = []
+        for _ in range(2):
+            c.apply(env)
+            env.reset(seed=5)
+            layouts.append(len(env.unwrapped.simulator.layout.obstacles))
+            c.update(1.0)
+        assert env.unwrapped.simulator.world.randomization.family.difficulty == 0.8
+        assert layouts[0] < layouts[1]  # a 2x2 maze at easy, a 4x4 one at hard
+    finally:
+        env.close()

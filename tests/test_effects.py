@@ -371,3 +371,14 @@ def test_a_randomised_light_changes_the_camera_image_and_nothing_else():
         assert d[1] == p[1] == b[1]  # the lidar sees the same
     r = next(iter(dark[0][2].values()))
     assert r["light"] == 0.3 and -180 <= r["light_azimuth_deg"] <= 180
+
+
+def test_make_takes_wheel_effects_for_a_robot_whose_world_declares_its_wheels():
+    """The lidar robot's [[robot]] table names its wheels: make() accepts wheel errors for
+    it, as its world file would, and still refuses them for the cart-pole."""
+    from supervisor_env.registration import with_effects
+
+    fx = {"dynamics": {"wheel_radius": [-0.05, 0.05]}}
+    assert with_effects(load_world("lidar_nav"), fx).effects.needs_wheels
+    with pytest.raises(ValueError, match="need robots with wheels; .* have none"):
+        with_effects(load_world("cartpole"), fx)

@@ -539,19 +539,27 @@ def _check_names(top: _Table, world: World) -> None:
                      "devices these are")
 
 
-def _check_wheels(top: _Table, world: World) -> None:
-    """Wheel radius and axle errors need a differential drive: a model with ``wheels``."""
+def wheelless(world: World) -> list[tuple[int, RobotSpec]]:
+    """The controlled robots with no differential drive declared (neither the [[robot]]
+    table's ``wheels`` nor their model's), where the world's effects need one (the wheel
+    radius and axle errors, the encoder bias)."""
     if not world.effects.needs_wheels:
-        return
-    for i, r in enumerate(world.robots):
-        if r.controller is not None and not (r.wheels or model_class(r.model).wheels):
-            d = world.effects.dynamics
-            key = "wheel_radius" if d.wheel_radius else "axle_length" if d.axle_length else ""
-            where = f"randomize.dynamics.{key}" if key else "effects.sensors.encoder_bias"
-            top.fail(where, f"robot[{i}] {r.def_name!r} (model {r.model!r}) has no wheels "
-                     "declared", "a robot with wheels = [left motor, right motor, left "
-                     "sensor, right sensor] in its [[robot]] table, or a RobotModel that "
-                     "sets them, as the e-puck's does; or leave the key out")
+        return []
+    return [(i, r) for i, r in enumerate(world.robots)
+            if r.controller is not None and not (r.wheels or model_class(r.model).wheels)]
+
+
+def _check_wheels(top: _Table, world: World) -> None:
+    """Wheel radius and axle errors need a differential drive."""
+    bare = wheelless(world)
+    if bare:
+        (i, r), d = bare[0], world.effects.dynamics
+        key = "wheel_radius" if d.wheel_radius else "axle_length" if d.axle_length else ""
+        where = f"randomize.dynamics.{key}" if key else "effects.sensors.encoder_bias"
+        top.fail(where, f"robot[{i}] {r.def_name!r} (model {r.model!r}) has no wheels "
+                 "declared", "a robot with wheels = [left motor, right motor, left sensor, "
+                 "right sensor] in its [[robot]] table, or a RobotModel that sets them, as "
+                 "the e-puck's does; or leave the key out")
 
 
 def _check_layout(top: _Table, world: World) -> None:
