@@ -41,6 +41,9 @@ TASKS = {
     "zenbots/ArmReach-v0": ("supervisor_env.tasks.arm_reach:ArmReachTask", 150),
     "zenbots/SlamNavigation-v0": ("supervisor_env.tasks.slam_navigation:SlamNavigationTask",
                                   600),
+    # 1,000 steps (32 s, 4 m at the e-puck's top speed): a maze's way is long
+    "zenbots/EpuckMapping-v0": ("supervisor_env.tasks.mapping_navigation:"
+                                "MappingNavigationTask", 1000),
 }
 
 

@@ -68,6 +68,16 @@ IR_LOOKUP: tuple[tuple[float, float, float], ...] = (
     (0.060, 104.09, 0.03065),
     (0.070, 67.19, 0.04897),
 )
+IR_RANGE = IR_LOOKUP[-1][0]  # 7 cm: beyond it a sensor reads its floor value
+
+
+def ir_distance(raw):
+    """The distance (m) a raw IR value implies: the lookup table inverted, noise-free
+    (``IR_RANGE`` for nothing in range)."""
+    import numpy as np
+
+    table = IR_LOOKUP[::-1]  # ascending in raw value, for np.interp
+    return np.interp(raw, [row[1] for row in table], [row[0] for row in table])
 
 
 def _cylinder_inertia(m: float, r: float, h: float) -> tuple[float, float, float]:

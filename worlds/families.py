@@ -26,12 +26,11 @@ import math
 import numpy as np
 
 from worlds.layout import (
-    GRID,
     Layout,
     LayoutError,
+    PathField,
     first_feasible,
     footprint_distance,
-    free_grid,
 )
 from worlds.spec import FamilySpec, Obstacle, World
 
@@ -289,23 +288,8 @@ def metrics(layout: Layout, world: World) -> dict[str, float]:
 
 
 def _path_length(layout: Layout, world: World, start, goal, radius: float) -> float:
-    free, s, g = free_grid(world, layout, radius, start, goal)
-    dist = np.full(free.shape, np.inf)
-    dist[s] = 0.0
-    h, w = free.shape
-    moves = [(di, dj, math.hypot(di, dj) * GRID) for di in (-1, 0, 1) for dj in (-1, 0, 1)
-             if di or dj]
-    for _ in range(4 * (h + w)):  # wavefront relaxation until nothing changes
-        new = dist.copy()
-        for di, dj, cost in moves:
-            a = (slice(max(0, -di), h - max(0, di)), slice(max(0, -dj), w - max(0, dj)))
-            b = (slice(max(0, di), h - max(0, -di)), slice(max(0, dj), w - max(0, -dj)))
-            np.minimum(new[b], dist[a] + cost, out=new[b])
-        new[~free] = np.inf
-        if np.array_equal(new, dist):
-            break
-        dist = new
-    return float(dist[g])
+    path = PathField(world, layout, goal, radius, start)
+    return float(path.field[path.cell(start)])
 
 
 def family_world(name: str, difficulty: float | str = 0.5) -> World:

@@ -84,6 +84,53 @@ def free_grid(world: World, layout: Layout, radius: float, start, goal):
     return free, s, g
 
 
+_MOVES = [(di, dj, math.hypot(di, dj) * GRID) for di in (-1, 0, 1) for dj in (-1, 0, 1)
+          if di or dj]
+
+
+class PathField:
+    """The shortest-path distance (m) to ``goal`` of a disc of ``radius`` through
+    ``layout``, from anywhere in the arena: an 8-connected wavefront on the ``GRID`` grid
+    (:func:`free_grid`; ``start``'s cell counted free), computed once. A planner's true
+    map, for a supervisor's reward or a benchmark; never a robot's observation."""
+
+    def __init__(self, world: World, layout: Layout, goal, radius: float, start=None):
+        free, _, g = free_grid(world, layout, radius, goal if start is None else start, goal)
+        dist = np.full(free.shape, np.inf)
+        dist[g] = 0.0
+        h, w = free.shape
+        for _ in range(4 * (h + w)):  # relax until nothing changes
+            new = dist.copy()
+            for di, dj, cost in _MOVES:
+                a = (slice(max(0, -di), h - max(0, di)), slice(max(0, -dj), w - max(0, dj)))
+                b = (slice(max(0, di), h - max(0, -di)), slice(max(0, dj), w - max(0, -dj)))
+                np.minimum(new[b], dist[a] + cost, out=new[b])
+            new[~free] = np.inf
+            if np.array_equal(new, dist):
+                break
+            dist = new
+        self.field, self.goal = dist, (float(goal[0]), float(goal[1]))
+        self.half = world.arena.half
+
+    def cell(self, xy) -> tuple[int, int]:
+        (hx, hy), (n, m) = self.half, self.field.shape
+        return (min(max(int((xy[0] + hx) / GRID), 0), n - 1),
+                min(max(int((xy[1] + hy) / GRID), 0), m - 1))
+
+    def at(self, xy, reach: float = 0.05) -> float:
+        """The distance from the point ``xy``: the best cell within ``reach`` m plus the
+        straight line to its centre (so it changes smoothly within a cell, and a robot
+        whose centre grazes an obstacle's inflation still has one); inf: none."""
+        i, j = self.cell(xy)
+        k = max(1, int(math.ceil(reach / GRID)))
+        (hx, hy), (n, m) = self.half, self.field.shape
+        i0, i1, j0, j1 = max(0, i - k), min(n, i + k + 1), max(0, j - k), min(m, j + k + 1)
+        xs = -hx + (np.arange(i0, i1) + 0.5) * GRID
+        ys = -hy + (np.arange(j0, j1) + 0.5) * GRID
+        line = np.hypot(xs[:, None] - xy[0], ys[None, :] - xy[1])
+        return float(np.min(self.field[i0:i1, j0:j1] + line))
+
+
 def reachable(world: World, layout: Layout, start: tuple[float, float],
               goal: tuple[float, float], radius: float | None = None) -> bool:
     """Whether a disc of ``radius`` (default: the first robot's footprint) can travel from

@@ -77,6 +77,10 @@ RECIPES: dict[str, dict] = {
                                                  "slam_observation": "path"}},
     "slam-shaping+path_obs": {"preset": "tuned", "env": {"slam_shaping": 0.0,
                                                          "slam_observation": "path"}},
+    # the e-puck with its own map (zenbots/EpuckMapping-v0, world map_nav_mixed): tuned's
+    # task options, the way to the target from its IR map and wheel odometry
+    # (supervisor_env/tasks/mapping_navigation.py), progress along the true shortest path
+    "tuned+map": {"preset": "tuned", "env": TUNED_ENV},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},

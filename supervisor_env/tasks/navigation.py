@@ -45,23 +45,12 @@ import numpy as np
 from gymnasium import spaces
 
 from supervisor_env.task import Task
-from worlds.epuck import IR_LOOKUP, EpuckParams
+from worlds.epuck import IR_RANGE, EpuckParams, ir_distance
 
 IR_MAX = 4095.0
 CLEARANCE_MARGIN = 0.04  # m from a sensor: nearer than this, the clearance term bites
-# The lookup table inverted (raw value -> distance), ascending in raw value for np.interp.
-_RAW = np.array([row[1] for row in reversed(IR_LOOKUP)])
-_DIST = np.array([row[0] for row in reversed(IR_LOOKUP)])
-
-
-IR_RANGE = float(_DIST[0])  # 7 cm
 BODY_MARGIN = 0.03  # m of gap around the body: nearer than this, the body clearance term bites
 CLEARANCE_FROM = ("ir", "body")
-
-
-def ir_distance(raw):
-    """The distance (m) a raw IR value implies: the lookup table inverted, noise-free."""
-    return np.interp(raw, _RAW, _DIST)
 
 
 def proximity(ir: list[float], margin: float = CLEARANCE_MARGIN) -> float:

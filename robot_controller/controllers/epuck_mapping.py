@@ -1,0 +1,81 @@
+"""An e-puck that maps its room with its own IR sensors and wheel encoders, and plans its
+way to the goal through that map (:class:`slam.mapper.RouteMapper`), in its own process.
+
+Message: the 8 raw IR values (as
+:class:`~robot_controller.controllers.epuck_navigation.EpuckNavigationController`'s),
+then its dead-reckoned pose ``x, y, theta`` in its start frame, the route's length to the
+goal through its map (``slam.geodesic.NO_WAY_M`` when none is known, or no goal yet), and
+the route's waypoint ``x, y`` 10 cm along it. Command: ``[gas, wheel, goal_x, goal_y]``,
+the goal in the start frame. A world reset (the simulated time going back) starts a new
+map. Nothing here reads the simulator: only the robot's own devices.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from robot_controller.controllers.epuck_navigation import EpuckNavigationController
+from slam.geodesic import NO_WAY_M
+from slam.mapper import RouteMapper
+from worlds.epuck import EPUCK, IR_RANGE, IR_SENSORS, ir_distance
+
+HIT_M = 0.06  # m: an IR reading nearer than this marks an obstacle (7 cm is its floor)
+MAP_SIZE = 2.0  # m: the map, centred on the start (the bundled arenas are 1 m a side)
+
+
+def ir_beams(distances) -> tuple[np.ndarray, np.ndarray, float]:
+    """IR distances (m, from each sensor) as ranges and angles from the robot's centre;
+    a sensor that sees nothing within ``HIT_M`` gives a range past the returned maximum."""
+    ranges, angles = [], []
+    max_range = 0.0
+    for (_, sx, sy, heading), d in zip(IR_SENSORS, distances, strict=True):
+        h = math.radians(heading)
+        reach = min(float(d), IR_RANGE)
+        ex, ey = sx + reach * math.cos(h), sy + reach * math.sin(h)
+        ranges.append(math.hypot(ex, ey) if d < HIT_M else math.inf)
+        angles.append(math.atan2(ey, ex))
+        max_range = max(max_range, math.hypot(sx + HIT_M * math.cos(h),
+                                              sy + HIT_M * math.sin(h)))
+    return np.array(ranges), np.array(angles), max_range
+
+
+class EpuckMappingController(EpuckNavigationController):
+    """8 IR values, the odometry pose and the route out; ``[gas, wheel, goal]`` in."""
+
+    def __init__(self):
+        super().__init__()
+        self.encoders = [self.robot.getDevice(n) for n in ("left wheel sensor",
+                                                          "right wheel sensor")]
+        for e in self.encoders:
+            e.enable(self.timestep)
+        self.mapper = RouteMapper(EPUCK.wheel_radius, EPUCK.axle_length, size=MAP_SIZE,
+                                  radius=EPUCK.body_radius)
+        self.goal: tuple[float, float] | None = None
+        self._last_time = math.inf
+        self._enc: list[float] = [0.0, 0.0]
+
+    def create_message(self) -> list[float]:
+        ir = self.ir()
+        enc = [e.getValue() for e in self.encoders]
+        if self.robot.getTime() < self._last_time:  # a new episode: a new start frame
+            self.mapper.reset()
+            self.goal = None
+        else:
+            self.mapper.move(enc[0] - self._enc[0], enc[1] - self._enc[1])
+        self._last_time, self._enc = self.robot.getTime(), enc
+        ranges, angles, max_range = ir_beams(ir_distance(ir))
+        self.mapper.sense(np.minimum(ranges, max_range), angles, max_range)
+        x, y, th = self.mapper.pose
+        d, (wx, wy) = (NO_WAY_M, (x, y)) if self.goal is None else self.mapper.route(self.goal)
+        return [*ir, float(x), float(y), float(th), float(d), float(wx), float(wy)]
+
+    def use_message_data(self, message: list[float]) -> None:
+        gas, wheel, gx, gy = message
+        self.goal = (float(gx), float(gy))
+        super().use_message_data([gas, wheel])
+
+
+if __name__ == "__main__":
+    EpuckMappingController().run()

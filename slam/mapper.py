@@ -1,0 +1,118 @@
+"""Mapping with known poses, and the route through the map: what a robot without a
+particle filter knows of its room.
+
+:class:`RouteMapper` integrates the wheel encoders into a pose in the robot's start frame
+(dead reckoning, :func:`worlds.kinematics.odometry`), folds range readings taken from
+that pose into a log-odds grid (:class:`slam.grid.OccupancyGrid`), and plans from the
+pose to a goal through the map: unknown cells count as free, occupied ones are grown by
+the robot's radius (:func:`slam.geodesic.blocked`), and the distance field is the
+wavefront of :mod:`slam.geodesic`. Replanning is lazy: the field is kept until a cell
+that became blocked since the last plan could lie on the robot's way (its field value is
+below the robot's), or the robot stands where the field has no way; a wall seen off the
+route changes nothing the robot would do, so it costs nothing.
+
+For a short-range sensor (the e-puck's 7 cm IR) this is the "freespace assumption"
+planner of D* navigation: drive the shortest way through what is not known to be
+blocked, and replan as walls appear. It is complete in a finite room, however little the
+sensor sees, and costs a few milliseconds per replan (``bench/route_mapper.py``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from slam.geodesic import NO_WAY_M, blocked, descend, distance_at, entry, wavefront
+from slam.grid import OccupancyGrid
+from worlds.kinematics import odometry
+
+
+class RouteMapper:
+    """A pose from the wheels, a map from range readings, and the route to a goal.
+
+    ``size`` (m) of map centred on the start pose, ``resolution`` m per cell;
+    ``radius``: the robot's, by which occupied cells are grown; ``waypoint_m``: how far
+    along the route :meth:`route`'s waypoint lies.
+    """
+
+    def __init__(self, wheel_radius: float, axle: float, *, size: float = 2.0,
+                 resolution: float = 0.025, radius: float = 0.037,
+                 waypoint_m: float = 0.1):
+        if not (wheel_radius > 0 and axle > 0 and size > 0 and resolution > 0
+                and radius >= 0 and waypoint_m > 0):
+            raise ValueError(f"RouteMapper(wheel_radius={wheel_radius}, axle={axle}, "
+                             f"size={size}, resolution={resolution}, radius={radius}, "
+                             f"waypoint_m={waypoint_m}): expected sizes > 0")
+        self.wheel_radius, self.axle = wheel_radius, axle
+        self.size, self.resolution, self.radius = size, resolution, radius
+        self.waypoint_m = waypoint_m
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the map and the pose: the robot is at (0, 0, 0) of a new start frame."""
+        self.pose = (0.0, 0.0, 0.0)
+        self.grid = OccupancyGrid((self.size, self.size), self.resolution)
+        self._occupied = np.zeros(self.grid.shape, bool)
+        self._wall = np.zeros(self.grid.shape, bool)
+        self._goal_cell: tuple[int, int] | None = None
+        self._field: np.ndarray | None = None
+        self._planned_wall = self._wall
+        self.replans = 0
+
+    def move(self, d_left: float, d_right: float) -> tuple[float, float, float]:
+        """Dead-reckon one step of wheel travel (rad); the new pose."""
+        self.pose = odometry(self.pose, d_left, d_right, self.wheel_radius, self.axle)
+        return self.pose
+
+    def sense(self, ranges, angles, max_range: float) -> None:
+        """Fold one set of range readings (m, from the robot's centre, at ``angles`` rad
+        from its heading) into the map; a reading of ``max_range`` or more hit nothing."""
+        self.grid.update(self.pose, np.asarray(ranges, float), np.asarray(angles, float),
+                         max_range)
+        occupied = self.grid.log_odds > 0
+        if not np.array_equal(occupied, self._occupied):
+            self._occupied = occupied
+            self._wall = blocked(self.grid, self.radius)
+
+    def route(self, goal: tuple[float, float]) -> tuple[float, tuple[float, float]]:
+        """``(distance, waypoint)``: the route's length (m) from the pose to ``goal``
+        through the map (``NO_WAY_M`` if the map shows none), and its point
+        ``waypoint_m`` along (the pose itself when there is no way)."""
+        here = self.pose[:2]
+        row, col, inside = self.grid.cells(np.asarray(goal, float)[None])
+        if not inside[0]:
+            return NO_WAY_M, here
+        cell = (int(row[0]), int(col[0]))
+        if self._stale(cell):
+            self._plan(cell)
+        way = entry(self._field, self.grid, here, self.radius)
+        if way is None and self._wall is not self._planned_wall:
+            self._plan(cell)  # the robot is walled in by what the last plan ignored
+            way = entry(self._field, self.grid, here, self.radius)
+        if way is None:
+            return NO_WAY_M, here
+        d = distance_at(self._field, self.grid, here)
+        return min(d if math.isfinite(d) else way[0], NO_WAY_M), \
+            descend(self._field, self.grid, way[1:], self.waypoint_m)
+
+    def _stale(self, goal_cell: tuple[int, int]) -> bool:
+        if self._field is None or goal_cell != self._goal_cell:
+            return True
+        if self._wall is self._planned_wall:
+            return False
+        new = self._wall & ~self._planned_wall
+        if not new.any():
+            return False
+        d = distance_at(self._field, self.grid, self.pose[:2])
+        # the robot's way runs through cells whose distance is below its own
+        return not math.isfinite(d) or bool((self._field[new] <= d).any())
+
+    def _plan(self, goal_cell: tuple[int, int]) -> None:
+        wall = self._wall.copy()
+        wall[goal_cell] = False
+        d = np.full(self.grid.shape, np.inf)
+        d[goal_cell] = 0.0
+        self._field = wavefront(d, self.resolution, wall)
+        self._goal_cell, self._planned_wall = goal_cell, self._wall
+        self.replans += 1

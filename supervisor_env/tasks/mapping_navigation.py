@@ -1,0 +1,109 @@
+"""The e-puck navigation task with the robot's own map: the observation's way to the target
+comes from what the robot has sensed, and the reward pays progress along the true
+shortest path.
+
+The robot (:class:`~robot_controller.controllers.epuck_mapping.EpuckMappingController`)
+dead-reckons its pose from its wheel encoders, maps what its IR sensors see and plans
+through that map to the goal the task gives it in its start frame (the goal a navigation
+stack is given). The observation has :class:`~supervisor_env.tasks.navigation.
+NavigationTask`'s 10 values, with the distance and bearing taken from the robot's map:
+
+- ``ps0..ps7`` as ``ir_obs`` says;
+- the route's length through the robot's map over the arena diagonal, clipped to 1;
+- the bearing of the route's waypoint (10 cm along it) from the odometry pose, over pi.
+
+Before the robot knows the goal (the reset's message) or when its map shows no way, the
+straight line from the odometry pose to the goal stands in. Nothing privileged enters
+the observation: no true pose, no true map.
+
+The reward is the navigation reward preset with its progress paid along the shortest
+path through the *true* map (:class:`worlds.layout.PathField`, a disc of the robot's
+radius; the supervisor's privileged access, as the body clearance term is), so going
+round a wall is progress and driving into a dead end is not. It is potential-based like
+the straight-line progress it replaces, so the optimal policy is unchanged; a collision
+still forfeits the step's progress. ``info["distance"]`` stays the straight line, and
+the target is reached within ``threshold`` of it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from slam.geodesic import NO_WAY_M
+from supervisor_env.tasks.navigation import PROGRESS, NavigationTask, StepState
+from worlds.layout import PathField
+
+MAP_FIELDS = 6  # x, y, theta, route length, waypoint x, y
+
+
+def goal_in_start_frame(env, robot: str, target: tuple[float, float]) -> tuple[float, float]:
+    """``target`` in the robot's frame at the start of the episode: the goal a navigation
+    stack is given."""
+    x0, y0, th0 = env.getFromDef(robot).pose2d()
+    dx, dy = target[0] - x0, target[1] - y0
+    c, s = math.cos(th0), math.sin(th0)
+    return (c * dx + s * dy, -s * dx + c * dy)
+
+
+@dataclass(frozen=True)
+class MapStepState:
+    nav: StepState
+    path: float  # m to the target along the true shortest path
+    previous_path: float
+    goal: tuple[float, float]  # the target in the robot's start frame
+    route: float  # the robot's own route length (NO_WAY_M: none known)
+    odometry: tuple[float, float, float]
+
+
+class MappingNavigationTask(NavigationTask):
+    controller = "robot_controller.controllers.epuck_mapping:EpuckMappingController"
+    default_world = "map_nav_mixed"
+
+    def observe(self, env, message, previous, action):
+        if len(message) != self.sensors + MAP_FIELDS:
+            raise ValueError(f"robot sent {len(message)} values, expected {self.sensors} IR "
+                             f"and {MAP_FIELDS} map values (is its controller "
+                             "EpuckMappingController?)")
+        ir, (x, y, th, route, wx, wy) = message[:self.sensors], message[self.sensors:]
+        obs, nav = super().observe(env, ir, None if previous is None else previous.nav,
+                                   action)
+        if previous is None:
+            self._path = PathField(env.world, env.simulator.layout, nav.target,
+                                   env.world.robots[0].footprint)
+            goal = goal_in_start_frame(env, self.robot, nav.target)
+        else:
+            goal = previous.goal
+        self.goal_now = goal  # the next command carries it to the robot
+        known = route < NO_WAY_M
+        d = route if known else math.hypot(goal[0] - x, goal[1] - y)
+        aim = (wx, wy) if known and (wx, wy) != (x, y) else goal
+        bearing = math.remainder(math.atan2(aim[1] - y, aim[0] - x) - th, math.tau)
+        obs = obs.copy()
+        obs[self.sensors:self.sensors + 2] = [min(d / self.diagonal, 1.0), bearing / math.pi]
+        xy = env.getFromDef(self.robot).getPosition()[:2]
+        path = self._path.at(xy)
+        if not math.isfinite(path):
+            path = nav.distance
+        state = MapStepState(nav, path, path if previous is None else previous.path, goal,
+                             float(route), (float(x), float(y), float(th)))
+        return obs.astype(np.float32), state
+
+    def command(self, action) -> list[float]:
+        return [*super().command(action), *getattr(self, "goal_now", (0.0, 0.0))]
+
+    def reward(self, s: MapStepState) -> float:
+        r = super().reward(s.nav)
+        if self.reward_name in ("progress", "progress_time") and not s.nav.collided:
+            r += PROGRESS * ((s.previous_path - s.path)
+                             - (s.nav.previous_distance - s.nav.distance))
+        return float(r)
+
+    def terminated(self, s: MapStepState) -> bool:
+        return super().terminated(s.nav)
+
+    def info(self, s: MapStepState) -> dict:
+        return {**super().info(s.nav), "path_distance": s.path, "route": s.route,
+                "odometry_pose": s.odometry}
