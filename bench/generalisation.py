@@ -2,12 +2,18 @@
 planner with the true map, over the fixed suite of held-out layouts.
 
     .venv/bin/python bench/generalisation.py --run RUN_DIR [--episodes 100] [--out F.jsonl]
+        [--checkpoint best] [--gifs DIR]
     .venv/bin/python bench/generalisation.py --planner astar [--episodes 100] [--out F.jsonl]
         [--cases "maze hard,nav_detour_wall"]
+    .venv/bin/python bench/generalisation.py --sb3 DIR  # experiments/generalisation_sb3.py's
 
 Prints one JSON row per case (success, collision and timeout rates, the path ratio of the
-successes against A*'s shortest path) and, with ``--out``, writes them. Every policy
-plays the same episodes: a re-run gives the same numbers.
+successes against A*'s shortest path, the failures by mode) and, with ``--out``, writes
+them with each episode's outcome. A run's policy meets each case's room with its own
+robot stack (its controller and task: :func:`zenbots.generalisation.on_case`). Every
+policy plays the same episodes: a re-run gives the same numbers. ``--gifs DIR`` then
+renders the hardest layout solved (by A*'s path over the straight line) and the first
+failure of each mode.
 """
 
 from __future__ import annotations
@@ -20,11 +26,13 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+MAX_EPISODE_STEPS = 1000
+
 
 def run(run_dir: Path | None, planner: str | None, episodes: int,
-        names: list[str] | None = None, max_episode_steps: int = 1000) -> list[dict]:
+        names: list[str] | None = None, checkpoint: str | None = None,
+        max_episode_steps: int = MAX_EPISODE_STEPS, sb3: Path | None = None) -> list[dict]:
     from zenbots.generalisation import cases, evaluate_case
-    from zenbots.runs import RunSpec, load_agent, make_env
 
     suite = cases()
     if names:
@@ -34,33 +42,101 @@ def run(run_dir: Path | None, planner: str | None, episodes: int,
             raise ValueError(f"--cases {', '.join(unknown)}: not in the suite; its cases: "
                              f"{', '.join(sorted(known))}")
         suite = [c for c in suite if c["case"] in names]
+    env_for, policy_for = _makers(run_dir, planner, checkpoint, max_episode_steps, sb3)
+    rows = []
+    for case in suite:
+        row = evaluate_case(case, env_for, policy_for, episodes)
+        row["policy"] = policy_name(run_dir, planner, checkpoint, sb3)
+        print(json.dumps({k: v for k, v in row.items() if k != "episode_rows"}), flush=True)
+        rows.append(row)
+    return rows
+
+
+def policy_name(run_dir: Path | None, planner: str | None, checkpoint: str | None,
+                sb3: Path | None = None) -> str:
+    if sb3 is not None:
+        return f"sb3 {sb3.name}"
+    if run_dir is None:
+        return f"planner {planner}"
+    return run_dir.name + (f" ({checkpoint})" if checkpoint else "")
+
+
+def _makers(run_dir: Path | None, planner: str | None, checkpoint: str | None,
+            max_episode_steps: int, sb3: Path | None = None):
+    from zenbots.runs import RunSpec, load_agent, make_env
+
     spec = RunSpec.load(run_dir) if run_dir else None
+    meta = json.loads((sb3 / "sb3.json").read_text()) if sb3 else None
 
-    def env_for(world: str, difficulty):
+    def env_for(world: str, difficulty, render_mode: str | None = None):
         extra = {"difficulty": difficulty} if difficulty else {}
-        if spec is not None:  # the run's task options, its effects replaced by none
+        if render_mode:
+            extra["render_mode"] = render_mode
+        if spec is not None:  # the case's room, the run's robot stack and task options
             from worlds.effects import Effects
+            from worlds.loader import load_world
+            from zenbots.generalisation import on_case
 
-            return spec.make_env(world, "single-process", max_episode_steps=max_episode_steps,
+            room = on_case(load_world(world), load_world(spec.world))
+            return spec.make_env(room, "single-process", max_episode_steps=max_episode_steps,
                                  effects=Effects(), **extra)
+        if meta is not None:
+            from worlds.loader import load_world
+            from zenbots.generalisation import on_case
+
+            room = on_case(load_world(world), load_world(meta["world"]))
+            return make_env(room, "single-process", max_episode_steps=max_episode_steps,
+                            **meta["env"], **extra)
         return make_env(world, "single-process", max_episode_steps=max_episode_steps, **extra)
 
     def policy_for(env):
+        if meta is not None:
+            from stable_baselines3 import PPO, TD3
+
+            model = {"TD3": TD3, "PPO": PPO}[meta["algo"]].load(sb3 / "model.zip",
+                                                                device="cpu")
+            return lambda obs: model.predict(obs, deterministic=True)[0]
         if spec is not None:
-            agent, _, _ = load_agent(run_dir, env)
+            agent, _, _ = load_agent(run_dir, env, checkpoint)
             return agent.act
         from planners import planner as planner_fn
         from planners.follower import PlannedPolicy
 
         return PlannedPolicy(env, planner_fn(planner))
 
-    rows = []
-    for case in suite:
-        row = evaluate_case(case, env_for, policy_for, episodes)
-        row["policy"] = str(run_dir.name) if run_dir else f"planner {planner}"
-        print(json.dumps(row), flush=True)
-        rows.append(row)
-    return rows
+    return env_for, policy_for
+
+
+def gifs(rows: list[dict], out_dir: Path, run_dir: Path | None, planner: str | None,
+         checkpoint: str | None, sb3: Path | None = None) -> list[dict]:
+    """GIFs of the hardest layout solved and of the first failure of each mode."""
+    from zenbots.generalisation import SEED
+    from zenbots.media import render_episode
+
+    picks: dict[str, tuple[dict, dict]] = {}
+    solved = [(e["astar_ratio"] or 0.0, r, e) for r in rows for e in r["episode_rows"]
+              if e["outcome"] == "success"]
+    if solved:
+        _, r, e = max(solved, key=lambda t: t[0])
+        picks["hardest_solved"] = (r, e)
+    for r in rows:
+        for e in r["episode_rows"]:
+            if e["mode"] and e["mode"] not in picks:
+                picks[e["mode"]] = (r, e)
+    env_for, policy_for = _makers(run_dir, planner, checkpoint, MAX_EPISODE_STEPS, sb3)
+    made = []
+    for label, (r, e) in picks.items():
+        env = env_for(r["world"], r["difficulty"], render_mode="rgb_array")
+        try:
+            name = f"{label}_{r['case'].split(' (')[0].replace(' ', '_')}.gif"
+            out = render_episode(policy_for(env), env, out_dir / name, SEED, every=4,
+                                 episode=e["episode"])
+        finally:
+            env.close()
+        made.append({"gif": name, "case": r["case"], "episode": e["episode"],
+                     "astar_ratio": e["astar_ratio"], "mode": e["mode"], **out})
+        print(json.dumps(made[-1]), flush=True)
+    return made
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -70,14 +146,25 @@ def main(argv: list[str] | None = None) -> int:
     who = p.add_mutually_exclusive_group(required=True)
     who.add_argument("--run", type=Path, help="a trained run directory")
     who.add_argument("--planner", help="a planner with the true map (astar: the ceiling)")
+    who.add_argument("--sb3", type=Path, metavar="DIR",
+                     help="an SB3 model from experiments/generalisation_sb3.py")
+    p.add_argument("--checkpoint", help="with --run: best, latest (default) or a file")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--cases", help="a comma list of case names (default: the whole suite)")
     p.add_argument("--out", type=Path)
+    p.add_argument("--gifs", type=Path, metavar="DIR", help="then render the hardest solved "
+                   "and the first failure of each mode into DIR")
     args = p.parse_args(argv)
+    if args.episodes < 1:
+        p.error(f"--episodes {args.episodes}: expected at least 1")
     names = [c.strip() for c in args.cases.split(",")] if args.cases else None
-    rows = run(args.run, args.planner, args.episodes, names)
+    rows = run(args.run, args.planner, args.episodes, names, args.checkpoint,
+               sb3=args.sb3)
     if args.out:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text("".join(json.dumps(r) + "\n" for r in rows))
+    if args.gifs:
+        gifs(rows, args.gifs, args.run, args.planner, args.checkpoint, args.sb3)
     return 0
 
 

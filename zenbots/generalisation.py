@@ -45,9 +45,33 @@ def cases() -> list[dict]:
     return out
 
 
-class AStarMeter:
-    """The robot's path over the A* planner's shortest path (on the true map, the robot's
-    radius inflated), over successes."""
+FAILURE_WINDOW = 300  # steps (9.6 s) at the end of a timed-out episode that say why
+STUCK_M = 0.05  # travelled less than this in the window: stuck
+CIRCLING_M = 0.10  # travelled more, but never further than this from where it was: circling
+
+
+def failure_mode(outcome: str, track: list[tuple[float, float]]) -> str | None:
+    """Why an episode failed: ``collision``; or, for a timeout, from the robot's last
+    :data:`FAILURE_WINDOW` positions, ``stuck`` (it hardly moved), ``circling`` (it moved
+    but stayed within :data:`CIRCLING_M` of its mean position: turning on the spot,
+    looping, oscillating) or ``timeout`` (it wandered and did not arrive). None: success."""
+    if outcome in ("success", "collision"):
+        return None if outcome == "success" else "collision"
+    tail = np.asarray(track[-FAILURE_WINDOW:], float)
+    if len(tail) < 2:
+        return "stuck"
+    travelled = float(np.linalg.norm(np.diff(tail, axis=0), axis=1).sum())
+    if travelled < STUCK_M:
+        return "stuck"
+    spread = float(np.linalg.norm(tail - tail.mean(0), axis=1).max())
+    return "circling" if spread < CIRCLING_M else "timeout"
+
+
+class CaseMeter:
+    """Per case: the robot's path over the A* planner's shortest path (on the true map, the
+    robot's radius inflated), over successes; each failure's mode (:func:`failure_mode`);
+    and each episode's row (its index, outcome, mode, and the layout's A* path over its
+    straight line, how hard it was)."""
 
     def __init__(self, env):
         self.env = env.unwrapped
@@ -55,6 +79,7 @@ class AStarMeter:
         self.node = self.env.getFromDef(self.task.robot)
         self.radius = self.env.world.robots[0].footprint
         self.ratios: list[float] = []
+        self.rows: list[dict] = []
 
     def reset(self, env, info: dict) -> None:
         from planners import Problem
@@ -67,18 +92,49 @@ class AStarMeter:
         plan = astar(problem)
         # the planner's path to the target's threshold circle, as the robot's success is
         self.best = max(plan.length - self.task.threshold, 1e-9) if plan.path else None
-        self.last, self.path = (x, y), 0.0
+        self.hardness = plan.length / max(math.dist((x, y), goal), 1e-9) if plan.path \
+            else None
+        self.last, self.path, self.track = (x, y), 0.0, [(x, y)]
 
     def step(self, env, info: dict) -> None:
         pos = tuple(self.node.getPosition()[:2])
         self.path, self.last = self.path + math.dist(pos, self.last), pos
+        self.track.append(pos)
 
     def end(self, info: dict, steps: int) -> None:
-        if info.get("success") and self.best is not None:
+        outcome = "success" if info.get("success") else (
+            "collision" if info.get("collision") else "timeout")
+        if outcome == "success" and self.best is not None:
             self.ratios.append(self.path / self.best)
+        self.rows.append({"episode": len(self.rows), "outcome": outcome,
+                          "mode": failure_mode(outcome, self.track), "steps": steps,
+                          "astar_ratio": self.hardness})
 
     def result(self) -> dict:
-        return {"path_ratio_astar": float(np.mean(self.ratios)) if self.ratios else None}
+        modes = {m: sum(r["mode"] == m for r in self.rows)
+                 for m in ("stuck", "circling", "collision", "timeout")}
+        return {"path_ratio_astar": float(np.mean(self.ratios)) if self.ratios else None,
+                "failures": modes, "episode_rows": self.rows}
+
+
+def on_case(case_world, run_world):
+    """The case's room (arena, layout, randomisation, limits) with the run's robot stack:
+    each robot's controller and the world's task and supervisor, so a policy trained on
+    its own controller's message (as ``tuned+map``'s) meets each case with it."""
+    import dataclasses
+
+    own = {r.def_name: r for r in run_world.robots}
+    robots = []
+    for r in case_world.robots:
+        mine = own.get(r.def_name)
+        if mine is None or mine.model != r.model:
+            raise ValueError(f"case world {case_world.name!r}: robot {r.def_name!r} "
+                             f"({r.model}) is not the run's (world {run_world.name!r}: "
+                             f"{', '.join(f'{k} ({v.model})' for k, v in own.items())})")
+        robots.append(dataclasses.replace(r, controller=mine.controller))
+    return dataclasses.replace(case_world, robots=tuple(robots), task=run_world.task,
+                               supervisor=run_world.supervisor,
+                               robot_supervisor=run_world.robot_supervisor)
 
 
 def evaluate_case(case: dict, make_env, policy_for, episodes: int) -> dict:
@@ -88,9 +144,10 @@ def evaluate_case(case: dict, make_env, policy_for, episodes: int) -> dict:
 
     env = make_env(case["world"], case["difficulty"])
     try:
-        r = evaluate(policy_for(env), env, episodes, SEED, AStarMeter(env))
+        r = evaluate(policy_for(env), env, episodes, SEED, CaseMeter(env))
     finally:
         env.close()
     return {"suite": SUITE_VERSION, **case, "episodes": episodes,
             **{k: r[k] for k in ("success_rate", "collision_rate", "timeout_rate",
-                                 "mean_episode_steps", "path_ratio_astar")}}
+                                 "mean_episode_steps", "path_ratio_astar", "failures",
+                                 "episode_rows")}}

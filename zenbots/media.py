@@ -12,9 +12,10 @@ from worlds.render import world_to_pixel
 
 
 def render_episode(policy: Callable, env, out: Path, seed: int = 0, every: int = 2,
-                   size: int = 320) -> dict:
-    """Run one noise-free episode in ``env`` (``render_mode="rgb_array"``) and write a GIF
-    with the robot's path drawn. Returns the episode's outcome."""
+                   size: int = 320, episode: int = 0) -> dict:
+    """Run one noise-free episode in ``env`` (``render_mode="rgb_array"``), the
+    ``episode``-th of an evaluation with ``seed``, and write a GIF with the robot's path
+    drawn. Returns the episode's outcome."""
     from PIL import Image, ImageDraw
 
     world = env.unwrapped.world
@@ -35,7 +36,7 @@ def render_episode(policy: Callable, env, out: Path, seed: int = 0, every: int =
             d.ellipse((c - 5, r - 5, c + 5, r + 5), outline=(0, 0, 0), width=2)
             frames.append(img)
 
-    obs, info = env.reset(seed=eval_seed(seed, 0))
+    obs, info = env.reset(seed=eval_seed(seed, episode))
     capture()
     steps, total = 0, 0.0
     while True:

@@ -1,0 +1,81 @@
+"""slam.mapper.RouteMapper: dead reckoning, a map from range readings, and the route
+through it, replanned only when a new wall could be on the way."""
+
+import math
+
+import numpy as np
+import pytest
+
+from slam.geodesic import NO_WAY_M
+from slam.mapper import RouteMapper
+from worlds.kinematics import odometry
+
+
+def mapper(**kw) -> RouteMapper:
+    return RouteMapper(0.02, 0.052, size=2.0, resolution=0.025, radius=0.037, **kw)
+
+
+def wall_readings(m: RouteMapper, x_wall: float, y_lo: float, y_hi: float):
+    """Readings of a wall at ``x = x_wall`` from ``y_lo`` to ``y_hi``, as beams from the
+    mapper's pose (the wall's points, each one beam)."""
+    x, y, th = m.pose
+    pts = [(x_wall, v) for v in np.arange(y_lo, y_hi, 0.01)]
+    ranges = [math.hypot(px - x, py - y) for px, py in pts]
+    angles = [math.atan2(py - y, px - x) - th for px, py in pts]
+    return np.array(ranges), np.array(angles), max(ranges) + 0.1
+
+
+def test_an_empty_map_routes_straight_to_the_goal():
+    m = mapper()
+    d, (wx, wy) = m.route((0.6, 0.0))
+    assert d == pytest.approx(0.6, abs=0.03)
+    assert wx == pytest.approx(0.1, abs=0.03) and abs(wy) < 0.02  # 10 cm along, straight
+
+
+def test_a_wall_seen_in_the_way_sends_the_route_round_it():
+    m = mapper()
+    straight = m.route((0.6, 0.0))[0]
+    m.sense(*wall_readings(m, 0.3, -0.3, 0.2))  # a wall across, open above y = 0.2
+    d, (wx, wy) = m.route((0.6, 0.0))
+    assert d > straight + 0.2  # round the wall's open end
+    assert wy > 0.03  # the waypoint turns towards the open end
+    assert m.replans == 2
+
+
+def test_a_wall_off_the_route_does_not_replan():
+    m = mapper()
+    m.route((0.6, 0.0))
+    m.sense(*wall_readings(m, -0.5, -0.3, 0.3))  # behind the robot
+    d, _ = m.route((0.6, 0.0))
+    assert m.replans == 1 and d == pytest.approx(0.6, abs=0.03)
+    m.sense(*wall_readings(m, 0.3, -0.3, 0.3))  # in the way: replanned
+    assert m.route((0.6, 0.0))[0] > 0.8 and m.replans == 2
+
+
+def test_a_walled_in_goal_has_no_way_and_the_pose_is_the_waypoint():
+    m = mapper()
+    for x in (-0.2, 0.2):
+        m.sense(*wall_readings(m, x, -0.95, 0.95))  # two walls across the whole map
+    m.pose = (0.0, 0.0, 0.0)
+    d, way = m.route((0.6, 0.0))
+    assert d == NO_WAY_M and way == (0.0, 0.0)
+
+
+def test_dead_reckoning_is_the_kinematics_odometry_and_reset_forgets_everything():
+    m = mapper()
+    pose = (0.0, 0.0, 0.0)
+    for dl, dr in [(1.0, 1.0), (0.5, 1.5), (2.0, 2.0)]:
+        pose = odometry(pose, dl, dr, 0.02, 0.052)
+        assert m.move(dl, dr) == pytest.approx(pose)
+    m.sense(*wall_readings(m, 0.3, -0.3, 0.3))
+    m.reset()
+    assert m.pose == (0.0, 0.0, 0.0) and not (m.grid.log_odds != 0).any() and m.replans == 0
+
+
+def test_a_goal_outside_the_map_has_no_way():
+    assert mapper().route((5.0, 0.0))[0] == NO_WAY_M
+
+
+def test_bad_sizes_are_named():
+    with pytest.raises(ValueError, match="resolution=0"):
+        RouteMapper(0.02, 0.052, resolution=0.0)

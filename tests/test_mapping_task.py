@@ -1,0 +1,109 @@
+"""zenbots/EpuckMapping-v0: the way to the target from the e-puck's own map and odometry,
+nothing privileged in the observation, progress paid along the true shortest path."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import zenbots  # noqa: F401  (registers the envs)
+from worlds.families import family_world, generate, metrics
+from worlds.layout import PathField
+from worlds.loader import load_world
+from zenbots.generalisation import failure_mode, on_case
+
+
+def make(family: str = "wall_gap", difficulty: str = "medium", **kw):
+    return gym.make("zenbots/EpuckMapping-v0", world="map_nav_mixed",
+                    scheme="single-process", difficulty=difficulty, ir_obs="linear",
+                    reverse=False, reward="progress_time", **kw)
+
+
+def test_the_observation_is_the_robots_own_not_the_true_pose():
+    env = make()
+    try:
+        obs, _ = env.reset(seed=5)
+        u = env.unwrapped
+        assert obs.shape == (10,) and env.action_space.shape == (2,)
+        for _ in range(20):
+            obs, *_ = env.step(np.array([1.0, 0.2], np.float32))
+        message = u.robot_message()
+        before = u.task.observe(u, message, u.state, np.zeros(2))[0]
+        node = u.getFromDef("EPUCK")
+        x, y, _ = node.getPosition()
+        node.getField("translation").setSFVec3f([x + 0.1, y - 0.1, 0.0])  # a true pose moved
+        after = u.task.observe(u, message, u.state, np.zeros(2))[0]
+        assert np.array_equal(before, after)
+    finally:
+        env.close()
+
+
+def test_dead_reckoning_follows_the_true_pose_in_the_start_frame():
+    env = make("clutter", "easy")
+    try:
+        env.reset(seed=3)
+        node = env.unwrapped.getFromDef("EPUCK")
+        x0, y0, th0 = node.pose2d()
+        for i in range(120):
+            _, _, term, _, info = env.step(np.array([0.6, 0.4 * math.sin(i / 15)], np.float32))
+            if term:
+                break
+        x, y, th = node.pose2d()
+        c, s = math.cos(th0), math.sin(th0)
+        true = (c * (x - x0) + s * (y - y0), -s * (x - x0) + c * (y - y0))
+        ox, oy, oth = info["odometry_pose"]
+        assert math.dist(true, (ox, oy)) < 0.02 and math.hypot(*true) > 0.1
+        assert abs(math.remainder(oth - (th - th0), math.tau)) < 0.05
+    finally:
+        env.close()
+
+
+def test_the_route_of_the_robots_map_grows_as_it_meets_the_wall():
+    """Driving straight into a wall_gap layout's wall: the route shortens as the robot
+    drives along the straight line, then lengthens once the IR has seen the wall."""
+    env = make("wall_gap", "hard")
+    try:
+        _, info = env.reset(seed=9)
+        routes = []
+        for _ in range(400):
+            _, _, term, _, info = env.step(np.array([1.0, 0.0], np.float32))
+            routes.append(info["route"])
+            if term:
+                break
+        assert env.unwrapped.controller.mapper.replans >= 2
+        low = int(np.argmin(routes))
+        assert routes[low] < routes[0] - 0.1 and max(routes[low:]) > routes[low] + 0.04
+    finally:
+        env.close()
+
+
+def test_the_reward_pays_progress_along_the_true_shortest_path():
+    world = family_world("wall_gap", 0.8)
+    layout = generate("wall_gap", 0.8, np.random.default_rng(4), world)
+    (x, y, _), target = layout.robots[0], layout.target
+    path = PathField(world, layout, target, world.robots[0].footprint)
+    straight = math.dist((x, y), target)
+    expected = metrics(layout, world)["path_ratio"] * straight
+    assert path.at((x, y)) == pytest.approx(expected, abs=0.02) and expected > straight + 0.05
+    assert path.at(target) < 0.02
+
+
+def test_a_case_room_gets_the_runs_robot_stack():
+    run = load_world("map_nav_mixed")
+    room = on_case(load_world("nav_detour_wall"), run)
+    assert room.task == "zenbots/EpuckMapping-v0"
+    assert room.robots[0].controller == run.robots[0].controller
+    assert room.obstacles == load_world("nav_detour_wall").obstacles
+    with pytest.raises(ValueError, match="robot 'EPUCK' .* is not the run's"):
+        on_case(load_world("nav_detour_wall"), load_world("slam_nav_detour_wall"))
+
+
+def test_failure_modes():
+    still = [(0.1, 0.1)] * 400
+    loop = [(0.05 * math.cos(t / 10), 0.05 * math.sin(t / 10)) for t in range(400)]
+    wander = [(t / 400, 0.0) for t in range(400)]
+    assert failure_mode("success", wander) is None
+    assert failure_mode("collision", still) == "collision"
+    assert [failure_mode("timeout", t) for t in (still, loop, wander)] == [
+        "stuck", "circling", "timeout"]
