@@ -33,14 +33,8 @@ def blocked(grid: OccupancyGrid, radius: float = 0.0) -> np.ndarray:
     return out
 
 
-def wavefront(d: np.ndarray, resolution: float, walls: np.ndarray | None = None,
-              max_sweeps: int | None = None, cell_cost: np.ndarray | None = None
-              ) -> np.ndarray:
-    """Relax ``d`` (0 at the sources, inf elsewhere) until every cell holds its 8-connected
-    path distance in metres to the nearest source, never through ``walls``. With
-    ``cell_cost`` (>= 1 per cell) a move costs its length times the mean of its two
-    cells' costs."""
-    h, w = d.shape
+def _moves(shape, resolution: float, cell_cost: np.ndarray | None):
+    h, w = shape
     moves = []
     for dr, dc, cost in _MOVES:
         a = (slice(max(0, -dr), h - max(0, dr)), slice(max(0, -dc), w - max(0, dc)))
@@ -48,16 +42,53 @@ def wavefront(d: np.ndarray, resolution: float, walls: np.ndarray | None = None,
         step = cost * resolution if cell_cost is None else \
             cost * resolution * 0.5 * (cell_cost[a] + cell_cost[b])
         moves.append((a, b, step))
-    for _ in range(max_sweeps or (h + w) * 2):
-        new = d.copy()
-        for a, b, step in moves:
-            np.minimum(new[b], d[a] + step, out=new[b])
-        if walls is not None:
-            new[walls] = np.inf
+    return moves
+
+
+def _sweep(d: np.ndarray, moves, walls: np.ndarray | None) -> np.ndarray:
+    new = d.copy()
+    for a, b, step in moves:
+        np.minimum(new[b], d[a] + step, out=new[b])
+    if walls is not None:
+        new[walls] = np.inf
+    return new
+
+
+def wavefront(d: np.ndarray, resolution: float, walls: np.ndarray | None = None,
+              max_sweeps: int | None = None, cell_cost: np.ndarray | None = None
+              ) -> np.ndarray:
+    """Relax ``d`` (0 at the sources, inf elsewhere) until every cell holds its 8-connected
+    path distance in metres to the nearest source, never through ``walls``. With
+    ``cell_cost`` (>= 1 per cell) a move costs its length times the mean of its two
+    cells' costs."""
+    moves = _moves(d.shape, resolution, cell_cost)
+    for _ in range(max_sweeps or sum(d.shape) * 2):
+        new = _sweep(d, moves, walls)
         if np.array_equal(new, d):
             break
         d = new
     return d
+
+
+def wavefront_to(d: np.ndarray, resolution: float, walls: np.ndarray | None,
+                 cell: tuple[int, int] | None) -> tuple[np.ndarray, float]:
+    """:func:`wavefront` (unit cell costs) stopped once ``cell`` and every cell as near
+    the sources are exact: ``(field, exact_below)``, where every cell whose value is below
+    ``exact_below`` m holds its exact distance (after k sweeps every path of at most k
+    moves, so every distance under k cells, is relaxed). The rest may be over-estimates
+    or inf. Near sources cost a few sweeps, not the whole map's. ``cell=None``: the
+    whole field, exact everywhere."""
+    moves = _moves(d.shape, resolution, None)
+    limit = sum(d.shape) * 2
+    for k in range(1, limit + 1):
+        new = _sweep(d, moves, walls)
+        if np.array_equal(new, d):
+            return new, np.inf  # converged everywhere
+        d = new
+        if cell is not None and np.isfinite(d[cell]) and \
+                k * resolution > d[cell] + 2 * resolution:
+            return d, k * resolution
+    return d, np.inf
 
 
 def _cell(grid: OccupancyGrid, xy) -> tuple[int, int]:

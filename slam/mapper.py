@@ -6,10 +6,11 @@ particle filter knows of its room.
 that pose into a log-odds grid (:class:`slam.grid.OccupancyGrid`), and plans from the
 pose to a goal through the map: unknown cells count as free, occupied ones are grown by
 the robot's radius (:func:`slam.geodesic.blocked`), and the distance field is the
-wavefront of :mod:`slam.geodesic`. Replanning is lazy: the field is kept until a cell
+wavefront of :mod:`slam.geodesic`, swept only until the robot's cell is exact
+(:func:`slam.geodesic.wavefront_to`). Replanning is lazy: the field is kept until a cell
 that became blocked since the last plan could lie on the robot's way (its field value is
-below the robot's), or the robot stands where the field has no way; a wall seen off the
-route changes nothing the robot would do, so it costs nothing.
+below the robot's), or the robot stands where the field is not known exactly; a wall
+seen off the route changes nothing the robot would do, so it costs nothing.
 
 For a short-range sensor (the e-puck's 7 cm IR) this is the "freespace assumption"
 planner of D* navigation: drive the shortest way through what is not known to be
@@ -23,7 +24,7 @@ import math
 
 import numpy as np
 
-from slam.geodesic import NO_WAY_M, blocked, descend, distance_at, entry, wavefront
+from slam.geodesic import NO_WAY_M, blocked, descend, distance_at, entry, wavefront_to
 from slam.grid import OccupancyGrid
 from worlds.kinematics import odometry
 
@@ -36,7 +37,7 @@ class RouteMapper:
     along the route :meth:`route`'s waypoint lies.
     """
 
-    def __init__(self, wheel_radius: float, axle: float, *, size: float = 2.0,
+    def __init__(self, wheel_radius: float, axle: float, *, size: float = 2.5,
                  resolution: float = 0.025, radius: float = 0.037,
                  waypoint_m: float = 0.1):
         if not (wheel_radius > 0 and axle > 0 and size > 0 and resolution > 0
@@ -57,6 +58,8 @@ class RouteMapper:
         self._wall = np.zeros(self.grid.shape, bool)
         self._goal_cell: tuple[int, int] | None = None
         self._field: np.ndarray | None = None
+        self._exact_below = 0.0  # m: the field's values below this are exact
+        self._full = False  # whether the last plan swept the whole map
         self._planned_wall = self._wall
         self.replans = 0
 
@@ -84,35 +87,44 @@ class RouteMapper:
         if not inside[0]:
             return NO_WAY_M, here
         cell = (int(row[0]), int(col[0]))
-        if self._stale(cell):
+        way = self._entry() if cell == self._goal_cell else None
+        if cell != self._goal_cell or self._stale(way):
             self._plan(cell)
-        way = entry(self._field, self.grid, here, self.radius)
-        if way is None and self._wall is not self._planned_wall:
-            self._plan(cell)  # the robot is walled in by what the last plan ignored
-            way = entry(self._field, self.grid, here, self.radius)
+            way = self._entry()
+        if way is None and not self._full:
+            self._plan(cell, full=True)  # the partial field may not reach the robot
+            way = self._entry()
         if way is None:
             return NO_WAY_M, here
         d = distance_at(self._field, self.grid, here)
         return min(d if math.isfinite(d) else way[0], NO_WAY_M), \
             descend(self._field, self.grid, way[1:], self.waypoint_m)
 
-    def _stale(self, goal_cell: tuple[int, int]) -> bool:
-        if self._field is None or goal_cell != self._goal_cell:
-            return True
-        if self._wall is self._planned_wall:
+    def _entry(self):
+        return entry(self._field, self.grid, self.pose[:2], self.radius)
+
+    def _stale(self, way) -> bool:
+        """Whether the field must be replanned for the robot where it is now."""
+        walls_moved = self._wall is not self._planned_wall
+        if way is None:  # no way from here: replan, unless nothing changed since a full plan
+            return walls_moved or not self._full
+        if not way[0] < self._exact_below - self.resolution:
+            return True  # the robot has left the part of the field that is exact
+        if not walls_moved:
             return False
         new = self._wall & ~self._planned_wall
-        if not new.any():
-            return False
-        d = distance_at(self._field, self.grid, self.pose[:2])
         # the robot's way runs through cells whose distance is below its own
-        return not math.isfinite(d) or bool((self._field[new] <= d).any())
+        return bool(new.any() and (self._field[new] <= way[0]).any())
 
-    def _plan(self, goal_cell: tuple[int, int]) -> None:
+    def _plan(self, goal_cell: tuple[int, int], full: bool = False) -> None:
         wall = self._wall.copy()
         wall[goal_cell] = False
         d = np.full(self.grid.shape, np.inf)
         d[goal_cell] = 0.0
-        self._field = wavefront(d, self.resolution, wall)
+        row, col, inside = self.grid.cells(np.asarray(self.pose[:2], float)[None])
+        # swept until the robot's cell (and a margin about it) is exact, or everywhere
+        here = (int(row[0]), int(col[0])) if inside[0] and not full else None
+        self._field, self._exact_below = wavefront_to(d, self.resolution, wall, here)
         self._goal_cell, self._planned_wall = goal_cell, self._wall
+        self._full = here is None
         self.replans += 1
