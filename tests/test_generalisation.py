@@ -54,3 +54,24 @@ def test_an_unknown_case_is_named():
 
     with pytest.raises(ValueError, match="--cases maze brutal: not in the suite"):
         generalisation.run(None, "astar", 1, ["maze brutal"])
+
+
+@pytest.mark.slow
+def test_a_mapping_policy_meets_each_case_with_its_own_map_and_reruns_equal(tmp_path):
+    """A tuned+map run (its robot maps with its IR) plays the bundled detour world and a
+    family through its own controller, and a re-run gives the same numbers."""
+    import generalisation
+
+    from zenbots.cli import main
+
+    run = tmp_path / "map"
+    assert main(["train", "--world", "map_nav_mixed", "--recipe", "tuned+map", "--scheme",
+                 "single-process", "--steps", "300", "--warmup", "100", "--eval-every", "0",
+                 "--seed", "0", "--out", str(run), "--quiet"]) == 0
+    picked = ["nav_detour_wall", "maze hard"]
+    first = generalisation.run(run, None, 2, picked, max_episode_steps=150)
+    again = generalisation.run(run, None, 2, picked, max_episode_steps=150)
+    assert first == again and len(first) == 2
+    for row in first:
+        assert sum(row["failures"].values()) + round(row["success_rate"] * 2) == 2
+        assert [e["episode"] for e in row["episode_rows"]] == [0, 1]

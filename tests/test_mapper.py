@@ -79,3 +79,22 @@ def test_a_goal_outside_the_map_has_no_way():
 def test_bad_sizes_are_named():
     with pytest.raises(ValueError, match="resolution=0"):
         RouteMapper(0.02, 0.052, resolution=0.0)
+
+
+def test_the_partial_wavefront_is_exact_below_its_bound():
+    from slam.geodesic import wavefront, wavefront_to
+
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        walls = rng.random((60, 60)) < 0.25
+        d = np.full(walls.shape, np.inf)
+        goal, robot = (30, 30), tuple(int(v) for v in rng.integers(0, 60, 2))
+        walls[goal] = walls[robot] = False
+        d[goal] = 0.0
+        full = wavefront(d, 0.025, walls)
+        part, exact_below = wavefront_to(d, 0.025, walls, robot)
+        known = part < exact_below
+        assert np.array_equal(part[known], full[known])
+        assert np.all(part >= full)  # the rest: over-estimates, never under
+        if np.isfinite(full[robot]):
+            assert known[robot] or not np.isfinite(exact_below)
