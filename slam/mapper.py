@@ -1,8 +1,9 @@
 """Mapping with known poses, and the route through the map: what a robot without a
 particle filter knows of its room.
 
-:class:`RouteMapper` integrates the wheel encoders into a pose in the robot's start frame
-(dead reckoning, :func:`worlds.kinematics.odometry`), folds range readings taken from
+:class:`RouteMapper` integrates the wheel encoders (and a gyro's rate, if the robot has
+one) into a pose in the robot's start frame (dead reckoning,
+:func:`worlds.kinematics.odometry`), folds range readings taken from
 that pose into a log-odds grid (:class:`slam.grid.OccupancyGrid`), and plans from the
 pose to a goal through the map: unknown cells count as free, occupied ones are grown by
 the robot's radius (:func:`slam.geodesic.blocked`), and the distance field is the
@@ -63,9 +64,19 @@ class RouteMapper:
         self._planned_wall = self._wall
         self.replans = 0
 
-    def move(self, d_left: float, d_right: float) -> tuple[float, float, float]:
-        """Dead-reckon one step of wheel travel (rad); the new pose."""
-        self.pose = odometry(self.pose, d_left, d_right, self.wheel_radius, self.axle)
+    def move(self, d_left: float, d_right: float,
+             d_theta: float | None = None) -> tuple[float, float, float]:
+        """Dead-reckon one step of wheel travel (rad); the new pose. With ``d_theta``
+        (rad, a gyro's integrated rate) the heading turns by it and the wheels give only
+        the distance: a wheel that slips while the robot spins no longer turns the map."""
+        if d_theta is None:
+            self.pose = odometry(self.pose, d_left, d_right, self.wheel_radius, self.axle)
+            return self.pose
+        x, y, th = self.pose
+        ds = 0.5 * (d_left + d_right) * self.wheel_radius
+        mid = th + 0.5 * d_theta
+        self.pose = (x + ds * math.cos(mid), y + ds * math.sin(mid),
+                     math.remainder(th + d_theta, math.tau))
         return self.pose
 
     def sense(self, ranges, angles, max_range: float) -> None:

@@ -119,8 +119,9 @@ class CaseMeter:
 
 def on_case(case_world, run_world):
     """The case's room (arena, layout, randomisation, limits) with the run's robot stack:
-    each robot's controller and the world's task and supervisor, so a policy trained on
-    its own controller's message (as ``tuned+map``'s) meets each case with it."""
+    each robot as the run declares it (its devices and controller) at the case's pose,
+    and the run's task and supervisor, so a policy trained on its own controller's
+    message (as ``tuned+map``'s) meets each case with it."""
     import dataclasses
 
     own = {r.def_name: r for r in run_world.robots}
@@ -131,7 +132,7 @@ def on_case(case_world, run_world):
             raise ValueError(f"case world {case_world.name!r}: robot {r.def_name!r} "
                              f"({r.model}) is not the run's (world {run_world.name!r}: "
                              f"{', '.join(f'{k} ({v.model})' for k, v in own.items())})")
-        robots.append(dataclasses.replace(r, controller=mine.controller))
+        robots.append(dataclasses.replace(mine, position=r.position, yaw=r.yaw))
     return dataclasses.replace(case_world, robots=tuple(robots), task=run_world.task,
                                supervisor=run_world.supervisor,
                                robot_supervisor=run_world.robot_supervisor)

@@ -1,6 +1,13 @@
 """An e-puck that maps its room with its own IR sensors and wheel encoders, and plans its
 way to the goal through that map (:class:`slam.mapper.RouteMapper`), in its own process.
 
+The heading comes from an inertial unit named ``imu`` if the robot has one (the e-puck2's
+9-axis IMU, whose magnetometer fuses to a heading; ``map_nav_mixed`` declares one), else
+from a ``gyro``'s yaw rate, else from the wheels; the wheels always give the distance.
+Spinning on the spot slips: the wheels' heading alone drifts by tens of degrees in an
+episode, and a gyro read once a control step by about half that, as the rate changes
+within the step (docs/results/generalisation.md).
+
 Message: the 8 raw IR values (as
 :class:`~robot_controller.controllers.epuck_navigation.EpuckNavigationController`'s),
 then its dead-reckoned pose ``x, y, theta`` in its start frame, the route's length to the
@@ -50,26 +57,43 @@ class EpuckMappingController(EpuckNavigationController):
                                                           "right wheel sensor")]
         for e in self.encoders:
             e.enable(self.timestep)
+        names = self.robot.getDeviceNames()
+        self.imu = self.robot.getDevice("imu") if "imu" in names else None
+        self.gyro = self.robot.getDevice("gyro") if "gyro" in names and not self.imu else None
+        for d in (self.imu, self.gyro):
+            if d is not None:
+                d.enable(self.timestep)
         self.mapper = RouteMapper(EPUCK.wheel_radius, EPUCK.axle_length, size=MAP_SIZE,
                                   radius=EPUCK.body_radius)
         self.goal: tuple[float, float] | None = None
         self._last_time = math.inf
         self._enc: list[float] = [0.0, 0.0]
+        self._yaw = 0.0
 
     def create_message(self) -> list[float]:
         ir = self.ir()
         enc = [e.getValue() for e in self.encoders]
+        yaw = self.imu.getRollPitchYaw()[2] if self.imu is not None else 0.0
         if self.robot.getTime() < self._last_time:  # a new episode: a new start frame
             self.mapper.reset()
             self.goal = None
         else:
-            self.mapper.move(enc[0] - self._enc[0], enc[1] - self._enc[1])
+            self.mapper.move(enc[0] - self._enc[0], enc[1] - self._enc[1], self._turn(yaw))
+        self._yaw = yaw
         self._last_time, self._enc = self.robot.getTime(), enc
         ranges, angles, max_range = ir_beams(ir_distance(ir))
         self.mapper.sense(np.minimum(ranges, max_range), angles, max_range)
         x, y, th = self.mapper.pose
         d, (wx, wy) = (NO_WAY_M, (x, y)) if self.goal is None else self.mapper.route(self.goal)
         return [*ir, float(x), float(y), float(th), float(d), float(wx), float(wy)]
+
+    def _turn(self, yaw: float) -> float | None:
+        """The heading's change over the step (None: the wheels' own)."""
+        if self.imu is not None:
+            return math.remainder(yaw - self._yaw, math.tau)
+        if self.gyro is not None:
+            return self.gyro.getValues()[2] * self.timestep / 1000.0
+        return None
 
     def use_message_data(self, message: list[float]) -> None:
         gas, wheel, gx, gy = message
