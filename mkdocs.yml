@@ -34,6 +34,7 @@ nav:
       - results/own_robot.md
       - results/trust.md
       - results/robustness.md
+      - results/generalisation.md
       - results/deepbots_tutorials.md
       - results/deepworlds.md
       - results/slam.md

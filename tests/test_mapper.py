@@ -98,3 +98,13 @@ def test_the_partial_wavefront_is_exact_below_its_bound():
         assert np.all(part >= full)  # the rest: over-estimates, never under
         if np.isfinite(full[robot]):
             assert known[robot] or not np.isfinite(exact_below)
+
+
+def test_a_heading_source_turns_the_pose_and_the_wheels_give_only_the_distance():
+    m = mapper()
+    m.move(2.0, 2.0, 0.0)  # 4 cm straight on
+    assert m.pose == pytest.approx((0.04, 0.0, 0.0))
+    m.move(1.0, -1.0, math.pi / 2)  # the wheels spin it one way, the IMU says a left turn
+    assert m.pose == pytest.approx((0.04, 0.0, math.pi / 2))
+    m.move(1.0, 1.0, 0.0)
+    assert m.pose == pytest.approx((0.04, 0.02, math.pi / 2))

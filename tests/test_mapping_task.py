@@ -107,3 +107,26 @@ def test_failure_modes():
     assert failure_mode("collision", still) == "collision"
     assert [failure_mode("timeout", t) for t in (still, loop, wander)] == [
         "stuck", "circling", "timeout"]
+
+
+def test_both_schemes_give_the_same_episode():
+    """The mapping runs in the robot's process in the two-process scheme and in this one
+    in the single-process scheme; the episode is the same."""
+    runs = []
+    for scheme in ("single-process", "two-process"):
+        env = gym.make("zenbots/EpuckMapping-v0", world="map_nav_mixed", scheme=scheme,
+                       difficulty="medium", ir_obs="linear", reverse=False)
+        try:
+            obs, _ = env.reset(seed=7)
+            seen = [obs]
+            for i in range(30):
+                obs, r, term, _, info = env.step(np.array([0.5, 0.3 * math.sin(i / 5)],
+                                                          np.float32))
+                seen.append(obs)
+                if term:
+                    break
+            runs.append((np.array(seen), info["odometry_pose"], info["route"]))
+        finally:
+            env.close()
+    (a, pose_a, route_a), (b, pose_b, route_b) = runs
+    assert np.array_equal(a, b) and pose_a == pose_b and route_a == route_b
