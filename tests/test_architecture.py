@@ -38,7 +38,7 @@ def loaded_after_importing(*modules: str) -> list[str]:
 def test_robot_side_and_world_reader_load_no_simulator_gym_or_torch():
     controllers = sorted({load_world(p).robots[0].controller.partition(":")[0]
                           for p in bundled_worlds()})
-    assert len(controllers) == 5  # the SLAM one runs the filter: numpy only
+    assert len(controllers) == 6  # the SLAM and mapping ones: numpy only
     for module in (*controllers, "robot_controller", "robot_controller.launch",
                    "robot_controller.webots", "worlds.loader", "transport"):
         assert loaded_after_importing(module) == [], module
