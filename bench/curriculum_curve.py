@@ -38,7 +38,9 @@ def level_name(level: float | None) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    p = argparse.ArgumentParser(description=summary(__doc__))
     p.add_argument("runs", nargs="+", type=Path)
     p.add_argument("--png", type=Path)
     a = p.parse_args(argv)

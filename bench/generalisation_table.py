@@ -15,6 +15,9 @@ import json
 import sys
 from pathlib import Path
 
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
 MODES = ("stuck", "circling", "collision", "timeout")
 
 
@@ -33,7 +36,9 @@ def goal_met(row: dict) -> bool | None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    p = argparse.ArgumentParser(description=summary(__doc__))
     p.add_argument("results", nargs="+", type=Path)
     p.add_argument("--goal", action="store_true")
     a = p.parse_args(argv)

@@ -75,7 +75,9 @@ def drift(source: str, episodes: int, steps: int) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from zenbots.cli import summary
+
+    p = argparse.ArgumentParser(description=summary(__doc__))
     p.add_argument("--episodes", type=int, default=10)
     p.add_argument("--steps", type=int, default=600)
     a = p.parse_args(argv)

@@ -61,9 +61,10 @@ def main(argv: list[str] | None = None) -> int:
 
     from worlds.families import family_world
     from worlds.loader import load_world
+    from zenbots.cli import summary
     from zenbots.generalisation import on_case
 
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(description=summary(__doc__))
     p.add_argument("--episodes", type=int, default=6)
     p.add_argument("--steps", type=int, default=300)
     a = p.parse_args(argv)

@@ -38,10 +38,11 @@ def main(argv: list[str] | None = None) -> int:
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
 
+    from zenbots.cli import summary
     from zenbots.recipes import RECIPES
     from zenbots.runs import make_env
 
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(description=summary(__doc__))
     p.add_argument("--algo", choices=("TD3", "PPO"), required=True)
     p.add_argument("--recipe", default="tuned+map", choices=sorted(RECIPES))
     p.add_argument("--world", default="map_nav_mixed")
