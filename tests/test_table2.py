@@ -85,8 +85,10 @@ def test_ablations_get_their_own_table_beside_tuned(tmp_path):
 
 
 def test_each_ablation_changes_one_ingredient_of_tuned():
-    changed = {name: recipe_changes(name, "tuned")
-               for name in RECIPES if name.startswith("tuned") and name != "tuned"}
+    # tuned+map is tuned's very options for the mapping e-puck: its ingredient is its world
+    assert RECIPES["tuned+map"] == RECIPES["tuned"]
+    changed = {name: recipe_changes(name, "tuned") for name in RECIPES
+               if name.startswith("tuned") and name not in ("tuned", "tuned+map")}
     assert changed == {
         "tuned-history": {"history"}, "tuned-n_step": {"agent.n_step"},
         "tuned-body_clearance": {"clearance_from"}, "tuned-clearance": {"clearance"},
