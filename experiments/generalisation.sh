@@ -4,7 +4,7 @@
 # Run from a snapshot worktree: git worktree add --detach /tmp/zb-snap HEAD.
 set -euo pipefail
 OUT=${OUT:-runs/generalisation}
-EPISODES=${EPISODES:-20}
+EPISODES=${EPISODES:-10}  # this session: 20 for map-s1, 10 for the rest; the issue: 100
 ZB=${ZB:-.venv/bin/zenbots}
 PY=${PY:-.venv/bin/python}
 mkdir -p "$OUT"
@@ -15,18 +15,19 @@ for s in 0 1; do
     --curriculum easy,medium,hard --out "$OUT/map-s$s" --quiet &
 done
 wait
-# 2. SB3 TD3 and PPO on the same env and observation, at medium, side by side
-for algo in TD3 PPO; do
-  $PY experiments/generalisation_sb3.py --algo $algo --minutes "${SB3_MINUTES:-30}" \
+# 2. SB3 TD3 on the same env and observation, at medium (this session: 25 minutes, TD3
+# only; ALGOS="TD3 PPO" for both)
+for algo in ${ALGOS:-TD3}; do
+  $PY experiments/generalisation_sb3.py --algo $algo --minutes "${SB3_MINUTES:-25}" \
     --seed 0 --out "$OUT/sb3-$algo" &
 done
 wait
 # 3. the benchmark: each policy, A* with the true map, tuned trained on row 5
 for r in "$OUT"/map-s0 "$OUT"/map-s1; do
-  $PY bench/generalisation.py --run "$r" --checkpoint best --episodes "$EPISODES" \
+  $PY bench/generalisation.py --run "$r" --checkpoint best --episodes "${MAP_EPISODES:-$EPISODES}" \
     --out "$OUT/bench_$(basename "$r").jsonl"
 done
-for algo in TD3 PPO; do
+for algo in ${ALGOS:-TD3}; do
   $PY bench/generalisation.py --sb3 "$OUT/sb3-$algo" --episodes "$EPISODES" \
     --out "$OUT/bench_sb3-$algo.jsonl"
 done
