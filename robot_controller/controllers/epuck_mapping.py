@@ -23,7 +23,10 @@ import math
 
 import numpy as np
 
-from robot_controller.controllers.epuck_navigation import EpuckNavigationController
+from robot_controller.controllers.epuck_navigation import (
+    EpuckNavigationController,
+    GoalCommand,
+)
 from slam.geodesic import NO_WAY_M
 from slam.mapper import RouteMapper
 from worlds.epuck import EPUCK, IR_RANGE, IR_SENSORS, ir_distance
@@ -48,7 +51,7 @@ def ir_beams(distances) -> tuple[np.ndarray, np.ndarray, float]:
     return np.array(ranges), np.array(angles), max_range
 
 
-class EpuckMappingController(EpuckNavigationController):
+class EpuckMappingController(GoalCommand, EpuckNavigationController):
     """8 IR values, the odometry pose and the route out; ``[gas, wheel, goal]`` in."""
 
     def __init__(self):
@@ -94,11 +97,6 @@ class EpuckMappingController(EpuckNavigationController):
         if self.gyro is not None:
             return self.gyro.getValues()[2] * self.timestep / 1000.0
         return None
-
-    def use_message_data(self, message: list[float]) -> None:
-        gas, wheel, gx, gy = message
-        self.goal = (float(gx), float(gy))
-        super().use_message_data([gas, wheel])
 
 
 if __name__ == "__main__":

@@ -39,6 +39,19 @@ class DifferentialDriveController(RobotEmitterReceiverCSV):
         self.right.setVelocity(right)
 
 
+class GoalCommand:
+    """Mixed in before a :class:`DifferentialDriveController`: the command is ``[gas,
+    wheel, goal_x, goal_y]``, the drive and then the goal in the robot's start frame
+    (``self.goal``), as a navigation stack is given one."""
+
+    goal: tuple[float, float] | None = None
+
+    def use_message_data(self, message: list[float]) -> None:
+        gas, wheel, gx, gy = message
+        self.goal = (float(gx), float(gy))
+        super().use_message_data([gas, wheel])
+
+
 class EpuckNavigationController(DifferentialDriveController):
     """8 IR values out, ``[gas, wheel]`` in."""
 

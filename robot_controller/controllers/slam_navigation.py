@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+from robot_controller.controllers.epuck_navigation import GoalCommand
 from robot_controller.controllers.lidar_navigation import (
     SECTORS,
     LidarNavigationController,
@@ -32,7 +33,7 @@ from slam.geodesic import NO_WAY_M, FieldCache, descend, distance_at, entry
 WAYPOINT_M = 0.12  # m along the map's shortest path: the waypoint sent
 
 
-class SlamNavigationController(LidarNavigationController):
+class SlamNavigationController(GoalCommand, LidarNavigationController):
     wheel_radius, axle, body_radius = 0.03, 0.14, 0.1  # the bundled diffbot's (m)
     map_size, resolution, particles = (5.0, 5.0), 0.04, 3
     path_margin = 0.1  # m: paths within it of an obstacle cost more (slam.geodesic)
@@ -90,11 +91,6 @@ class SlamNavigationController(LidarNavigationController):
             return d
         way = entry(field, grid, xy, self.body_radius)
         return math.inf if way is None else way[0]
-
-    def use_message_data(self, message: list[float]) -> None:
-        gas, wheel, gx, gy = message
-        self.goal = (float(gx), float(gy))
-        super().use_message_data([gas, wheel])
 
 
 if __name__ == "__main__":
