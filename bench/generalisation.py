@@ -67,6 +67,10 @@ def _makers(run_dir: Path | None, planner: str | None, checkpoint: str | None,
 
     spec = RunSpec.load(run_dir) if run_dir else None
     meta = json.loads((sb3 / "sb3.json").read_text()) if sb3 else None
+    from worlds.loader import load_world
+
+    # the world whose robot stack meets every case: loaded once
+    own = load_world(spec.world) if spec else load_world(meta["world"]) if meta else None
 
     def env_for(world: str, difficulty, render_mode: str | None = None):
         extra = {"difficulty": difficulty} if difficulty else {}
@@ -74,17 +78,15 @@ def _makers(run_dir: Path | None, planner: str | None, checkpoint: str | None,
             extra["render_mode"] = render_mode
         if spec is not None:  # the case's room, the run's robot stack and task options
             from worlds.effects import Effects
-            from worlds.loader import load_world
             from zenbots.generalisation import on_case
 
-            room = on_case(load_world(world), load_world(spec.world))
+            room = on_case(load_world(world), own)
             return spec.make_env(room, "single-process", max_episode_steps=max_episode_steps,
                                  effects=Effects(), **extra)
         if meta is not None:
-            from worlds.loader import load_world
             from zenbots.generalisation import on_case
 
-            room = on_case(load_world(world), load_world(meta["world"]))
+            room = on_case(load_world(world), own)
             return make_env(room, "single-process", max_episode_steps=max_episode_steps,
                             **meta["env"], **extra)
         return make_env(world, "single-process", max_episode_steps=max_episode_steps, **extra)

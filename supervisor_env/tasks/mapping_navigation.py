@@ -33,19 +33,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from slam.geodesic import NO_WAY_M
-from supervisor_env.tasks.navigation import PROGRESS, NavigationTask, StepState
+from supervisor_env.tasks.navigation import (
+    PROGRESS,
+    NavigationTask,
+    StepState,
+    goal_in_start_frame,
+)
 from worlds.layout import PathField
 
 MAP_FIELDS = 6  # x, y, theta, route length, waypoint x, y
-
-
-def goal_in_start_frame(env, robot: str, target: tuple[float, float]) -> tuple[float, float]:
-    """``target`` in the robot's frame at the start of the episode: the goal a navigation
-    stack is given."""
-    x0, y0, th0 = env.getFromDef(robot).pose2d()
-    dx, dy = target[0] - x0, target[1] - y0
-    c, s = math.cos(th0), math.sin(th0)
-    return (c * dx + s * dy, -s * dx + c * dy)
 
 
 @dataclass(frozen=True)

@@ -135,6 +135,15 @@ REWARDS: dict[str, Callable[[StepState], float]] = {"seed": seed_reward,
                                                     "progress_time": progress_time_reward}
 
 
+def goal_in_start_frame(env, robot: str, target: tuple[float, float]) -> tuple[float, float]:
+    """``target`` in the robot's frame at the start of the episode: the goal a navigation
+    stack is given."""
+    x0, y0, th0 = env.getFromDef(robot).pose2d()
+    dx, dy = target[0] - x0, target[1] - y0
+    c, s = math.cos(th0), math.sin(th0)
+    return (c * dx + s * dy, -s * dx + c * dy)
+
+
 class NavigationTask(Task):
     """Observation, reward and termination of the navigation task, for both schemes."""
 

@@ -33,7 +33,7 @@ import numpy as np
 from slam.geodesic import NO_WAY_M
 from supervisor_env.shaping import shaping
 from supervisor_env.tasks.lidar_navigation import SECTORS, LidarNavigationTask
-from supervisor_env.tasks.navigation import PROGRESS, StepState
+from supervisor_env.tasks.navigation import PROGRESS, StepState, goal_in_start_frame
 
 SLAM_FIELDS = 8  # x, y, theta, phi, phi_before, n_eff, waypoint x, y
 SLAM_OBSERVATIONS = ("simulator", "pose", "path")
@@ -105,7 +105,8 @@ class SlamNavigationTask(LidarNavigationTask):
                                                                message[SECTORS:])
         obs, nav = super().observe(env, sectors, None if previous is None else previous.nav,
                                    action)
-        goal = self._goal(env, nav) if previous is None else previous.goal
+        goal = goal_in_start_frame(env, self.robot, nav.target) if previous is None \
+            else previous.goal
         self.goal_now = goal  # the next command carries it to the robot
         if self.slam_observation != "simulator":  # where the map puts the goal
             if self.slam_observation == "pose":
@@ -130,13 +131,6 @@ class SlamNavigationTask(LidarNavigationTask):
             log.warning("SLAM filter diverging at step %d: n_eff %.2f, pose jumped %.3f m, "
                         "%.2f rad", nav.steps, n_eff, *jump)
         return obs.astype(np.float32), state
-
-    def _goal(self, env, nav: StepState) -> tuple[float, float]:
-        """The target in the robot's start frame: the goal a navigation stack is given."""
-        x0, y0, th0 = env.getFromDef(self.robot).pose2d()
-        dx, dy = nav.target[0] - x0, nav.target[1] - y0
-        c, s = math.cos(th0), math.sin(th0)
-        return (c * dx + s * dy, -s * dx + c * dy)
 
     def command(self, action) -> list[float]:
         return [*super().command(action), *getattr(self, "goal_now", (0.0, 0.0))]
