@@ -203,6 +203,10 @@ class SupervisorEnv(gym.Env, abc.ABC):
         space = getattr(self, "observation_space", None)  # deepbots code may never set it
         if not (self.check and isinstance(space, gym.spaces.Box)):
             return obs
+        b = self._bounds(space)
+        if (type(obs) is np.ndarray and obs.dtype == space.dtype and obs.shape == space.shape
+                and b.finite and b.holds(obs)):
+            return obs  # the common case: in finite bounds, so finite too
         try:
             x = np.asarray(obs, dtype=space.dtype)
         except (TypeError, ValueError) as e:
@@ -214,13 +218,26 @@ class SupervisorEnv(gym.Env, abc.ABC):
         if not np.isfinite(x).all():
             raise ValueError(f"{self._describe_observation()} gave a non-finite "
                              f"observation: {x.tolist()!r:.200}")
-        if not (np.all(x >= space.low) and np.all(x <= space.high)):
+        if not b.holds(x):
             self.observations_out_of_bounds += 1
             if self.observations_out_of_bounds == 1:
                 log.warning("%s: observation outside observation_space's bounds (counted in "
                             "observations_out_of_bounds): %r", self._describe_observation(),
                             x.tolist())
         return obs
+
+    def _bounds(self, space: gym.spaces.Box) -> _Bounds:
+        """The bounds of ``space`` (an env's two spaces are kept; a reassigned space, or
+        one whose bounds were replaced, is made anew)."""
+        cache = self.__dict__.setdefault("_bounds_cache", {})
+        b = cache.get(id(space))
+        if (b is None or b.space is not space or b.source[0] is not space.low
+                or b.source[1] is not space.high):
+            b = cache[id(space)] = _Bounds(space)
+            if len(cache) > 4:
+                cache.clear()
+                cache[id(space)] = b
+        return b
 
     # --- Webots supervisor calls --------------------------------------------------------
     def getFromDef(self, name: str) -> Node | None:
@@ -250,13 +267,17 @@ class SupervisorEnv(gym.Env, abc.ABC):
     def _check_action(self, action):
         space = getattr(self, "action_space", None)
         if isinstance(space, gym.spaces.Box):
+            b = self._bounds(space)
+            if (type(action) is np.ndarray and action.shape == space.shape and b.finite
+                    and b.holds(action)):
+                return action  # the common case: in finite bounds, so finite too
             a = np.asarray(action, dtype=np.float64)
             if a.shape != space.shape:
                 raise ValueError(f"{type(self).__name__}.step: action of shape {a.shape}, "
                                  f"expected {space.shape}")
             if not math.isfinite(a.sum()):  # a NaN or an inf anywhere makes the sum one
                 raise ValueError(f"{type(self).__name__}.step: action {a.tolist()} is not finite")
-            if np.any(a < space.low) or np.any(a > space.high):  # clipped, and counted
+            if not b.holds(a):  # clipped, and counted
                 self.actions_clipped += 1
                 return np.clip(a, space.low, space.high).astype(space.dtype)
         return action
@@ -288,3 +309,26 @@ class SupervisorEnv(gym.Env, abc.ABC):
 
 
 DeepbotsSupervisorEnv = SupervisorEnv
+
+
+class _Bounds:
+    """A Box's bounds, made once per space: the per-step check of a small action or
+    observation is a comparison of Python floats, not a NumPy reduction per test."""
+
+    __slots__ = ("space", "source", "low", "high", "small", "finite")
+
+    def __init__(self, space: gym.spaces.Box):
+        self.space, self.source = space, (space.low, space.high)
+        low = np.broadcast_to(space.low, space.shape).ravel()
+        high = np.broadcast_to(space.high, space.shape).ravel()
+        self.finite = bool(np.isfinite(low).all() and np.isfinite(high).all())
+        self.small = low.size <= 64
+        self.low, self.high = (low.tolist(), high.tolist()) if self.small else (low, high)
+
+    def holds(self, x: np.ndarray) -> bool:
+        """Every element within the bounds (False where one is NaN)."""
+        if self.small:
+            return all(lo <= v <= hi for v, lo, hi in zip(x.ravel().tolist(), self.low,
+                                                          self.high, strict=True))
+        x = x.ravel()
+        return bool((x >= self.low).all() and (x <= self.high).all())

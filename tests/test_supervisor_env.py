@@ -170,6 +170,30 @@ def test_action_shape_is_checked(nav):
         nav.step(np.zeros(3))
     with pytest.raises(ValueError, match="not finite"):
         nav.step(np.array([np.nan, 0.0]))
+    with pytest.raises(ValueError, match="not finite"):
+        nav.step(np.array([np.inf, 0.0], np.float32))
+
+
+def test_the_checks_follow_a_reassigned_space(nav):
+    """The per-step checks keep each space's bounds; a new space, or new bounds on the
+    same space, are checked as they now are."""
+    import gymnasium as gym
+
+    env = nav.unwrapped
+    nav.reset(seed=0)
+    nav.step(np.array([0.5, 0.5], np.float32))
+    assert env.actions_clipped == 0
+    env.action_space = gym.spaces.Box(-0.25, 0.25, (2,), np.float32)
+    nav.step(np.array([0.5, 0.5], np.float32))
+    assert env.actions_clipped == 1
+    env.action_space.high = np.full(2, 1.0, np.float32)
+    nav.step(np.array([0.5, 0.5], np.float32))
+    assert env.actions_clipped == 1
+    before = env.observations_out_of_bounds
+    space = env.observation_space
+    env.observation_space = gym.spaces.Box(space.low, space.low, space.shape, space.dtype)
+    nav.step(np.array([0.5, 0.5], np.float32))
+    assert env.observations_out_of_bounds == before + 1
 
 
 def test_render_is_a_top_view_with_the_target(nav):

@@ -169,6 +169,8 @@ class Receiver:
     @episode.setter
     def episode(self, value: int) -> None:
         """Advance the episode: queued packets of earlier episodes are discarded."""
+        if value == self._episode:
+            return  # every step sets it; only a new episode has packets to discard
         with self._cond:
             self._episode = int(value)
             self.queue = collections.deque(p for p in self.queue if p.episode >= value)

@@ -96,7 +96,8 @@ def as_values(values: Iterable | str) -> list[float]:
     if isinstance(values, (str, bytes)):
         return parse_csv(values)
     try:
-        out = [float(v) for v in getattr(values, "tolist", lambda: values)()]
+        tolist = getattr(values, "tolist", None)  # an array: its floats in one call
+        out = [float(v) for v in (values if tolist is None else tolist())]
     except (TypeError, ValueError):
         return parse_csv(format_csv(values))  # words, or a bad value: the codec names it
     if not math.isfinite(sum(out)):  # a NaN or an inf anywhere makes the sum one

@@ -76,8 +76,11 @@ def ir_distance(raw):
     (``IR_RANGE`` for nothing in range)."""
     import numpy as np
 
-    table = IR_LOOKUP[::-1]  # ascending in raw value, for np.interp
-    return np.interp(raw, [row[1] for row in table], [row[0] for row in table])
+    return np.interp(raw, _IR_BY_VALUE[0], _IR_BY_VALUE[1])
+
+
+_IR_BY_VALUE = ([row[1] for row in IR_LOOKUP[::-1]],  # the table ascending in raw value,
+                [row[0] for row in IR_LOOKUP[::-1]])  # for np.interp
 
 
 def _cylinder_inertia(m: float, r: float, h: float) -> tuple[float, float, float]:

@@ -161,6 +161,5 @@ class Node:
 
     def pose2d(self) -> tuple[float, float, float]:
         """(x, y, yaw) of the node."""
-        x, y, _ = self.getPosition()
-        _, q = self._pose()
+        (x, y, _), q = self._pose()
         return x, y, pb.getEulerFromQuaternion(q)[2]

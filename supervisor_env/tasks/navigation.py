@@ -60,7 +60,7 @@ def proximity(ir: list[float], margin: float = CLEARANCE_MARGIN) -> float:
 
 
 FIND_AND_AVOID_IR_MAX = 1023.0  # find-and-avoid scales IR from [0, 1023] (unclipped)
-IR_OBS = {"raw": lambda ir: np.clip(np.asarray(ir) / IR_MAX, 0.0, 1.0),
+IR_OBS = {"raw": lambda ir: np.array([min(max(v / IR_MAX, 0.0), 1.0) for v in ir]),
           "linear": lambda ir: 1.0 - ir_distance(ir) / IR_RANGE,
           "find_and_avoid": lambda ir: np.asarray(ir) / FIND_AND_AVOID_IR_MAX}
 IR_OBS_HIGH = {"raw": 1.0, "linear": 1.0, "find_and_avoid": IR_MAX / FIND_AND_AVOID_IR_MAX}
@@ -249,8 +249,12 @@ class NavigationTask(Task):
             where = [min(d / FIND_AND_AVOID_DISTANCE, 1.0), (bearing + math.pi) / (2 * math.pi)]
         else:
             where = [min(d / self.diagonal, 1.0), bearing / math.pi]
-        frame = np.concatenate([self.sensor_obs(ir), where]).astype(np.float32)
-        obs = np.concatenate([frame, act]) if self.smooth else frame
+        sensed = np.ravel(self.sensor_obs(ir))
+        n = sensed.size
+        obs = np.empty(n + 2 + (len(act) if self.smooth else 0), np.float32)
+        obs[:n], obs[n:n + 2] = sensed, where
+        if self.smooth:
+            obs[n + 2:] = act
         return obs, state
 
     def clearance_depth(self, env, ir: list[float]) -> float:
