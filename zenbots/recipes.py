@@ -98,6 +98,11 @@ RECIPES: dict[str, dict] = {
     "tuned+sb3_noise": {"preset": "tuned", "env": TUNED_ENV,
                         "overrides": {"gaussian_sigma": 0.1}},
     "tuned+sb3_batch": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"batch_size": 256}},
+    # fewer random steps before the first update (tuned's: 5,000)
+    "tuned+warmup2000": {"preset": "tuned", "env": TUNED_ENV,
+                         "overrides": {"warmup_steps": 2_000}},
+    "tuned+warmup1000": {"preset": "tuned", "env": TUNED_ENV,
+                         "overrides": {"warmup_steps": 1_000}},
     # ablations of seed: the find-and-avoid code's actor-target bug, and its differences
     # from seed_literal one at a time
     "seed+frozen_actor_target": {"preset": "seed", "env": SEED_ENV, "train": SEED_TRAIN,
