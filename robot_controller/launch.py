@@ -73,7 +73,8 @@ def controller_environment(robot: str, config: TransportConfig) -> dict[str, str
             "ZENBOTS_ZENOH_CONFIG": config.config_file or "",
             "ZENBOTS_TIMEOUT": repr(config.timeout_s), "ZENBOTS_USER": config.user or "",
             "ZENBOTS_PASSWORD": config.password or "",
-            "ZENBOTS_EXPRESS": "1" if config.express else ""}
+            "ZENBOTS_EXPRESS": "1" if config.express else "",
+            "ZENBOTS_SPIN_US": str(config.spin_us)}
 
 
 PATH_VARIABLE = "ZENBOTS_PATH"  # the parent's import path, for the child's launcher

@@ -77,6 +77,14 @@ class DeviceNotFoundError(KeyError):
         return str(self.args[0])
 
 
+def _int_variable(name: str, default: int = 0) -> int:
+    text = os.environ.get(name, "").strip()
+    try:
+        return int(text) if text else default
+    except ValueError:
+        raise ValueError(f"{name}={text!r:.40}: expected an int") from None
+
+
 def config_from_environment() -> tuple[str, TransportConfig]:
     """The robot name and transport config a launched controller was given."""
     missing = [v for v in ("ZENBOTS_ROBOT", "ZENBOTS_RUN_ID") if not os.environ.get(v)]
@@ -89,7 +97,8 @@ def config_from_environment() -> tuple[str, TransportConfig]:
                           config_file=os.environ.get("ZENBOTS_ZENOH_CONFIG") or None,
                           timeout_s=timeout, user=os.environ.get("ZENBOTS_USER") or None,
                           password=os.environ.get("ZENBOTS_PASSWORD") or None,
-                          express=bool(os.environ.get("ZENBOTS_EXPRESS")))
+                          express=bool(os.environ.get("ZENBOTS_EXPRESS")),
+                          spin_us=_int_variable("ZENBOTS_SPIN_US"))
     return os.environ["ZENBOTS_ROBOT"], cfg
 
 

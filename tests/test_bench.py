@@ -7,13 +7,15 @@ from pathlib import Path
 
 KEYS = ("raw_step_us", "single_process_step_us", "single_process_effects_step_us",
         "two_process_step_us",
-        "two_process_no_auth_step_us", "two_process_webots_step_us", "zenoh_rtt_us",
+        "two_process_no_auth_step_us", "two_process_webots_step_us",
+        "two_process_spin_step_us", "two_process_webots_spin_step_us", "zenoh_rtt_us",
         "epuck_step_us", "lidar_bot_step_us", "arm_step_us", "camera_frame_us",
         "ddpg_update_us", "sb3_ddpg_update_us", "train_steps_per_s", "sb3_train_steps_per_s",
         "vector_lockstep_steps_per_s", "vector_sync_steps_per_s")
 RATIOS = ("single_over_raw", "effects_over_single", "effects_own_share", "two_over_raw",
           "auth_cost",
-          "webots_over_lockstep", "ddpg_speedup_vs_sb3",
+          "webots_over_lockstep", "spin_over_blocking", "webots_spin_over_blocking",
+          "ddpg_speedup_vs_sb3",
           "train_speedup_vs_sb3", "vector_lockstep_over_sync")
 
 
@@ -29,7 +31,7 @@ def test_bench_quick_json(tmp_path):
         assert 0 < v["min"] <= v["median"] <= v["max"], key
     for key in RATIOS:
         assert result["ratios"][key] > 0, key
-    assert len(result["targets"]) == 6 and result["machine"]["cores"] >= 1
+    assert len(result["targets"]) == 7 and result["machine"]["cores"] >= 1
     # sanity between figures: a step over zenoh costs more than one without it
     assert result["two_process_step_us"]["median"] > result["single_process_step_us"]["median"]
 

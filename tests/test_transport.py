@@ -326,6 +326,44 @@ def test_express_puts_reach_the_controller_and_a_run_steps_with_them(monkeypatch
         env.close()
 
 
+def test_polling_waits_reach_the_controller_and_give_the_blocking_trajectory(monkeypatch):
+    """spin_us travels to the robot; a run whose waits poll first steps exactly as one
+    whose waits block at once; a polling wait still ends at its timeout."""
+    import time
+
+    from conftest import nav_two
+    from robot_controller.launch import controller_environment
+    from robot_controller.robot import config_from_environment
+    from transport import ZenohBus
+
+    cfg = TransportConfig.listener(spin_us=500)
+    env_vars = controller_environment("EPUCK", cfg.connector("EPUCK"))
+    assert env_vars["ZENBOTS_SPIN_US"] == "500"
+    for k, v in env_vars.items():
+        monkeypatch.setenv(k, v)
+    assert config_from_environment()[1].spin_us == 500
+    monkeypatch.setenv("ZENBOTS_SPIN_US", "fast")
+    with pytest.raises(ValueError, match="ZENBOTS_SPIN_US='fast': expected an int"):
+        config_from_environment()
+    for bad in (-1, 1.5, True, 2_000_000):
+        with pytest.raises(ValueError, match=r"TransportConfig.spin_us=.*microseconds"):
+            TransportConfig(spin_us=bad)
+    actions = np.random.default_rng(0).uniform(-1, 1, (8, 2)).astype(np.float32)
+    runs = []
+    for transport in (cfg, TransportConfig.listener()):
+        env = nav_two("nav_fixed_empty", transport=transport, max_episode_steps=50)
+        try:
+            runs.append([env.reset(seed=3)[0], *(env.step(a)[0] for a in actions)])
+        finally:
+            env.close()
+    assert all(np.array_equal(a, b) for a, b in zip(*runs, strict=True))
+    with ZenohBus(TransportConfig.listener(auth=False, spin_us=20_000)) as bus:
+        bus.subscribe(f"{bus.prefix}/nothing", lambda data, key: None)
+        t = time.monotonic()
+        bus.wait(0.01)  # the poll stops at the wait's own timeout, then it blocks
+        assert time.monotonic() - t < 0.2
+
+
 @pytest.mark.parametrize("preset", [None, "(rx: (worker_threads: 2))"])
 def test_zenoh_runtime_defaults_to_one_worker_unless_the_user_set_it(preset):
     import subprocess

@@ -130,6 +130,9 @@ class TransportConfig:
     timeout_s: float = 10.0  # how long a wait may last before PeerTimeoutError
     max_step_ms: int = 10_000  # the longest step a controller may ask for
     express: bool = False  # zenoh's express puts: sent at once, never batched
+    # a wait polls this many microseconds before it blocks (0: it blocks at once): a
+    # reply that comes within it is taken without a wake-up, at the cost of a busy core
+    spin_us: int = 0
     # what one key's messages may hold while they wait to be read (more: the oldest are
     # dropped and counted), and how long a send may block on a peer that does not read
     # before zenoh closes the link to it
@@ -148,6 +151,9 @@ class TransportConfig:
             v = getattr(self, name)
             if not (type(v) is int and v >= 1):
                 raise ValueError(f"TransportConfig.{name}={v!r}: expected an int >= 1")
+        if not (type(self.spin_us) is int and 0 <= self.spin_us <= 1_000_000):
+            raise ValueError(f"TransportConfig.spin_us={self.spin_us!r}: expected "
+                             "microseconds, an int in [0, 1000000] (0: no polling)")
         if not (type(self.rate_limit) is int and self.rate_limit >= 0):
             raise ValueError(f"TransportConfig.rate_limit={self.rate_limit!r}: expected "
                              "messages a second, an int >= 0 (0: no limit)")

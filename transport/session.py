@@ -89,6 +89,18 @@ class LocalBus:
         """Nothing arrives by itself in one process: let ``timeout`` (at most 10 ms) pass."""
         time.sleep(min(max(timeout, 0.0), 0.01))
 
+    def _spin(self, seconds: float) -> zenoh.Sample | None:
+        """Poll the mailbox for up to ``seconds`` (the config's ``spin_us``), yielding the
+        core between polls (the session's own threads, which deliver the sample, may
+        need it)."""
+        until = time.perf_counter() + seconds
+        while time.perf_counter() < until:
+            sample = self._mailbox.try_recv()
+            if sample is not None:
+                return sample
+            os.sched_yield()
+        return None
+
     def poll(self) -> None:
         pass
 
@@ -137,6 +149,7 @@ class ZenohBus:
         self._ticker_idle = True
         self._closed = False
         self.meter = RateMeter(self.prefix, config.rate_limit)
+        self._spin_s = config.spin_us * 1e-6
 
     def _publisher(self, key: str) -> zenoh.Publisher:
         pub = self._publishers.get(key)
@@ -196,7 +209,9 @@ class ZenohBus:
                 if self._ticker_idle:
                     self._ticker.notify()
             try:
-                sample = self._mailbox.recv()
+                sample = self._spin(min(self._spin_s, timeout)) if self._spin_s else None
+                if sample is None:
+                    sample = self._mailbox.recv()
             except zenoh.ZError:  # the session closed under us
                 return
             finally:
@@ -208,6 +223,18 @@ class ZenohBus:
             self._pump.release()
             with self._delivered:
                 self._delivered.notify_all()
+
+    def _spin(self, seconds: float) -> zenoh.Sample | None:
+        """Poll the mailbox for up to ``seconds`` (the config's ``spin_us``), yielding the
+        core between polls (the session's own threads, which deliver the sample, may
+        need it)."""
+        until = time.perf_counter() + seconds
+        while time.perf_counter() < until:
+            sample = self._mailbox.try_recv()
+            if sample is not None:
+                return sample
+            os.sched_yield()
+        return None
 
     def poll(self) -> None:
         """Deliver what has already arrived, without blocking (raises as ``wait``)."""

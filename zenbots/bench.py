@@ -59,6 +59,8 @@ def _echo(run_id: str, endpoint: str) -> None:
             pub.put(data)
 
 
+SPIN_US = 1000  # the polling variants' TransportConfig.spin_us
+
 # every sim-to-real effect at once (worlds/effects.py): what a step costs with them all on
 EVERY_EFFECT = {
     "latency": {"observation_steps": 3, "observation_jitter_steps": 1, "action_steps": 1,
@@ -113,8 +115,8 @@ def _time_effects(sim) -> tuple[list[float], list[float]]:
 class Steps:
     """raw, single-process (also with every sim-to-real effect on) and two-process steps of
     nav_all_random (the two-process one authenticated, as every run is, without
-    authentication, and with Webots' stepping: one round trip a step), and the zenoh
-    floor."""
+    authentication, and with Webots' stepping: one round trip a step; both steppings also
+    with waits that poll ``SPIN_US`` before they block), and the zenoh floor."""
 
     def __init__(self, world: str = "nav_all_random"):
         import zenoh
@@ -140,6 +142,10 @@ class Steps:
         self.two_open = make(NavigationTask, world, "two-process",
                              transport=TransportConfig.listener(auth=False), **big)
         self.two_webots = make(NavigationTask, world, "two-process", stepping="webots", **big)
+        self.two_spin = make(NavigationTask, world, "two-process",
+                             transport=TransportConfig.listener(spin_us=SPIN_US), **big)
+        self.two_webots_spin = make(NavigationTask, world, "two-process", stepping="webots",
+                                    transport=TransportConfig.listener(spin_us=SPIN_US), **big)
         for env in self.envs:
             env.reset(seed=0)
         self.rng = np.random.default_rng(0)
@@ -205,9 +211,16 @@ class Steps:
     def two_webots_step(self) -> float:
         return self._env(self.two_webots)
 
+    def two_spin_step(self) -> float:
+        return self._env(self.two_spin)
+
+    def two_webots_spin_step(self) -> float:
+        return self._env(self.two_webots_spin)
+
     @property
     def envs(self) -> tuple:
-        return self.single, self.effects, self.two, self.two_open, self.two_webots
+        return (self.single, self.effects, self.two, self.two_open, self.two_webots,
+                self.two_spin, self.two_webots_spin)
 
     def rtt(self) -> float:
         t = time.perf_counter()
@@ -452,7 +465,7 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     s = Steps()
     try:
         raw, single, effects, two, two_open, webots, rtt = [], [], [], [], [], [], []
-        shares = []
+        spin, webots_spin, shares = [], [], []
         for _ in range(reps):
             raw.append(_block(s.raw, n_step) * 1e6)
             single.append(_block(s.single_step, n_step) * 1e6)
@@ -461,6 +474,8 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
             two.append(_block(s.two_step, n_step) * 1e6)
             two_open.append(_block(s.two_open_step, n_step) * 1e6)
             webots.append(_block(s.two_webots_step, n_step) * 1e6)
+            spin.append(_block(s.two_spin_step, n_step) * 1e6)
+            webots_spin.append(_block(s.two_webots_spin_step, n_step) * 1e6)
             rtt.append(_block(s.rtt, n_rtt) * 1e6)
             s.reset_if_far()
         gc.collect()
@@ -469,7 +484,8 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
     out.update(raw_step_us=_med(raw), single_process_step_us=_med(single),
                single_process_effects_step_us=_med(effects),
                two_process_step_us=_med(two), two_process_no_auth_step_us=_med(two_open),
-               two_process_webots_step_us=_med(webots), zenoh_rtt_us=_med(rtt))
+               two_process_webots_step_us=_med(webots), two_process_spin_step_us=_med(spin),
+               two_process_webots_spin_step_us=_med(webots_spin), zenoh_rtt_us=_med(rtt))
     log("robots: a single-process step of each bundled robot, one camera frame")
     rb = Robots()
     try:
@@ -518,15 +534,19 @@ def run(quick: bool = False, log: Callable[[str], None] = print) -> dict:
         "two_over_raw": pair(two, raw),
         "auth_cost": pair(two, two_open),
         "webots_over_lockstep": pair(webots, two),
+        "spin_over_blocking": pair(spin, two),
+        "webots_spin_over_blocking": pair(webots_spin, webots),
         "ddpg_speedup_vs_sb3": pair(sb3_upd, upd),
         "train_speedup_vs_sb3": pair(tr, sb3_tr),
         "vector_lockstep_over_sync": pair(lock, sync),
     }
+    floor1, floor2 = (m["raw_step_us"] + k * m["zenoh_rtt_us"] for k in (1, 2))
     out["targets"] = {
-        "single_over_raw <= 1.15": out["ratios"]["single_over_raw"] <= 1.15,
+        "single_over_raw <= 1.10": out["ratios"]["single_over_raw"] <= 1.10,
         "effects_own_share <= 0.05": out["ratios"]["effects_own_share"] <= 0.05,
-        "two_process_step_us <= raw_step_us + 2 zenoh_rtt_us":
-            m["two_process_step_us"] <= m["raw_step_us"] + 2 * m["zenoh_rtt_us"],
+        "two_process_step_us <= raw_step_us + 2 zenoh_rtt_us": m["two_process_step_us"] <= floor2,
+        "two_process_webots_step_us <= raw_step_us + zenoh_rtt_us":
+            m["two_process_webots_step_us"] <= floor1,
         "auth_cost <= 1.10": out["ratios"]["auth_cost"] <= 1.10,
         "ddpg_speedup_vs_sb3 >= 1.5": out["ratios"]["ddpg_speedup_vs_sb3"] >= 1.5,
         "train_speedup_vs_sb3 >= 1.2": out["ratios"]["train_speedup_vs_sb3"] >= 1.2,
