@@ -1,4 +1,5 @@
-"""A navigation controller that stamps its side of every lockstep step (bench only)."""
+"""A navigation controller that stamps its side of every step (bench only): the lockstep's
+loop, or with Webots' stepping deepbots' loop (step, receive, emit)."""
 
 from __future__ import annotations
 
@@ -14,7 +15,12 @@ class Ctrl(EpuckNavigationController):
         t = {"r1": [], "r2": [], "r4": [], "r5": []}
         ns, r = time.monotonic_ns, self.robot
         try:
-            while r.step(self.timestep) != -1:
+            while r.stepping == "webots" and r.step(self.timestep) != -1:
+                t["r4"].append(ns())
+                self.handle_receiver()
+                self.handle_emitter()
+                t["r5"].append(ns())
+            while r.stepping != "webots" and r.step(self.timestep) != -1:
                 t["r4"].append(ns())
                 self.handle_emitter()
                 t["r5"].append(ns())

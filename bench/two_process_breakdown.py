@@ -1,6 +1,7 @@
-"""Where the time of one two-process env step goes, hop by hop, on one host.
+"""Where the time of one two-process env step goes, hop by hop, on one host: in the
+zero-delay lockstep (two round trips a step) or with Webots' stepping (one).
 
-    python bench/two_process_breakdown.py [--steps 3000]
+    python bench/two_process_breakdown.py [--steps 3000] [--stepping webots] [--spin-us N]
 
 Both processes stamp ``time.monotonic_ns()`` (one clock for the whole host) at each
 hand-over of the lockstep; the medians of the differences are printed.
@@ -9,6 +10,7 @@ hand-over of the lockstep; the medians of the differences are printed.
 from __future__ import annotations
 
 import argparse
+import bisect
 import json
 import os
 import statistics
@@ -19,6 +21,7 @@ import numpy as np
 
 from supervisor_env.registration import make
 from supervisor_env.tasks import NavigationTask
+from transport import TransportConfig
 
 STAGES = (
     ("supervisor emits a -> robot awake with it", "s0", "r1"),
@@ -32,6 +35,18 @@ STAGES = (
     ("supervisor's task (obs, reward, flags)", "s6", "s7"),
     ("whole env.step", "s0", "s7"),
 )
+# Webots' stepping: the robot's step carries its commands and its message, the reply its
+# readings and the supervisor's; "next" stamps are the following step's
+WEBOTS_STAGES = (
+    ("robot's code: receive, controller, emit",),
+    ("robot's step -> supervisor has its commands",),
+    ("supervisor advances the world (round)",),
+    ("supervisor sends the readings (reply)",),
+    ("readings -> robot's step returns",),
+    ("supervisor: task, caller, until it waits",),
+    ("supervisor waits for the commands",),
+    ("whole env.step",),
+)
 
 
 def main() -> None:
@@ -39,11 +54,17 @@ def main() -> None:
 
     ap = argparse.ArgumentParser(description=summary(__doc__))
     ap.add_argument("--steps", type=int, default=3000)
-    n = ap.parse_args().steps
+    ap.add_argument("--stepping", choices=("lockstep", "webots"), default="lockstep")
+    ap.add_argument("--spin-us", type=int, default=0, help="TransportConfig.spin_us")
+    args = ap.parse_args()
+    n = args.steps
+    if args.stepping == "webots":
+        return webots(n, args.spin_us)
     out = os.path.join(tempfile.mkdtemp(), "robot.json")
     os.environ["ZENBOTS_HOP_OUT"] = out
     env = make(NavigationTask, "nav_all_random", "two-process", max_episode_steps=10**9,
-               terminate_on_collision=False, controllers={"EPUCK": "hop_controller:Ctrl"})
+               terminate_on_collision=False, controllers={"EPUCK": "hop_controller:Ctrl"},
+               transport=TransportConfig.listener(spin_us=args.spin_us))
     s: dict[str, list[int]] = {k: [] for k in ("s0", "s2", "s3", "s4", "s6", "s7")}
     ns = time.monotonic_ns
 
@@ -83,6 +104,70 @@ def main() -> None:
                                                                  strict=True))
         print(f"  {label:<44} {med:8.1f}")
 
+
+def webots(n: int, spin_us: int) -> None:
+    """The breakdown with Webots' stepping: one round trip a step."""
+    out = os.path.join(tempfile.mkdtemp(), "robot.json")
+    os.environ["ZENBOTS_HOP_OUT"] = out
+    env = make(NavigationTask, "nav_all_random", "two-process", max_episode_steps=10**9,
+               terminate_on_collision=False, controllers={"EPUCK": "hop_controller:Ctrl"},
+               stepping="webots", transport=TransportConfig.listener(spin_us=spin_us))
+    s: dict[str, list[int]] = {k: [] for k in ("s0", "s1", "s2", "s3", "s4", "s7")}
+    ns = time.monotonic_ns
+
+    def around(before, after, fn):
+        def wrapped(*a, **k):
+            s[before].append(ns())
+            r = fn(*a, **k)
+            s[after].append(ns())
+            return r
+        return wrapped
+
+    def after(key, fn):
+        def wrapped(*a, **k):
+            r = fn(*a, **k)
+            s[key].append(ns())
+            return r
+        return wrapped
+
+    try:
+        env.reset(seed=0)
+        env.server.wait_commands = around("s1", "s2", env.server.wait_commands)
+        env.host.round = after("s3", env.host.round)
+        env.server.reply = after("s4", env.server.reply)
+        rng = np.random.default_rng(0)
+        for _ in range(n):
+            a = rng.uniform(-1, 1, 2).astype(np.float32)
+            s["s0"].append(ns())
+            env.step(a)
+            s["s7"].append(ns())
+    finally:
+        env.close()
+    time.sleep(0.5)
+    with open(out) as f:
+        robot = json.load(f)
+    # match by time: step i's reply (s4), the robot's step returning with it (r4), its
+    # code ending (r5), the supervisor having the commands it sent (s2 of step i + 1)
+    rows: dict[str, list[float]] = {label: [] for label, *_ in WEBOTS_STAGES}
+
+    def first_after(xs: list[int], t: int) -> int | None:
+        k = bisect.bisect_left(xs, t)
+        return xs[k] if k < len(xs) else None
+
+    for i in range(n - 1):
+        r4 = first_after(robot["r4"], s["s4"][i])
+        r5 = None if r4 is None else first_after(robot["r5"], r4)
+        if r5 is None or r5 > s["s2"][i + 1]:
+            continue
+        for label, value in zip((x[0] for x in WEBOTS_STAGES), (
+                r5 - r4, s["s2"][i + 1] - r5, s["s3"][i] - s["s2"][i], s["s4"][i] - s["s3"][i],
+                r4 - s["s4"][i], s["s1"][i + 1] - s["s4"][i], s["s2"][i] - s["s1"][i],
+                s["s7"][i] - s["s0"][i]), strict=True):
+            rows[label].append(value / 1000)
+    print(f"{n} steps of nav_all_random over zenoh on one host, Webots' stepping, spin_us "
+          f"{spin_us}; medians in microseconds")
+    for label, xs in rows.items():
+        print(f"  {label:<44} {statistics.median(xs):8.1f}")
 
 if __name__ == "__main__":
     main()
