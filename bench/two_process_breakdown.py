@@ -85,15 +85,10 @@ def main() -> None:
         env.host.round = stamp("s3", env.host.round)
         env.server.reply = stamp("s4", env.server.reply)
         env.wait_packet = stamp("s6", env.wait_packet)
-        rng = np.random.default_rng(0)
-        for _ in range(n):
-            env.step(rng.uniform(-1, 1, 2).astype(np.float32))
-            s["s7"].append(ns())
-    finally:
+    except BaseException:
         env.close()
-    time.sleep(0.5)
-    with open(out) as f:
-        robot = json.load(f)
+        raise
+    robot = _drive(env, n, s, out)
     # The robot's lists start with the reset round (r4, r5) and end with the end notice.
     r = {"r1": robot["r1"][:n], "r2": robot["r2"][:n], "r4": robot["r4"][1:n + 1],
          "r5": robot["r5"][1:n + 1]}
@@ -105,6 +100,20 @@ def main() -> None:
         print(f"  {label:<44} {med:8.1f}")
 
 
+def _drive(env, n: int, s: dict[str, list[int]], out: str) -> dict[str, list[int]]:
+    """``n`` random steps of ``env`` (each end stamped ``s7``), then the robot's stamps."""
+    try:
+        rng = np.random.default_rng(0)
+        for _ in range(n):
+            env.step(rng.uniform(-1, 1, 2).astype(np.float32))
+            s["s7"].append(time.monotonic_ns())
+    finally:
+        env.close()
+    time.sleep(0.5)
+    with open(out) as f:
+        return json.load(f)
+
+
 def webots(n: int, spin_us: int) -> None:
     """The breakdown with Webots' stepping: one round trip a step."""
     out = os.path.join(tempfile.mkdtemp(), "robot.json")
@@ -112,7 +121,7 @@ def webots(n: int, spin_us: int) -> None:
     env = make(NavigationTask, "nav_all_random", "two-process", max_episode_steps=10**9,
                terminate_on_collision=False, controllers={"EPUCK": "hop_controller:Ctrl"},
                stepping="webots", transport=TransportConfig.listener(spin_us=spin_us))
-    s: dict[str, list[int]] = {k: [] for k in ("s0", "s1", "s2", "s3", "s4", "s7")}
+    s: dict[str, list[int]] = {k: [] for k in ("s0", "s0_", "s1", "s2", "s3", "s4", "s7")}
     ns = time.monotonic_ns
 
     def around(before, after, fn):
@@ -132,20 +141,14 @@ def webots(n: int, spin_us: int) -> None:
 
     try:
         env.reset(seed=0)
+        env.handle_emitter = around("s0", "s0_", env.handle_emitter)
         env.server.wait_commands = around("s1", "s2", env.server.wait_commands)
         env.host.round = after("s3", env.host.round)
         env.server.reply = after("s4", env.server.reply)
-        rng = np.random.default_rng(0)
-        for _ in range(n):
-            a = rng.uniform(-1, 1, 2).astype(np.float32)
-            s["s0"].append(ns())
-            env.step(a)
-            s["s7"].append(ns())
-    finally:
+    except BaseException:
         env.close()
-    time.sleep(0.5)
-    with open(out) as f:
-        robot = json.load(f)
+        raise
+    robot = _drive(env, n, s, out)
     # match by time: step i's reply (s4), the robot's step returning with it (r4), its
     # code ending (r5), the supervisor having the commands it sent (s2 of step i + 1)
     rows: dict[str, list[float]] = {label: [] for label, *_ in WEBOTS_STAGES}

@@ -89,18 +89,6 @@ class LocalBus:
         """Nothing arrives by itself in one process: let ``timeout`` (at most 10 ms) pass."""
         time.sleep(min(max(timeout, 0.0), 0.01))
 
-    def _spin(self, seconds: float) -> zenoh.Sample | None:
-        """Poll the mailbox for up to ``seconds`` (the config's ``spin_us``), yielding the
-        core between polls (the session's own threads, which deliver the sample, may
-        need it)."""
-        until = time.perf_counter() + seconds
-        while time.perf_counter() < until:
-            sample = self._mailbox.try_recv()
-            if sample is not None:
-                return sample
-            os.sched_yield()
-        return None
-
     def poll(self) -> None:
         pass
 
