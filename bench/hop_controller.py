@@ -15,20 +15,22 @@ class Ctrl(EpuckNavigationController):
         t = {"r1": [], "r2": [], "r4": [], "r5": []}
         ns, r = time.monotonic_ns, self.robot
         try:
-            while r.stepping == "webots" and r.step(self.timestep) != -1:
-                t["r4"].append(ns())
-                self.handle_receiver()
-                self.handle_emitter()
-                t["r5"].append(ns())
-            while r.stepping != "webots" and r.step(self.timestep) != -1:
-                t["r4"].append(ns())
-                self.handle_emitter()
-                t["r5"].append(ns())
-                ok = r.wait_for_packet(self.receiver)
-                t["r1"].append(ns())
-                if ok:
+            if r.stepping == "webots":
+                while r.step(self.timestep) != -1:
+                    t["r4"].append(ns())
                     self.handle_receiver()
-                t["r2"].append(ns())
+                    self.handle_emitter()
+                    t["r5"].append(ns())
+            else:
+                while r.step(self.timestep) != -1:
+                    t["r4"].append(ns())
+                    self.handle_emitter()
+                    t["r5"].append(ns())
+                    ok = r.wait_for_packet(self.receiver)
+                    t["r1"].append(ns())
+                    if ok:
+                        self.handle_receiver()
+                    t["r2"].append(ns())
         finally:
             with open(os.environ["ZENBOTS_HOP_OUT"], "w") as f:
                 json.dump(t, f)

@@ -66,25 +66,13 @@ def main() -> None:
                terminate_on_collision=False, controllers={"EPUCK": "hop_controller:Ctrl"},
                transport=TransportConfig.listener(spin_us=args.spin_us))
     s: dict[str, list[int]] = {k: [] for k in ("s0", "s2", "s3", "s4", "s6", "s7")}
-    ns = time.monotonic_ns
-
-    def stamp(key, fn):
-        def wrapped(*a, **k):
-            if key == "s0":
-                s[key].append(ns())
-            r = fn(*a, **k)
-            if key != "s0":
-                s[key].append(ns())
-            return r
-        return wrapped
-
     try:
         env.reset(seed=0)
-        env.handle_emitter = stamp("s0", env.handle_emitter)
-        env.server.wait_commands = stamp("s2", env.server.wait_commands)
-        env.host.round = stamp("s3", env.host.round)
-        env.server.reply = stamp("s4", env.server.reply)
-        env.wait_packet = stamp("s6", env.wait_packet)
+        env.handle_emitter = _stamped(s, env.handle_emitter, before="s0")
+        env.server.wait_commands = _stamped(s, env.server.wait_commands, after="s2")
+        env.host.round = _stamped(s, env.host.round, after="s3")
+        env.server.reply = _stamped(s, env.server.reply, after="s4")
+        env.wait_packet = _stamped(s, env.wait_packet, after="s6")
     except BaseException:
         env.close()
         raise
@@ -98,6 +86,19 @@ def main() -> None:
         med = statistics.median((y - x) / 1000 for x, y in zip(stamps[a], stamps[b],
                                                                  strict=True))
         print(f"  {label:<44} {med:8.1f}")
+
+
+def _stamped(s: dict[str, list[int]], fn, before: str | None = None,
+             after: str | None = None):
+    """``fn``, stamping ``s[before]`` as it is called and ``s[after]`` as it returns."""
+    def wrapped(*a, **k):
+        if before:
+            s[before].append(time.monotonic_ns())
+        r = fn(*a, **k)
+        if after:
+            s[after].append(time.monotonic_ns())
+        return r
+    return wrapped
 
 
 def _drive(env, n: int, s: dict[str, list[int]], out: str) -> dict[str, list[int]]:
@@ -121,30 +122,13 @@ def webots(n: int, spin_us: int) -> None:
     env = make(NavigationTask, "nav_all_random", "two-process", max_episode_steps=10**9,
                terminate_on_collision=False, controllers={"EPUCK": "hop_controller:Ctrl"},
                stepping="webots", transport=TransportConfig.listener(spin_us=spin_us))
-    s: dict[str, list[int]] = {k: [] for k in ("s0", "s0_", "s1", "s2", "s3", "s4", "s7")}
-    ns = time.monotonic_ns
-
-    def around(before, after, fn):
-        def wrapped(*a, **k):
-            s[before].append(ns())
-            r = fn(*a, **k)
-            s[after].append(ns())
-            return r
-        return wrapped
-
-    def after(key, fn):
-        def wrapped(*a, **k):
-            r = fn(*a, **k)
-            s[key].append(ns())
-            return r
-        return wrapped
-
+    s: dict[str, list[int]] = {k: [] for k in ("s0", "s1", "s2", "s3", "s4", "s7")}
     try:
         env.reset(seed=0)
-        env.handle_emitter = around("s0", "s0_", env.handle_emitter)
-        env.server.wait_commands = around("s1", "s2", env.server.wait_commands)
-        env.host.round = after("s3", env.host.round)
-        env.server.reply = after("s4", env.server.reply)
+        env.handle_emitter = _stamped(s, env.handle_emitter, before="s0")
+        env.server.wait_commands = _stamped(s, env.server.wait_commands, "s1", "s2")
+        env.host.round = _stamped(s, env.host.round, after="s3")
+        env.server.reply = _stamped(s, env.server.reply, after="s4")
     except BaseException:
         env.close()
         raise

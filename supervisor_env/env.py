@@ -203,7 +203,7 @@ class SupervisorEnv(gym.Env, abc.ABC):
         space = getattr(self, "observation_space", None)  # deepbots code may never set it
         if not (self.check and isinstance(space, gym.spaces.Box)):
             return obs
-        b = self._bounds(space)
+        b = self._bounds("observation", space)
         if (type(obs) is np.ndarray and obs.dtype == space.dtype and obs.shape == space.shape
                 and b.finite and b.holds(obs)):
             return obs  # the common case: in finite bounds, so finite too
@@ -226,17 +226,13 @@ class SupervisorEnv(gym.Env, abc.ABC):
                             x.tolist())
         return obs
 
-    def _bounds(self, space: gym.spaces.Box) -> _Bounds:
-        """The bounds of ``space`` (an env's two spaces are kept; a reassigned space, or
-        one whose bounds were replaced, is made anew)."""
-        cache = self.__dict__.setdefault("_bounds_cache", {})
-        b = cache.get(id(space))
-        if (b is None or b.space is not space or b.source[0] is not space.low
-                or b.source[1] is not space.high):
-            b = cache[id(space)] = _Bounds(space)
-            if len(cache) > 4:
-                cache.clear()
-                cache[id(space)] = b
+    def _bounds(self, role: str, space: gym.spaces.Box) -> _Bounds:
+        """The bounds of ``space``, the env's ``role`` space ("action" or
+        "observation"), made anew when the space or its bounds are replaced."""
+        slot = f"_{role}_bounds"
+        b = self.__dict__.get(slot)
+        if b is None or not b.of(space):
+            b = self.__dict__[slot] = _Bounds(space)
         return b
 
     # --- Webots supervisor calls --------------------------------------------------------
@@ -267,7 +263,7 @@ class SupervisorEnv(gym.Env, abc.ABC):
     def _check_action(self, action):
         space = getattr(self, "action_space", None)
         if isinstance(space, gym.spaces.Box):
-            b = self._bounds(space)
+            b = self._bounds("action", space)
             if (type(action) is np.ndarray and action.shape == space.shape and b.finite
                     and b.holds(action)):
                 return action  # the common case: in finite bounds, so finite too
@@ -324,6 +320,11 @@ class _Bounds:
         self.finite = bool(np.isfinite(low).all() and np.isfinite(high).all())
         self.small = low.size <= 64
         self.low, self.high = (low.tolist(), high.tolist()) if self.small else (low, high)
+
+    def of(self, space: gym.spaces.Box) -> bool:
+        """Whether these are ``space``'s bounds as they are now."""
+        return (self.space is space and self.source[0] is space.low
+                and self.source[1] is space.high)
 
     def holds(self, x: np.ndarray) -> bool:
         """Every element within the bounds (False where one is NaN)."""

@@ -328,7 +328,8 @@ def test_express_puts_reach_the_controller_and_a_run_steps_with_them(monkeypatch
 
 def test_polling_waits_reach_the_controller_and_give_the_blocking_trajectory(monkeypatch):
     """spin_us travels to the robot; a run whose waits poll first steps exactly as one
-    whose waits block at once; a polling wait still ends at its timeout."""
+    whose waits block at once; a wait that would poll for 1 s returns within about its
+    timeout, as a blocking one does."""
     import time
 
     from conftest import nav_two
@@ -357,11 +358,11 @@ def test_polling_waits_reach_the_controller_and_give_the_blocking_trajectory(mon
         finally:
             env.close()
     assert all(np.array_equal(a, b) for a, b in zip(*runs, strict=True))
-    with ZenohBus(TransportConfig.listener(auth=False, spin_us=20_000)) as bus:
+    with ZenohBus(TransportConfig.listener(auth=False, spin_us=1_000_000)) as bus:
         bus.subscribe(f"{bus.prefix}/nothing", lambda data, key: None)
         t = time.monotonic()
-        bus.wait(0.01)  # the poll stops at the wait's own timeout, then it blocks
-        assert time.monotonic() - t < 0.2
+        bus.wait(0.01)  # a 1 s poll still returns within about the timeout: the tick
+        assert time.monotonic() - t < 0.2  # (a local sample after 50 ms) ends it
 
 
 @pytest.mark.parametrize("preset", [None, "(rx: (worker_threads: 2))"])
