@@ -71,14 +71,16 @@ def wavefront(d: np.ndarray, resolution: float, walls: np.ndarray | None = None,
 
 
 def wavefront_to(d: np.ndarray, resolution: float, walls: np.ndarray | None,
-                 cell: tuple[int, int] | None) -> tuple[np.ndarray, float]:
-    """:func:`wavefront` (unit cell costs) stopped once ``cell`` and every cell as near
-    the sources are exact: ``(field, exact_below)``, where every cell whose value is below
+                 cell: tuple[int, int] | None, cell_cost: np.ndarray | None = None
+                 ) -> tuple[np.ndarray, float]:
+    """:func:`wavefront` stopped once ``cell`` and every cell as near the sources are
+    exact: ``(field, exact_below)``, where every cell whose value is below
     ``exact_below`` m holds its exact distance (after k sweeps every path of at most k
-    moves, so every distance under k cells, is relaxed). The rest may be over-estimates
-    or inf. Near sources cost a few sweeps, not the whole map's. ``cell=None``: the
-    whole field, exact everywhere."""
-    moves = _moves(d.shape, resolution, None)
+    moves is relaxed, and since no move costs less than its length, so is every distance
+    under k cells). The rest may be over-estimates or inf. Near sources cost a few
+    sweeps, not the whole map's. ``cell=None``: the whole field, exact everywhere.
+    ``cell_cost`` (>= 1 per cell, as :func:`wavefront`'s) weighs the moves."""
+    moves = _moves(d.shape, resolution, cell_cost)
     limit = sum(d.shape) * 2
     for k in range(1, limit + 1):
         new = _sweep(d, moves, walls)

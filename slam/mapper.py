@@ -25,7 +25,15 @@ import math
 
 import numpy as np
 
-from slam.geodesic import NO_WAY_M, blocked, descend, distance_at, entry, wavefront_to
+from slam.geodesic import (
+    NO_WAY_M,
+    blocked,
+    descend,
+    distance_at,
+    entry,
+    margin_cost,
+    wavefront_to,
+)
 from slam.grid import OccupancyGrid
 from worlds.kinematics import odometry
 
@@ -35,20 +43,25 @@ class RouteMapper:
 
     ``size`` (m) of map centred on the start pose, ``resolution`` m per cell;
     ``radius``: the robot's, by which occupied cells are grown; ``waypoint_m``: how far
-    along the route :meth:`route`'s waypoint lies.
+    along the route :meth:`route`'s waypoint lies; ``margin`` (m, 0: none): the route
+    keeps off what is mapped where it can, a cell within it of a blocked one costing more
+    (:func:`slam.geodesic.margin_cost`, a costmap's inflation), so it runs through the
+    middle of a gap and round a corner with room. The route's length is then its cost:
+    its length in metres, more where it passes near a wall.
     """
 
     def __init__(self, wheel_radius: float, axle: float, *, size: float = 2.5,
                  resolution: float = 0.025, radius: float = 0.037,
-                 waypoint_m: float = 0.1):
+                 waypoint_m: float = 0.1, margin: float = 0.0):
         if not (wheel_radius > 0 and axle > 0 and size > 0 and resolution > 0
-                and radius >= 0 and waypoint_m > 0):
+                and radius >= 0 and waypoint_m > 0 and margin >= 0):
             raise ValueError(f"RouteMapper(wheel_radius={wheel_radius}, axle={axle}, "
                              f"size={size}, resolution={resolution}, radius={radius}, "
-                             f"waypoint_m={waypoint_m}): expected sizes > 0")
+                             f"waypoint_m={waypoint_m}, margin={margin}): expected sizes "
+                             "> 0 and margin >= 0")
         self.wheel_radius, self.axle = wheel_radius, axle
         self.size, self.resolution, self.radius = size, resolution, radius
-        self.waypoint_m = waypoint_m
+        self.waypoint_m, self.margin = waypoint_m, margin
         self.reset()
 
     def reset(self) -> None:
@@ -57,6 +70,7 @@ class RouteMapper:
         self.grid = OccupancyGrid((self.size, self.size), self.resolution)
         self._occupied = np.zeros(self.grid.shape, bool)
         self._wall = np.zeros(self.grid.shape, bool)
+        self._cost: np.ndarray | None = None  # the margin's cell costs (None: no margin)
         self._goal_cell: tuple[int, int] | None = None
         self._field: np.ndarray | None = None
         self._exact_below = 0.0  # m: the field's values below this are exact
@@ -88,6 +102,8 @@ class RouteMapper:
         if not np.array_equal(occupied, self._occupied):
             self._occupied = occupied
             self._wall = blocked(self.grid, self.radius)
+            if self.margin > 0:
+                self._cost = margin_cost(self._wall, self.resolution, self.margin)
 
     def route(self, goal: tuple[float, float]) -> tuple[float, tuple[float, float]]:
         """``(distance, waypoint)``: the route's length (m) from the pose to ``goal``
@@ -124,6 +140,8 @@ class RouteMapper:
         if not walls_moved:
             return False
         new = self._wall & ~self._planned_wall
+        if self.margin > 0 and new.any():  # the costs rose within the margin of new walls
+            new = _grown(new, int(math.ceil(self.margin / self.resolution)))
         # the robot's way runs through cells whose distance is below its own
         return bool(new.any() and (self._field[new] <= way[0]).any())
 
@@ -135,7 +153,19 @@ class RouteMapper:
         row, col, inside = self.grid.cells(np.asarray(self.pose[:2], float)[None])
         # swept until the robot's cell (and a margin about it) is exact, or everywhere
         here = (int(row[0]), int(col[0])) if inside[0] and not full else None
-        self._field, self._exact_below = wavefront_to(d, self.resolution, wall, here)
+        self._field, self._exact_below = wavefront_to(d, self.resolution, wall, here,
+                                                      self._cost)
         self._goal_cell, self._planned_wall = goal_cell, self._wall
         self._full = here is None
         self.replans += 1
+
+
+def _grown(cells: np.ndarray, k: int) -> np.ndarray:
+    """``cells`` grown by ``k`` cells in each direction (a square: the cells whose
+    margin cost may have changed)."""
+    out = cells.copy()
+    rows, cols = np.nonzero(cells)
+    h, w = cells.shape
+    for r, c in zip(rows.tolist(), cols.tolist(), strict=True):
+        out[max(0, r - k):min(h, r + k + 1), max(0, c - k):min(w, c + k + 1)] = True
+    return out

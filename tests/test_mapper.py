@@ -108,3 +108,94 @@ def test_a_heading_source_turns_the_pose_and_the_wheels_give_only_the_distance()
     assert m.pose == pytest.approx((0.04, 0.0, math.pi / 2))
     m.move(1.0, 1.0, 0.0)
     assert m.pose == pytest.approx((0.04, 0.02, math.pi / 2))
+
+
+def test_the_partial_wavefront_with_cell_costs_is_exact_below_its_bound():
+    from slam.geodesic import wavefront, wavefront_to
+
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        walls = rng.random((60, 60)) < 0.2
+        cost = 1.0 + 2.0 * rng.random(walls.shape)
+        d = np.full(walls.shape, np.inf)
+        goal, robot = (30, 30), tuple(int(v) for v in rng.integers(0, 60, 2))
+        walls[goal] = walls[robot] = False
+        d[goal] = 0.0
+        full = wavefront(d, 0.025, walls, cell_cost=cost)
+        part, exact_below = wavefront_to(d, 0.025, walls, robot, cost)
+        known = part < exact_below
+        assert np.array_equal(part[known], full[known]) and np.all(part >= full)
+        if np.isfinite(full[robot]):
+            assert known[robot] or not np.isfinite(exact_below)
+
+
+def gap_wall(m: RouteMapper, x: float, gap: tuple[float, float]) -> None:
+    """A wall across ``x = x`` from y = -0.5 to 0.5, open between ``gap``'s two y."""
+    m.sense(*wall_readings(m, x, -0.5, gap[0]))
+    m.sense(*wall_readings(m, x, gap[1], 0.5))
+
+
+def test_a_margin_routes_through_the_middle_of_a_gap():
+    """A 30 cm gap (y -0.02 to 0.28) in a wall across the way to a goal straight ahead:
+    the plain route skims the gap's near edge, the margin's keeps off it."""
+    crossing = {}
+    for margin in (0.0, 0.05):
+        m = mapper(margin=margin, waypoint_m=0.3)  # the waypoint: where the route meets x=0.3
+        gap_wall(m, 0.3, (-0.02, 0.28))
+        d, (wx, wy) = m.route((0.6, 0.0))
+        assert wx == pytest.approx(0.3, abs=0.04) and d < NO_WAY_M
+        crossing[margin] = wy
+    edge = -0.02 + 0.037  # the near edge, grown by the robot's radius
+    assert crossing[0.0] - edge < 0.03  # within about a cell of it
+    assert crossing[0.05] >= crossing[0.0] + 0.025 - 1e-9  # a cell farther off it
+
+
+@pytest.mark.parametrize("margin", [0.0, 0.05])
+def test_the_lazy_route_is_the_full_plans_as_walls_appear(margin):
+    """However the walls appear, the replanned-only-when-stale route's length is the one
+    a full plan of the same map gives (the margin's costs rise near new walls too)."""
+    from slam.geodesic import distance_at, margin_cost, wavefront
+
+    rng = np.random.default_rng(2)
+    for _ in range(3):
+        m = mapper(margin=margin)
+        goal = (0.6, 0.0)
+        m.route(goal)
+        for _ in range(12):
+            x, y = rng.uniform(-0.4, 0.7), rng.uniform(-0.4, 0.4)
+            m.sense(*wall_readings(m, x, y, y + rng.uniform(0.05, 0.3)))
+            m.move(0.5, 0.5)
+            d, _ = m.route(goal)
+            row, col, _ = m.grid.cells(np.asarray(goal)[None])
+            wall = m._wall.copy()
+            wall[int(row[0]), int(col[0])] = False
+            src = np.full(wall.shape, np.inf)
+            src[int(row[0]), int(col[0])] = 0.0
+            cost = margin_cost(m._wall, 0.025, margin) if margin else None
+            full = distance_at(wavefront(src, 0.025, wall, cell_cost=cost), m.grid,
+                               m.pose[:2])
+            if np.isfinite(full) and d < NO_WAY_M:
+                assert d == pytest.approx(full, rel=1e-9, abs=1e-9)
+
+
+def test_a_negative_margin_is_named():
+    with pytest.raises(ValueError, match="margin=-0.1"):
+        RouteMapper(0.02, 0.052, margin=-0.1)
+
+
+def test_a_wall_behind_the_robot_within_the_margin_replans_its_costs():
+    """The new wall's cells are all farther from the goal than the robot (no way runs
+    through them), but within 7.5 cm (three cells) of them the cells ahead of the robot
+    cost more: replanned, the route's cost is the full plan's, higher than before."""
+    from slam.geodesic import distance_at, margin_cost, wavefront
+
+    m = mapper(margin=0.075)
+    before = m.route((0.6, 0.0))[0]
+    m.sense(*wall_readings(m, -0.06, -0.3, 0.3))
+    d = m.route((0.6, 0.0))[0]
+    row, col, _ = m.grid.cells(np.asarray([(0.6, 0.0)]))
+    src = np.full(m.grid.shape, np.inf)
+    src[int(row[0]), int(col[0])] = 0.0
+    cost = margin_cost(m._wall, 0.025, 0.075)
+    full = distance_at(wavefront(src, 0.025, m._wall, cell_cost=cost), m.grid, (0.0, 0.0))
+    assert d == pytest.approx(full) and d > before + 0.005 and m.replans == 2

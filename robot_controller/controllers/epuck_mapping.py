@@ -54,6 +54,8 @@ def ir_beams(distances) -> tuple[np.ndarray, np.ndarray, float]:
 class EpuckMappingController(GoalCommand, EpuckNavigationController):
     """8 IR values, the odometry pose and the route out; ``[gas, wheel, goal]`` in."""
 
+    route_margin = 0.0  # m: the route keeps this far off mapped walls where it can
+
     def __init__(self):
         super().__init__()
         self.encoders = [self.robot.getDevice(n) for n in ("left wheel sensor",
@@ -67,7 +69,7 @@ class EpuckMappingController(GoalCommand, EpuckNavigationController):
             if d is not None:
                 d.enable(self.timestep)
         self.mapper = RouteMapper(EPUCK.wheel_radius, EPUCK.axle_length, size=MAP_SIZE,
-                                  radius=EPUCK.body_radius)
+                                  radius=EPUCK.body_radius, margin=self.route_margin)
         self.goal: tuple[float, float] | None = None
         self._last_time = math.inf
         self._enc: list[float] = [0.0, 0.0]
@@ -97,6 +99,14 @@ class EpuckMappingController(GoalCommand, EpuckNavigationController):
         if self.gyro is not None:
             return self.gyro.getValues()[2] * self.timestep / 1000.0
         return None
+
+
+class EpuckMarginMappingController(EpuckMappingController):
+    """:class:`EpuckMappingController` whose route keeps 5 cm (two cells) off what its map
+    shows where it can (:class:`slam.mapper.RouteMapper`'s ``margin``): through the middle
+    of a gap, round a corner with room (world ``map_nav_mixed_margin``)."""
+
+    route_margin = 0.05
 
 
 if __name__ == "__main__":
