@@ -10,8 +10,9 @@ the robot's radius (:func:`slam.geodesic.blocked`), and the distance field is th
 wavefront of :mod:`slam.geodesic`, swept only until the robot's cell is exact
 (:func:`slam.geodesic.wavefront_to`). Replanning is lazy: the field is kept until a cell
 that became blocked since the last plan could lie on the robot's way (its field value is
-below the robot's), or the robot stands where the field is not known exactly; a wall
-seen off the route changes nothing the robot would do, so it costs nothing.
+below the robot's), or, with a margin, a cell within the margin of one, whose cost rose;
+or the robot stands where the field is not known exactly. A wall seen off the route
+changes nothing the robot would do, so it costs nothing.
 
 For a short-range sensor (the e-puck's 7 cm IR) this is the "freespace assumption"
 planner of D* navigation: drive the shortest way through what is not known to be

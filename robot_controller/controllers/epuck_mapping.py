@@ -11,7 +11,8 @@ within the step (docs/results/generalisation.md).
 Message: the 8 raw IR values (as
 :class:`~robot_controller.controllers.epuck_navigation.EpuckNavigationController`'s),
 then its dead-reckoned pose ``x, y, theta`` in its start frame, the route's length to the
-goal through its map (``slam.geodesic.NO_WAY_M`` when none is known, or no goal yet), and
+goal through its map (its cost, with ``route_margin``; ``slam.geodesic.NO_WAY_M`` when
+none is known, or no goal yet), and
 the route's waypoint ``x, y`` 10 cm along it. Command: ``[gas, wheel, goal_x, goal_y]``,
 the goal in the start frame. A world reset (the simulated time going back) starts a new
 map. Nothing here reads the simulator: only the robot's own devices.
