@@ -78,6 +78,33 @@ def test_the_route_of_the_robots_map_grows_as_it_meets_the_wall():
         env.close()
 
 
+def test_the_margin_world_routes_with_its_margin_and_costs_more_by_walls():
+    """map_nav_mixed_margin's controller plans with a 5 cm margin: on the same episode as
+    map_nav_mixed's, its route is never shorter (a cost of at least the length) and grows
+    more once the wall is seen."""
+    def routes(world):
+        env = gym.make("zenbots/EpuckMapping-v0", world=world, scheme="single-process",
+                       difficulty="hard", ir_obs="linear", reverse=False,
+                       reward="progress_time")
+        try:
+            env.reset(seed=9)
+            out = []
+            for _ in range(150):
+                _, _, term, _, info = env.step(np.array([1.0, 0.0], np.float32))
+                out.append(info["route"])
+                if term:
+                    break
+            return out, env.unwrapped.controller.mapper.margin
+        finally:
+            env.close()
+
+    plain, no_margin = routes("map_nav_mixed")
+    kept, margin = routes("map_nav_mixed_margin")
+    assert (no_margin, margin) == (0.0, 0.05) and len(plain) == len(kept)
+    assert all(k >= p - 1e-9 for p, k in zip(plain, kept, strict=True))
+    assert max(k - p for p, k in zip(plain, kept, strict=True)) > 0.01
+
+
 def test_the_reward_pays_progress_along_the_true_shortest_path():
     world = family_world("wall_gap", 0.8)
     layout = generate("wall_gap", 0.8, np.random.default_rng(4), world)
