@@ -21,15 +21,18 @@ _MOVES = [(dr, dc, float(np.hypot(dr, dc))) for dr in (-1, 0, 1) for dc in (-1, 
 def blocked(grid: OccupancyGrid, radius: float = 0.0) -> np.ndarray:
     """Cells the robot's centre cannot occupy: occupied (log-odds > 0), grown by
     ``radius`` m."""
-    occ = grid.log_odds > 0
-    k = int(np.ceil(radius / grid.resolution))
+    return grown(grid.log_odds > 0, int(np.ceil(radius / grid.resolution)))
+
+
+def grown(cells: np.ndarray, k: int) -> np.ndarray:
+    """``cells`` grown by a disc of ``k`` cells (the map's edges wrap)."""
     if k == 0:
-        return occ
-    out = occ.copy()
+        return cells
+    out = cells.copy()
     for dr in range(-k, k + 1):
         for dc in range(-k, k + 1):
             if dr * dr + dc * dc <= k * k:
-                out |= np.roll(np.roll(occ, dr, 0), dc, 1)
+                out |= np.roll(np.roll(cells, dr, 0), dc, 1)
     return out
 
 

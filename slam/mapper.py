@@ -32,6 +32,7 @@ from slam.geodesic import (
     descend,
     distance_at,
     entry,
+    grown,
     margin_cost,
     wavefront_to,
 )
@@ -142,7 +143,7 @@ class RouteMapper:
             return False
         new = self._wall & ~self._planned_wall
         if self.margin > 0 and new.any():  # the costs rose within the margin of new walls
-            new = _grown(new, int(math.ceil(self.margin / self.resolution)))
+            new = grown(new, int(math.ceil(self.margin / self.resolution)))
         # the robot's way runs through cells whose distance is below its own
         return bool(new.any() and (self._field[new] <= way[0]).any())
 
@@ -160,13 +161,3 @@ class RouteMapper:
         self._full = here is None
         self.replans += 1
 
-
-def _grown(cells: np.ndarray, k: int) -> np.ndarray:
-    """``cells`` grown by ``k`` cells in each direction (a square: the cells whose
-    margin cost may have changed)."""
-    out = cells.copy()
-    rows, cols = np.nonzero(cells)
-    h, w = cells.shape
-    for r, c in zip(rows.tolist(), cols.tolist(), strict=True):
-        out[max(0, r - k):min(h, r + k + 1), max(0, c - k):min(w, c + k + 1)] = True
-    return out
