@@ -14,10 +14,23 @@ from worlds.loader import load_world
 from zenbots.generalisation import failure_mode, on_case
 
 
-def make(family: str = "wall_gap", difficulty: str = "medium", **kw):
-    return gym.make("zenbots/EpuckMapping-v0", world="map_nav_mixed",
+def make(family: str = "wall_gap", difficulty: str = "medium", world: str = "map_nav_mixed",
+         **kw):
+    return gym.make("zenbots/EpuckMapping-v0", world=world,
                     scheme="single-process", difficulty=difficulty, ir_obs="linear",
                     reverse=False, reward="progress_time", **kw)
+
+
+def straight_routes(env, seed: int, steps: int) -> list[float]:
+    """The robot's route length each step of driving straight ahead from the reset."""
+    env.reset(seed=seed)
+    routes = []
+    for _ in range(steps):
+        _, _, term, _, info = env.step(np.array([1.0, 0.0], np.float32))
+        routes.append(info["route"])
+        if term:
+            break
+    return routes
 
 
 def test_the_observation_is_the_robots_own_not_the_true_pose():
@@ -64,13 +77,7 @@ def test_the_route_of_the_robots_map_grows_as_it_meets_the_wall():
     drives along the straight line, then lengthens once the IR has seen the wall."""
     env = make("wall_gap", "hard")
     try:
-        _, info = env.reset(seed=9)
-        routes = []
-        for _ in range(400):
-            _, _, term, _, info = env.step(np.array([1.0, 0.0], np.float32))
-            routes.append(info["route"])
-            if term:
-                break
+        routes = straight_routes(env, 9, 400)
         assert env.unwrapped.controller.mapper.replans >= 2
         low = int(np.argmin(routes))
         assert routes[low] < routes[0] - 0.1 and max(routes[low:]) > routes[low] + 0.04
@@ -83,18 +90,9 @@ def test_the_margin_world_routes_with_its_margin_and_costs_more_by_walls():
     map_nav_mixed's, its route is never shorter (a cost of at least the length) and grows
     more once the wall is seen."""
     def routes(world):
-        env = gym.make("zenbots/EpuckMapping-v0", world=world, scheme="single-process",
-                       difficulty="hard", ir_obs="linear", reverse=False,
-                       reward="progress_time")
+        env = make("wall_gap", "hard", world=world)
         try:
-            env.reset(seed=9)
-            out = []
-            for _ in range(150):
-                _, _, term, _, info = env.step(np.array([1.0, 0.0], np.float32))
-                out.append(info["route"])
-                if term:
-                    break
-            return out, env.unwrapped.controller.mapper.margin
+            return straight_routes(env, 9, 150), env.unwrapped.controller.mapper.margin
         finally:
             env.close()
 
