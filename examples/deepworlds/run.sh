@@ -14,7 +14,9 @@
 # loop once solved ("Reward accumulated" once per test episode): zenbots run gets SIGTERM,
 # and its programs end as they would at their timeout. EXTRA_SED="sed script"
 # applies a change that the example needs on any machine (not for zenbots: the Panda's
-# agent asks for CUDA); OUT/changes.txt lists every change made.
+# agent asks for CUDA); OUT/changes.txt lists every change made. SEED=N seeds numpy's and
+# torch's global generators as each program starts (seeded/sitecustomize.py): deepworlds
+# seeds nothing, and this repeats a run without changing its code.
 set -euo pipefail
 src=$(cd "$1" && pwd); example=$2; world=$3; limit=${4:-3600}
 here=$(cd "$(dirname "$0")" && pwd)
@@ -32,6 +34,10 @@ if [ -n "${EXTRA_SED:-}" ]; then
 fi
 cp "$here/$world" "$out/world.toml"
 [ -d "$here/models" ] && cp -r "$here/models" "$out/"
+if [ -n "${SEED:-}" ]; then
+  export ZB_SEED=$SEED PYTHONPATH="$here/seeded${PYTHONPATH:+:$PYTHONPATH}"
+  echo "seed: $SEED (numpy's and torch's global generators, at each program's start)" >> "$out/changes.txt"
+fi
 cd "$out"
 start=$(date +%s)
 MPLBACKEND=Agg zenbots run world.toml --timeout "$limit" > log.txt 2>&1 &

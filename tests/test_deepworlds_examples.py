@@ -1,0 +1,93 @@
+"""examples/deepworlds beyond loading: its seeding hook repeats an unseeded program's draws,
+and the Panda's arm does what deepworlds' runner tells it, as an ideal arm would."""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pybullet as pb
+import pybullet_data
+import pytest
+
+from worlds import Simulator, load_world
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "deepworlds"
+DRAW = "import numpy, torch; print(numpy.random.rand(), torch.rand(1).item())"
+
+
+def draws(seed: str | None) -> str:
+    env = {k: v for k, v in os.environ.items() if k != "ZB_SEED"}
+    env["PYTHONPATH"] = str(EXAMPLES / "seeded")
+    if seed is not None:
+        env["ZB_SEED"] = seed
+    out = subprocess.run([sys.executable, "-c", DRAW], env=env, capture_output=True,
+                         text=True, timeout=60, check=True)
+    return out.stdout.strip()
+
+
+def test_seed_makes_an_unseeded_programs_draws_repeat():
+    """``SEED=N bash run.sh``'s hook: numpy's and torch's global generators start from N in
+    each program; without ZB_SEED they stay unseeded."""
+    import torch
+
+    np.random.seed(7)
+    torch.manual_seed(7)
+    expected = f"{np.random.rand()} {torch.rand(1).item()}"
+    assert draws("7") == draws("7") == expected
+    assert draws(None) != draws(None)
+
+
+@pytest.fixture(scope="module")
+def panda(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("panda")
+    shutil.copy(EXAMPLES / "panda_goal_reaching.toml", tmp)
+    program = tmp / "controllers" / "robot_supervisor_manager" / "robot_supervisor_manager.py"
+    program.parent.mkdir(parents=True)
+    program.write_text("")  # run.sh puts deepworlds' program here
+    return load_world(tmp / "panda_goal_reaching.toml")
+
+
+def test_the_panda_reaches_each_position_deepworlds_commands(panda):
+    """deepworlds' runner moves each joint by up to 0.032 rad an action at velocity 10 and
+    waits (up to 20 steps) until the sensors are within 1e-4 of the targets. After that wait
+    zenbots' joints are within 5e-4 rad of their targets (gravity holds the elbow ~1e-4
+    short, so the wait often runs its 20 steps) and the end effector is within 1 mm of where
+    the commanded joints put it (examples/deepworlds/panda_ideal_arm.py's ideal arm): the
+    task's scores are the task's, not the simulator's."""
+    low = np.array([-2.8972, -1.7628, -2.8972, -3.0718, -2.8972, -0.0175, -2.8972])
+    high = np.array([2.8972, 1.7628, 2.8972, -0.0698, 2.8972, 3.7525, 2.8972])
+    ideal = pb.connect(pb.DIRECT)
+    try:
+        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=ideal)
+        arm = pb.loadURDF("franka_panda/panda.urdf", useFixedBase=True, physicsClientId=ideal)
+        rng = np.random.default_rng(0)
+        drift = np.zeros(7)
+        with Simulator(panda, seed=0) as sim:
+            sim.reset(seed=0)
+            robot = sim.robots["PANDA"]
+            base = np.array(robot.origin()[0])
+            q, lags, errors = np.zeros(7), [], []
+            for _ in range(40):
+                drift = 0.9 * drift + rng.normal(0.0, 0.3, 7)  # a wandering, OU-like action
+                q = np.clip(q + np.clip(drift, -1, 1) * 0.032, low, high)
+                for i, target in enumerate(q):
+                    robot.set_motor(f"motor{i + 1}", position=float(target), velocity=10.0)
+                for _ in range(20):
+                    sim.step()
+                    now = np.array([robot.joint_state(f"panda_joint{i + 1}")[0] for i in range(7)])
+                    if np.all(np.abs(now - q) < 1e-4):
+                        break
+                lags.append(float(np.abs(now - q).max()))
+                for j, value in enumerate(q):
+                    pb.resetJointState(arm, j, float(value), physicsClientId=ideal)
+                tip = pb.getLinkState(arm, 11, computeForwardKinematics=True,
+                                      physicsClientId=ideal)[4]
+                errors.append(np.linalg.norm(np.array(robot.link_position("panda_grasptarget"))
+                                             - base - np.array(tip)))
+    finally:
+        pb.disconnect(ideal)
+    assert max(lags) < 5e-4, max(lags)  # rad, after the runner's wait
+    assert max(errors) < 1e-3, max(errors)  # m
