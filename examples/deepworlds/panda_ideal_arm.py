@@ -92,9 +92,11 @@ def reward(distance: float) -> float:
     return -distance + bonus
 
 
-def run(deepworlds: Path, seed: int, episodes: int, self_collision: bool) -> list[float]:
+def run(deepworlds: Path, seed: int, episodes: int, self_collision: bool,
+        seed_torch: bool = True) -> list[float]:
     np.random.seed(seed)
-    torch.manual_seed(seed)
+    if seed_torch:  # else torch's own default seed, as in an unseeded run of the runner
+        torch.manual_seed(seed)
     agent_class = load_agent_class(deepworlds)
     arm = IdealArm(self_collision)
     np.random.randint(1, 10, 1)  # PandaRobotSupervisor() picks a first target
@@ -133,11 +135,15 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--episodes", type=int, default=300)
     parser.add_argument("--self-collision", action="store_true")
+    parser.add_argument("--torch-default-seed", action="store_true",
+                        help="leave torch at its default seed (the networks of every unseeded "
+                             "run of deepworlds' runner); numpy still takes --seed")
     args = parser.parse_args()
     if not (args.deepworlds / EXAMPLE / "agent" / "ddpg.py").is_file():
         sys.exit(f"panda_ideal_arm: {args.deepworlds} has no {EXAMPLE}/agent/ddpg.py")
     warnings.filterwarnings("ignore", category=UserWarning)
-    scores = np.array(run(args.deepworlds, args.seed, args.episodes, args.self_collision))
+    scores = np.array(run(args.deepworlds, args.seed, args.episodes, args.self_collision,
+                          seed_torch=not args.torch_default_seed))
     print(f"seed {args.seed}: {len(scores)} episodes, mean {scores.mean():.1f}, "
           f"first 100 {scores[:100].mean():.1f}, last 100 {scores[-100:].mean():.1f}")
 
