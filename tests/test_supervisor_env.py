@@ -129,6 +129,24 @@ def test_collision_cost_sets_the_reward_of_a_crash():
             nav_single("nav_fixed_empty", collision_cost=bad)
 
 
+def test_time_penalty_sets_what_a_step_costs():
+    """A step out of collision costs ``time_penalty`` in place of the preset's 0.01 (0 for
+    the other presets); bad values are refused by name."""
+    def first_reward(**options) -> float:
+        env = nav_single("nav_fixed_empty", reward="progress_time", **options)
+        env.reset(seed=0)
+        r = env.step(np.zeros(2, np.float32))[1]
+        env.close()
+        return r
+
+    base = first_reward()
+    assert first_reward(time_penalty=0.05) == pytest.approx(base - 0.04, abs=1e-9)
+    assert first_reward(time_penalty=0.0) == pytest.approx(base + 0.01, abs=1e-9)
+    for bad in (-0.1, float("inf"), "slow"):
+        with pytest.raises(ValueError, match="time_penalty=.*expected a cost >= 0"):
+            nav_single("nav_fixed_empty", time_penalty=bad)
+
+
 def test_truncation_at_the_step_limit():
     env = nav_single("nav_fixed_empty", max_episode_steps=5)
     env.reset(seed=0)

@@ -157,11 +157,13 @@ class NavigationTask(Task):
                  clearance: float = 0.0, ir_obs: str = "raw", clearance_from: str = "ir",
                  smooth: float = 0.0, terminate_on_collision: bool = True,
                  reverse: bool = True, drive: str = "gas_wheel", target_obs: str = "zenbots",
-                 collision_cost: float | None = None):
+                 collision_cost: float | None = None, time_penalty: float | None = None):
         """``collision_cost``: the reward of a step in collision is minus this (default:
         the reward preset's, 10; a larger one makes a crash on the way cost more than
-        the progress it risked). The other options are described in the module
-        docstring."""
+        the progress it risked). ``time_penalty``: what a step out of collision costs
+        (default: the preset's, :data:`TIME_PENALTY` for ``progress_time``, else 0; a
+        larger one makes standing still, or circling, cost more than moving on). The
+        other options are described in the module docstring."""
         if reward not in REWARDS:
             raise ValueError(f"reward={reward!r}: expected one of {', '.join(REWARDS)}")
         if ir_obs not in IR_OBS:
@@ -185,7 +187,14 @@ class NavigationTask(Task):
                 and collision_cost >= 0):
             raise ValueError(f"collision_cost={collision_cost!r}: expected a cost >= 0 "
                              "(the reward of a step in collision is minus it)")
+        if time_penalty is not None and not (
+                isinstance(time_penalty, (int, float)) and math.isfinite(time_penalty)
+                and time_penalty >= 0):
+            raise ValueError(f"time_penalty={time_penalty!r}: expected a cost >= 0 a step")
         self.collision_cost = None if collision_cost is None else float(collision_cost)
+        preset = TIME_PENALTY if reward == "progress_time" else 0.0
+        self.time_penalty = preset if time_penalty is None else float(time_penalty)
+        self._extra_time_cost = self.time_penalty - preset  # beyond what the preset takes
         self.threshold, self.reward_name = float(threshold), reward
         self.reward_fn, self.ir_obs = REWARDS[reward], IR_OBS[ir_obs]
         self.clearance, self.clearance_from = float(clearance), clearance_from
@@ -272,6 +281,8 @@ class NavigationTask(Task):
         if s.collided and self.collision_cost is not None:
             return -self.collision_cost
         r = self.reward_fn(s)
+        if not s.collided:
+            r -= self._extra_time_cost
         if self.clearance and not s.collided:
             r -= self.clearance * s.proximity
         if self.smooth:
