@@ -85,8 +85,8 @@ def test_the_panda_reaches_each_position_deepworlds_commands(panda):
                     pb.resetJointState(arm, j, float(value), physicsClientId=ideal)
                 tip = pb.getLinkState(arm, 11, computeForwardKinematics=True,
                                       physicsClientId=ideal)[4]
-                errors.append(np.linalg.norm(np.array(robot.link_position("panda_grasptarget"))
-                                             - base - np.array(tip)))
+                hand = sim.getFromDef("endEffector").getPosition()  # what the runner reads
+                errors.append(np.linalg.norm(np.array(hand) - base - np.array(tip)))
     finally:
         pb.disconnect(ideal)
     assert max(lags) < 5e-4, max(lags)  # rad, after the runner's wait
