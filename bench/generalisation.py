@@ -31,7 +31,9 @@ MAX_EPISODE_STEPS = 1000
 
 def run(run_dir: Path | None, planner: str | None, episodes: int,
         names: list[str] | None = None, checkpoint: str | None = None,
-        max_episode_steps: int = MAX_EPISODE_STEPS, sb3: Path | None = None) -> list[dict]:
+        max_episode_steps: int = MAX_EPISODE_STEPS, sb3: Path | None = None,
+        on_row=None) -> list[dict]:
+    """Each case's row, in the suite's order; ``on_row(row)`` as each is done."""
     from zenbots.generalisation import cases, evaluate_case
 
     suite = cases()
@@ -49,6 +51,8 @@ def run(run_dir: Path | None, planner: str | None, episodes: int,
         row["policy"] = policy_name(run_dir, planner, checkpoint, sb3)
         print(json.dumps({k: v for k, v in row.items() if k != "episode_rows"}), flush=True)
         rows.append(row)
+        if on_row is not None:
+            on_row(row)
     return rows
 
 
@@ -160,11 +164,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.episodes < 1:
         p.error(f"--episodes {args.episodes}: expected at least 1")
     names = [c.strip() for c in args.cases.split(",")] if args.cases else None
-    rows = run(args.run, args.planner, args.episodes, names, args.checkpoint,
-               sb3=args.sb3)
-    if args.out:
+    on_row = None
+    if args.out:  # each case's row as it is done: a failure later keeps the cases before it
         args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text("".join(json.dumps(r) + "\n" for r in rows))
+        args.out.write_text("")
+
+        def on_row(row: dict) -> None:
+            with args.out.open("a") as f:
+                f.write(json.dumps(row) + "\n")
+    rows = run(args.run, args.planner, args.episodes, names, args.checkpoint,
+               sb3=args.sb3, on_row=on_row)
     if args.gifs:
         gifs(rows, args.gifs, args.run, args.planner, args.checkpoint, args.sb3)
     return 0

@@ -30,6 +30,18 @@ def test_every_generated_layout_is_solvable_by_a_disc_of_the_robots_radius(famil
             assert reachable(WORLD, layout, (x, y), target, 0.037), (family, level, seed)
 
 
+@pytest.mark.parametrize("family", FAMILIES)
+def test_every_episode_of_the_benchmarks_protocol_has_a_layout(family):
+    """The generalisation suite's 100 episodes per family and level (its reset seeds, the
+    layout stream a reset draws from) each get a layout: no seed exhausts the tries."""
+    from agents.evaluate import eval_seed
+    from zenbots.generalisation import SEED
+
+    for level in LEVELS.values():
+        for i in range(100):
+            generate(family, level, np.random.default_rng([eval_seed(SEED, i), 0]), WORLD)
+
+
 @pytest.mark.parametrize("family", ["clutter", "corridor", "wall_gap", "utrap", "maze"])
 def test_a_harder_level_makes_the_way_longer_or_more_blocked(family):
     def score(level):

@@ -1,6 +1,7 @@
 """The generalisation benchmark (zenbots/generalisation.py, bench/generalisation.py): a
 fixed suite, test seeds that training never draws, and numbers a re-run reproduces."""
 
+import json
 import sys
 from pathlib import Path
 
@@ -47,6 +48,30 @@ def test_the_benchmarks_numbers_match_a_rerun():
     assert first == again and [r["case"] for r in first] == ["nav_detour_utrap",
                                                               "wall_gap hard"]
     assert all(r["suite"] == SUITE_VERSION and r["episodes"] == 2 for r in first)
+
+
+def test_out_keeps_each_finished_case_when_a_later_one_fails(tmp_path, monkeypatch):
+    """--out is written case by case: an error in the second case (here a stand-in for a
+    layout that cannot be generated) propagates, and the first case's row is on disk."""
+    import generalisation
+
+    import zenbots.generalisation as zg
+
+    real, calls = zg.evaluate_case, []
+
+    def evaluate_case(case, *args):
+        calls.append(case["case"])
+        if len(calls) == 2:
+            raise RuntimeError(f"case {case['case']!r} failed")
+        return real(case, *args)
+
+    monkeypatch.setattr(zg, "evaluate_case", evaluate_case)
+    out = tmp_path / "rows.jsonl"
+    with pytest.raises(RuntimeError, match="failed"):
+        generalisation.main(["--planner", "astar", "--episodes", "1", "--cases",
+                             "nav_unseen_more,nav_unseen_large", "--out", str(out)])
+    rows = [json.loads(line) for line in out.read_text().splitlines()]
+    assert [r["case"] for r in rows] == [calls[0]] and rows[0]["episodes"] == 1
 
 
 def test_an_unknown_case_is_named():

@@ -36,7 +36,12 @@ from worlds.spec import FamilySpec, Obstacle, World
 
 FAMILIES = ("clutter", "corridor", "wall_gap", "utrap", "maze", "mixed")
 LEVELS = {"easy": 0.2, "medium": 0.5, "hard": 0.8}
-MAX_TRIES = 200
+# Draws until a feasible layout (rejection sampling). Only clutter rejects: in row 5's 1 m
+# arena 15 % of its draws are feasible at easy, 5.7 % at medium and 2.9 % at hard, where
+# 200 tries left about one seed in 370 without a layout (the suite's 89th clutter-hard
+# episode among them). At 5000, (1 - 0.029) ** 5000 < 1e-60; a draw costs ~0.7 ms, and
+# the tries that found a layout before still find the same one first.
+MAX_TRIES = 5000
 HEIGHT = 0.1
 THICK = 0.02  # m: walls' thickness
 
