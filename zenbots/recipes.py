@@ -82,7 +82,8 @@ RECIPES: dict[str, dict] = {
     # (supervisor_env/tasks/mapping_navigation.py), progress along the true shortest path
     "tuned+map": {"preset": "tuned", "env": TUNED_ENV},
     # tuned+map with a step costing 0.05 instead of 0.01: a policy that freezes or circles
-    # at a gap's mouth pays 50 over an episode, five crashes' worth, not 10
+    # at a gap's mouth pays 50 over an episode, five crashes' worth, not 10 (an ablation:
+    # it stalls less and crashes more, docs/results/generalisation.md)
     "tuned+map+hurry": {"preset": "tuned", "env": {**TUNED_ENV, "time_penalty": 0.05}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
