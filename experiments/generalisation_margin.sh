@@ -3,22 +3,28 @@
 # generalisation.sh (60 minutes of wall clock, 2 seeds side by side, one lane per core) on
 # map_nav_mixed_margin, whose e-puck's route keeps 5 cm off what it has mapped
 # (EpuckMarginMappingController), then the same benchmark (suite v1, 20 episodes a case).
+# RECIPE, NAME and SEEDS run a variant the same way: "A step that costs more" is
+# RECIPE=tuned+map+hurry NAME=hurry SEEDS=1.
 # Run from a snapshot worktree: git worktree add --detach /tmp/zb-snap HEAD.
 set -euo pipefail
 OUT=${OUT:-runs/generalisation}
 EPISODES=${EPISODES:-20}
+RECIPE=${RECIPE:-tuned+map}
+NAME=${NAME:-margin}
+SEEDS=${SEEDS:-0 1}
 ZB=${ZB:-.venv/bin/zenbots}
 PY=${PY:-.venv/bin/python}
 mkdir -p "$OUT"
-for s in 0 1; do
-  timeout -s INT 3600 $ZB train --world map_nav_mixed_margin --recipe tuned+map \
+for s in $SEEDS; do
+  timeout -s INT 3600 $ZB train --world map_nav_mixed_margin --recipe "$RECIPE" \
     --scheme single-process --steps 400000 --seed $s --eval-every 20000 --eval-episodes 20 \
-    --curriculum easy,medium,hard --out "$OUT/margin-s$s" --quiet &
+    --curriculum easy,medium,hard --out "$OUT/$NAME-s$s" --quiet &
 done
 wait
-for s in 0 1; do
-  $PY bench/generalisation.py --run "$OUT/margin-s$s" --checkpoint best \
-    --episodes "$EPISODES" --out "$OUT/bench_margin-s$s.jsonl" &
+for s in $SEEDS; do
+  $PY bench/generalisation.py --run "$OUT/$NAME-s$s" --checkpoint best \
+    --episodes "$EPISODES" --out "$OUT/bench_$NAME-s$s.jsonl" &
 done
 wait
-$PY bench/curriculum_curve.py "$OUT"/margin-s0 "$OUT"/margin-s1 --png "$OUT/curriculum_margin.png"
+runs=(); for s in $SEEDS; do runs+=("$OUT/$NAME-s$s"); done
+$PY bench/curriculum_curve.py "${runs[@]}" --png "$OUT/curriculum_$NAME.png"
