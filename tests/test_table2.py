@@ -98,7 +98,8 @@ def test_each_ablation_changes_one_ingredient_of_tuned():
         "tuned+obs_norm": {"agent.obs_norm"}, "tuned+smooth": {"smooth"},
         "tuned+sb3_noise": {"agent.gaussian_sigma"}, "tuned+sb3_batch": {"agent.batch_size"},
         "tuned+warmup2000": {"agent.warmup_steps"}, "tuned+warmup1000": {"agent.warmup_steps"},
-        "tuned+dr": {"effects"}, "tuned+dr_mild": {"effects"}}
+        "tuned+dr": {"effects"}, "tuned+dr_mild": {"effects"},
+        "tuned+map+hurry": {"time_penalty"}}
     assert RECIPES["sb3_td3"]["env"] == RECIPES["tuned"]["env"]  # the anchor's very env
 
 
