@@ -8,13 +8,12 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pybullet as pb
-import pybullet_data
 import pytest
 
 from worlds import Simulator, load_world
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "deepworlds"
+sys.path.insert(0, str(EXAMPLES))
 DRAW = "import numpy, torch; print(numpy.random.rand(), torch.rand(1).item())"
 
 
@@ -57,12 +56,10 @@ def test_the_panda_reaches_each_position_deepworlds_commands(panda):
     short, so the wait often runs its 20 steps) and the end effector is within 1 mm of where
     the commanded joints put it (examples/deepworlds/panda_ideal_arm.py's ideal arm): the
     task's scores are the task's, not the simulator's."""
-    low = np.array([-2.8972, -1.7628, -2.8972, -3.0718, -2.8972, -0.0175, -2.8972])
-    high = np.array([2.8972, 1.7628, 2.8972, -0.0698, 2.8972, 3.7525, 2.8972])
-    ideal = pb.connect(pb.DIRECT)
+    from panda_ideal_arm import HIGH, LOW, IdealArm
+
+    ideal = IdealArm(self_collision=False)
     try:
-        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=ideal)
-        arm = pb.loadURDF("franka_panda/panda.urdf", useFixedBase=True, physicsClientId=ideal)
         rng = np.random.default_rng(0)
         drift = np.zeros(7)
         with Simulator(panda, seed=0) as sim:
@@ -72,7 +69,7 @@ def test_the_panda_reaches_each_position_deepworlds_commands(panda):
             q, lags, errors = np.zeros(7), [], []
             for _ in range(40):
                 drift = 0.9 * drift + rng.normal(0.0, 0.3, 7)  # a wandering, OU-like action
-                q = np.clip(q + np.clip(drift, -1, 1) * 0.032, low, high)
+                q = np.clip(q + np.clip(drift, -1, 1) * 0.032, LOW, HIGH)
                 for i, target in enumerate(q):
                     robot.set_motor(f"motor{i + 1}", position=float(target), velocity=10.0)
                 for _ in range(20):
@@ -81,13 +78,9 @@ def test_the_panda_reaches_each_position_deepworlds_commands(panda):
                     if np.all(np.abs(now - q) < 1e-4):
                         break
                 lags.append(float(np.abs(now - q).max()))
-                for j, value in enumerate(q):
-                    pb.resetJointState(arm, j, float(value), physicsClientId=ideal)
-                tip = pb.getLinkState(arm, 11, computeForwardKinematics=True,
-                                      physicsClientId=ideal)[4]
                 hand = sim.getFromDef("endEffector").getPosition()  # what the runner reads
-                errors.append(np.linalg.norm(np.array(hand) - base - np.array(tip)))
+                errors.append(np.linalg.norm(np.array(hand) - base - ideal.tip_position(q)))
     finally:
-        pb.disconnect(ideal)
+        ideal.close()
     assert max(lags) < 5e-4, max(lags)  # rad, after the runner's wait
     assert max(errors) < 1e-3, max(errors)  # m

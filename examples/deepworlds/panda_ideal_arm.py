@@ -40,8 +40,11 @@ STEPS, SCALE = 300, 0.032
 def load_agent_class(deepworlds: Path):
     """deepworlds' DDPGAgent, its device made the CPU (it asks for `cuda:1` without CUDA)."""
     src = (deepworlds / EXAMPLE / "agent" / "ddpg.py").read_text()
-    src = src.replace("T.device('cuda:0' if T.cuda.is_available() else 'cuda:1')",
-                      "T.device('cpu')")
+    asks = "T.device('cuda:0' if T.cuda.is_available() else 'cuda:1')"
+    if asks not in src:
+        sys.exit(f"panda_ideal_arm: {deepworlds / EXAMPLE}/agent/ddpg.py does not pick its "
+                 f"device as {asks}: another deepworlds version?")
+    src = src.replace(asks, "T.device('cpu')")
     spec = importlib.util.spec_from_loader("deepworlds_ddpg", loader=None)
     module = importlib.util.module_from_spec(spec)
     exec(compile(src, str(deepworlds / EXAMPLE / "agent" / "ddpg.py"), "exec"), module.__dict__)
@@ -73,6 +76,9 @@ class IdealArm:
         state = p.getLinkState(self.body, self.tip, computeForwardKinematics=True,
                                physicsClientId=self.client)
         return np.array(state[4])
+
+    def close(self) -> None:
+        p.disconnect(physicsClientId=self.client)
 
     def blocked(self, q: np.ndarray) -> bool:
         """Whether links overlap (the hand's own parts aside) or touch the floor at q."""
