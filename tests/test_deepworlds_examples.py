@@ -84,3 +84,51 @@ def test_the_panda_reaches_each_position_deepworlds_commands(panda):
         ideal.close()
     assert max(lags) < 5e-4, max(lags)  # rad, after the runner's wait
     assert max(errors) < 1e-3, max(errors)  # m
+
+
+FAKE_AGENT = '''
+import numpy as np
+import torch as T
+
+
+class DDPGAgent:
+    """A stand-in for deepworlds' agent: it draws from both generators and learns."""
+
+    def __init__(self, **kwargs):
+        self.device = T.device('cuda:0' if T.cuda.is_available() else 'cuda:1')
+        self.weights = T.nn.Linear(10, 7)
+        self.memory = []
+
+    def choose_action(self, state):
+        with T.no_grad():
+            mu = T.tanh(self.weights(T.tensor(state, dtype=T.float32)))
+        return (mu + T.randn(7) * 0.3).numpy() + np.random.normal(0, 0.1, 7)
+
+    def remember(self, state, action, reward, new_state, done):
+        self.memory.append((state, action, reward))
+
+    def learn(self):
+        picks = np.random.randint(0, len(self.memory), 8)
+        loss = sum(-self.memory[i][2] * self.weights.weight.sum() for i in picks)
+        loss.backward()
+        with T.no_grad():
+            self.weights.weight -= 1e-4 * self.weights.weight.grad
+        self.weights.weight.grad = None
+'''
+
+
+def test_a_resumed_ideal_arm_run_scores_as_one_never_stopped(tmp_path):
+    """panda_ideal_arm.py --checkpoint: 2 episodes, then a resume to 4, give the same four
+    scores as 4 episodes in one go (the agent, its memory and both generators are saved)."""
+    from panda_ideal_arm import EXAMPLE, run
+
+    deepworlds = tmp_path / "dw"
+    (deepworlds / EXAMPLE / "agent").mkdir(parents=True)
+    (deepworlds / EXAMPLE / "agent" / "ddpg.py").write_text(FAKE_AGENT)
+    whole = run(deepworlds, seed=3, episodes=4, self_collision=False)
+    checkpoint = tmp_path / "run.pt"
+    first = run(deepworlds, seed=3, episodes=2, self_collision=False, checkpoint=checkpoint)
+    assert checkpoint.exists() and first == whole[:2]
+    resumed = run(deepworlds, seed=99, episodes=4, self_collision=False, checkpoint=checkpoint)
+    assert resumed == whole
+    assert len(set(whole)) == 4  # the episodes differ: the draws matter

@@ -12,12 +12,17 @@ otherwise than it is told. PyBullet here only computes the end effector's positi
 (`panda_grasptarget` of pybullet_data's Panda, the point the world file names
 `endEffector`). `--self-collision` refuses a commanded pose whose links overlap, or that
 touches the floor, as a Webots arm with `selfCollision TRUE` would stop short of it.
+
+`--checkpoint FILE` saves the run (agent, replay memory, noise, both generators, scores)
+every `--checkpoint-every` episodes and at the end, and resumes from FILE if it exists: a
+resumed run scores exactly as one that was never stopped.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib.util
+import os
 import sys
 import warnings
 from pathlib import Path
@@ -48,6 +53,7 @@ def load_agent_class(deepworlds: Path):
     spec = importlib.util.spec_from_loader("deepworlds_ddpg", loader=None)
     module = importlib.util.module_from_spec(spec)
     exec(compile(src, str(deepworlds / EXAMPLE / "agent" / "ddpg.py"), "exec"), module.__dict__)
+    sys.modules[spec.name] = module  # so that a checkpoint's agent unpickles
     return module.DDPGAgent
 
 
@@ -98,41 +104,69 @@ def reward(distance: float) -> float:
     return -distance + bonus
 
 
+def save(path: Path, agent, scores: list[float]) -> None:
+    """The run after its last episode, written whole or not at all."""
+    tmp = path.with_name(path.name + ".tmp")
+    torch.save({"agent": agent, "scores": scores, "numpy": np.random.get_state(),
+                "torch": torch.get_rng_state()}, tmp)
+    os.replace(tmp, path)
+
+
 def run(deepworlds: Path, seed: int, episodes: int, self_collision: bool,
-        seed_torch: bool = True) -> list[float]:
-    np.random.seed(seed)
-    if seed_torch:  # else torch's own default seed, as in an unseeded run of the runner
-        torch.manual_seed(seed)
+        seed_torch: bool = True, checkpoint: Path | None = None,
+        checkpoint_every: int = 500) -> list[float]:
     agent_class = load_agent_class(deepworlds)
     arm = IdealArm(self_collision)
-    np.random.randint(1, 10, 1)  # PandaRobotSupervisor() picks a first target
-    agent = agent_class(alpha=0.000025, beta=0.00025, input_dims=[10], tau=0.001, batch_size=64,
-                        layer1_size=400, layer2_size=400, n_actions=7, load_path="")
-    scores = []
-    for _ in range(episodes):
-        target = TARGETS[np.random.randint(1, 10, 1)[0] - 1]
-        q = np.zeros(7)
-        state = [0.0] * 10
-        state[3] = -0.0698  # its get_default_observation
-        score = 0.0
-        for step in range(STEPS):
-            action = agent.choose_action(state)
-            wanted = np.clip(q + action * SCALE, LOW, HIGH)
-            if not arm.blocked(wanted):
-                q = wanted
-            distance = float(np.linalg.norm(arm.tip_position(q) - target))
-            r, done = reward(distance), distance < 0.005
-            # its observation: the target in its arm frame (x, -z, y), then the joints
-            new_state = [target[0], -target[2], target[1], *q]
-            agent.remember(state, action, r, new_state, int(done))
-            score += r
-            if done or step == STEPS - 1:
-                agent.learn()
-                break
-            state = new_state
-        scores.append(score)
-        print(f"Episode # {len(scores) - 1} score: {score}", flush=True)
+    if checkpoint is not None and checkpoint.exists():
+        saved = torch.load(checkpoint, weights_only=False)
+        agent, scores = saved["agent"], saved["scores"]
+        np.random.set_state(saved["numpy"])
+        torch.set_rng_state(saved["torch"])
+        print(f"resumed {checkpoint} after episode {len(scores) - 1}", flush=True)
+    else:
+        np.random.seed(seed)
+        if seed_torch:  # else torch's own default seed, as in an unseeded run of the runner
+            torch.manual_seed(seed)
+        np.random.randint(1, 10, 1)  # PandaRobotSupervisor() picks a first target
+        agent = agent_class(alpha=0.000025, beta=0.00025, input_dims=[10], tau=0.001,
+                            batch_size=64, layer1_size=400, layer2_size=400, n_actions=7,
+                            load_path="")
+        scores = []
+    try:
+        while len(scores) < episodes:
+            scores.append(play_episode(agent, arm))
+            print(f"Episode # {len(scores) - 1} score: {scores[-1]}", flush=True)
+            if checkpoint is not None and (len(scores) % checkpoint_every == 0
+                                           or len(scores) == episodes):
+                save(checkpoint, agent, scores)
+    finally:
+        arm.close()
     return scores
+
+
+def play_episode(agent, arm: IdealArm) -> float:
+    """One episode of deepworlds' runner: 300 steps or the target within 5 mm."""
+    target = TARGETS[np.random.randint(1, 10, 1)[0] - 1]
+    q = np.zeros(7)
+    state = [0.0] * 10
+    state[3] = -0.0698  # its get_default_observation
+    score = 0.0
+    for step in range(STEPS):
+        action = agent.choose_action(state)
+        wanted = np.clip(q + action * SCALE, LOW, HIGH)
+        if not arm.blocked(wanted):
+            q = wanted
+        distance = float(np.linalg.norm(arm.tip_position(q) - target))
+        r, done = reward(distance), distance < 0.005
+        # its observation: the target in its arm frame (x, -z, y), then the joints
+        new_state = [target[0], -target[2], target[1], *q]
+        agent.remember(state, action, r, new_state, int(done))
+        score += r
+        if done or step == STEPS - 1:
+            agent.learn()
+            break
+        state = new_state
+    return score
 
 
 def main() -> None:
@@ -144,12 +178,18 @@ def main() -> None:
     parser.add_argument("--torch-default-seed", action="store_true",
                         help="leave torch at its default seed (the networks of every unseeded "
                              "run of deepworlds' runner); numpy still takes --seed")
+    parser.add_argument("--checkpoint", type=Path, default=None,
+                        help="save the run here, and resume from it if it exists")
+    parser.add_argument("--checkpoint-every", type=int, default=500, metavar="EPISODES")
     args = parser.parse_args()
+    if args.checkpoint_every < 1:
+        parser.error(f"--checkpoint-every must be at least 1, not {args.checkpoint_every}")
     if not (args.deepworlds / EXAMPLE / "agent" / "ddpg.py").is_file():
         sys.exit(f"panda_ideal_arm: {args.deepworlds} has no {EXAMPLE}/agent/ddpg.py")
     warnings.filterwarnings("ignore", category=UserWarning)
     scores = np.array(run(args.deepworlds, args.seed, args.episodes, args.self_collision,
-                          seed_torch=not args.torch_default_seed))
+                          seed_torch=not args.torch_default_seed, checkpoint=args.checkpoint,
+                          checkpoint_every=args.checkpoint_every))
     print(f"seed {args.seed}: {len(scores)} episodes, mean {scores.mean():.1f}, "
           f"first 100 {scores[:100].mean():.1f}, last 100 {scores[-100:].mean():.1f}")
 
