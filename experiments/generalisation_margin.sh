@@ -4,19 +4,20 @@
 # map_nav_mixed_margin, whose e-puck's route keeps 5 cm off what it has mapped
 # (EpuckMarginMappingController), then the same benchmark (suite v1, 20 episodes a case).
 # RECIPE, NAME and SEEDS run a variant the same way: "A step that costs more" is
-# RECIPE=tuned+map+hurry NAME=hurry SEEDS=1.
+# RECIPE=tuned+map+hurry NAME=hurry SEEDS=1; the ToF's is WORLD=map_nav_mixed_tof NAME=tof.
 # Run from a snapshot worktree: git worktree add --detach /tmp/zb-snap HEAD.
 set -euo pipefail
 OUT=${OUT:-runs/generalisation}
 EPISODES=${EPISODES:-20}
 RECIPE=${RECIPE:-tuned+map}
+WORLD=${WORLD:-map_nav_mixed_margin}
 NAME=${NAME:-margin}
 SEEDS=${SEEDS:-0 1}
 ZB=${ZB:-.venv/bin/zenbots}
 PY=${PY:-.venv/bin/python}
 mkdir -p "$OUT"
 for s in $SEEDS; do
-  timeout -s INT 3600 $ZB train --world map_nav_mixed_margin --recipe "$RECIPE" \
+  timeout -s INT 3600 $ZB train --world "$WORLD" --recipe "$RECIPE" \
     --scheme single-process --steps 400000 --seed $s --eval-every 20000 --eval-episodes 20 \
     --curriculum easy,medium,hard --out "$OUT/$NAME-s$s" --quiet &
 done

@@ -155,3 +155,55 @@ def test_both_schemes_give_the_same_episode():
             env.close()
     (a, pose_a, route_a), (b, pose_b, route_b) = runs
     assert np.array_equal(a, b) and pose_a == pose_b and route_a == route_b
+
+
+def test_the_tof_reads_the_distance_ahead_in_millimetres():
+    """map_nav_mixed_tof's e-puck2 time-of-flight sensor: one reading ahead in mm, within
+    its 3 % noise (4 sigma here) of the true distance."""
+    env = make("wall_gap", "hard", world="map_nav_mixed_tof")
+    try:
+        env.reset(seed=9)
+        readings, truths = [], []
+        for _ in range(10):
+            env.step(np.array([1.0, 0.0], np.float32))
+            readings.append(env.unwrapped.controller.tof.getValue() / 1000)
+            robot = next(iter(env.unwrapped.simulator.robots.values()))
+            truths.append(robot.ray_distances()["tof"])
+        assert 0.1 < truths[0] < 1.0  # the wall is ahead, beyond the IR's 7 cm
+        for got, true in zip(readings, truths, strict=True):
+            assert abs(got - true) < 4 * 0.03 * true
+        assert len(set(readings)) == len(readings)  # noisy, as the real sensor is
+    finally:
+        env.close()
+
+
+def test_the_tof_maps_the_wall_ahead_long_before_the_ir_can():
+    """On the same episode, after one step the ToF world's map holds the wall ahead
+    (~0.4 m away) and its route bends round it; the IR-only margin world's map is
+    empty."""
+    def first_step(world):
+        env = make("wall_gap", "hard", world=world)
+        try:
+            env.reset(seed=9)
+            env.step(np.array([1.0, 0.0], np.float32))
+            mapper = env.unwrapped.controller.mapper
+            grid = mapper.grid
+            _, cols = np.nonzero(grid.log_odds > 0)
+            return [float(grid.origin[0] + (c + 0.5) * grid.resolution) for c in cols]
+        finally:
+            env.close()
+
+    assert first_step("map_nav_mixed_margin") == []
+    seen = first_step("map_nav_mixed_tof")
+    assert seen and all(0.3 < x < 0.5 for x in seen)  # ahead, along the start frame's x
+
+
+def test_the_tof_controller_names_the_missing_sensor():
+    import dataclasses
+
+    world = load_world("map_nav_mixed_margin")
+    robot = dataclasses.replace(world.robots[0], controller=(
+        "robot_controller.controllers.epuck_mapping:EpuckTofMappingController"))
+    with pytest.raises(LookupError, match="no 'tof' distance sensor"):
+        gym.make("zenbots/EpuckMapping-v0", world=dataclasses.replace(world, robots=(robot,)),
+                 scheme="single-process")

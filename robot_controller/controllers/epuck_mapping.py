@@ -34,6 +34,8 @@ from worlds.epuck import EPUCK, IR_RANGE, IR_SENSORS, ir_distance
 
 HIT_M = 0.06  # m: an IR reading nearer than this marks an obstacle (7 cm is its floor)
 MAP_SIZE = 2.0  # m: the map, centred on the start (the bundled arenas are 1 m a side)
+# The e-puck2's time-of-flight sensor (ST VL53L0X): one reading ahead, in mm, to 2 m
+TOF_NAME, TOF_MAX_MM, TOF_X = "tof", 2000.0, 0.035  # TOF_X: m ahead of the robot's centre
 
 
 def ir_beams(distances) -> tuple[np.ndarray, np.ndarray, float]:
@@ -87,11 +89,16 @@ class EpuckMappingController(GoalCommand, EpuckNavigationController):
             self.mapper.move(enc[0] - self._enc[0], enc[1] - self._enc[1], self._turn(yaw))
         self._yaw = yaw
         self._last_time, self._enc = self.robot.getTime(), enc
-        ranges, angles, max_range = ir_beams(ir_distance(ir))
-        self.mapper.sense(np.minimum(ranges, max_range), angles, max_range)
+        self.map_readings(ir)
         x, y, th = self.mapper.pose
         d, (wx, wy) = (NO_WAY_M, (x, y)) if self.goal is None else self.mapper.route(self.goal)
         return [*ir, float(x), float(y), float(th), float(d), float(wx), float(wy)]
+
+    def map_readings(self, ir: list[float]) -> None:
+        """Fold this step's range readings, taken from the pose just reckoned, into the
+        map: the IR's here."""
+        ranges, angles, max_range = ir_beams(ir_distance(ir))
+        self.mapper.sense(np.minimum(ranges, max_range), angles, max_range)
 
     def _turn(self, yaw: float) -> float | None:
         """The heading's change over the step (None: the wheels' own)."""
@@ -108,6 +115,34 @@ class EpuckMarginMappingController(EpuckMappingController):
     of a gap, round a corner with room (world ``map_nav_mixed_margin``)."""
 
     route_margin = 0.05
+
+
+class EpuckTofMappingController(EpuckMarginMappingController):
+    """:class:`EpuckMarginMappingController` that also maps with the e-puck2's
+    time-of-flight sensor: a ``tof`` distance sensor looking ahead, read in mm up to 2 m
+    (world ``map_nav_mixed_tof``). A wall ahead enters the map, and the route bends round
+    it, up to 2 m away instead of at the IR's 7 cm. The message is unchanged: the policy
+    sees the ToF only through the route."""
+
+    def __init__(self):
+        super().__init__()
+        if TOF_NAME not in self.robot.getDeviceNames():
+            raise LookupError(f"{type(self).__name__}: the robot has no {TOF_NAME!r} "
+                              "distance sensor; declare one as map_nav_mixed_tof does")
+        self.tof = self.robot.getDevice(TOF_NAME)
+        if self.tof.getMaxValue() != TOF_MAX_MM:
+            raise ValueError(f"{type(self).__name__}: {TOF_NAME!r} reads up to "
+                             f"{self.tof.getMaxValue()}; expected millimetres to "
+                             f"{TOF_MAX_MM:g} (lookup [[0, 0, n], [2.0, 2000, n]])")
+        self.tof.enable(self.timestep)
+
+    def map_readings(self, ir: list[float]) -> None:
+        super().map_readings(ir)
+        mm = self.tof.getValue()
+        if math.isfinite(mm):
+            reach = TOF_X + TOF_MAX_MM / 1000.0
+            hit = TOF_X + mm / 1000.0 if mm < 0.99 * TOF_MAX_MM else reach
+            self.mapper.sense([hit], [0.0], reach)
 
 
 if __name__ == "__main__":
