@@ -28,11 +28,13 @@ def grown(cells: np.ndarray, k: int) -> np.ndarray:
     """``cells`` grown by a disc of ``k`` cells (the map's edges wrap)."""
     if k == 0:
         return cells
+    h, w = cells.shape
+    padded = np.pad(cells, k, mode="wrap")  # a shifted window of it is np.roll's result
     out = cells.copy()
     for dr in range(-k, k + 1):
         for dc in range(-k, k + 1):
             if dr * dr + dc * dc <= k * k:
-                out |= np.roll(np.roll(cells, dr, 0), dc, 1)
+                out |= padded[k - dr:k - dr + h, k - dc:k - dc + w]
     return out
 
 

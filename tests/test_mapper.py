@@ -199,3 +199,23 @@ def test_a_wall_behind_the_robot_within_the_margin_replans_its_costs():
     cost = margin_cost(m._wall, 0.025, 0.075)
     full = distance_at(wavefront(src, 0.025, m._wall, cell_cost=cost), m.grid, (0.0, 0.0))
     assert d == pytest.approx(full) and d > before + 0.005 and m.replans == 2
+
+
+def test_grown_is_the_union_of_the_cells_shifted_over_a_disc():
+    """``slam.geodesic.grown`` against its definition: the OR of ``cells`` rolled by every
+    offset within the disc (the map's edges wrap), on random grids of any size."""
+    from slam.geodesic import grown
+
+    def rolled(cells, k):
+        out = cells.copy()
+        for dr in range(-k, k + 1):
+            for dc in range(-k, k + 1):
+                if dr * dr + dc * dc <= k * k:
+                    out |= np.roll(np.roll(cells, dr, 0), dc, 1)
+        return out
+
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        shape, k = tuple(rng.integers(1, 60, 2)), int(rng.integers(0, 6))
+        cells = rng.random(shape) < rng.uniform(0.0, 0.1)
+        assert np.array_equal(grown(cells, k), rolled(cells, k))
