@@ -2,10 +2,11 @@
 the route replanned lazily) against zenbots/EpuckNavigation-v0 on the same layouts, side
 by side in one run, driven by the same steering rule (towards the observed bearing).
 
-    .venv/bin/python bench/route_mapper.py [--episodes 6] [--steps 300]
+    .venv/bin/python bench/route_mapper.py [--episodes 6] [--steps 300] [--world W ...]
 
-Prints per family: ms per env step of each env, their ratio, and the mapper's replans
-per 100 steps.
+Prints per family and mapping world (default ``map_nav_mixed``; ``map_nav_mixed_margin``
+and ``map_nav_mixed_tof`` are its variants): ms per env step of each env, their ratio,
+and the mapper's replans per 100 steps.
 """
 
 from __future__ import annotations
@@ -67,18 +68,23 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=summary(__doc__))
     p.add_argument("--episodes", type=int, default=6)
     p.add_argument("--steps", type=int, default=300)
+    p.add_argument("--world", nargs="+", default=["map_nav_mixed"],
+                   help="the mapping worlds whose robot stack maps (each beside the plain env)")
     a = p.parse_args(argv)
-    own = load_world("map_nav_mixed")
+    owns = {w: load_world(w) for w in a.world}
     for family in FAMILIES:
         plain = family_world(family, "medium")
-        mapped = dataclasses.replace(on_case(plain, own), name=f"{family} (mapping)")
-        m = timed("zenbots/EpuckMapping-v0", mapped, family, a.episodes, a.steps)
-        b = timed("zenbots/EpuckNavigation-v0", plain, family, a.episodes, a.steps)
-        print(json.dumps({"family": family, "mapping_ms": round(m["ms_per_step"], 3),
-                          "plain_ms": round(b["ms_per_step"], 3),
-                          "mapping_over_plain": round(m["ms_per_step"] / b["ms_per_step"], 2),
-                          "replans_per_100_steps": round(m["replans_per_100"], 1),
-                          "steps": m["steps"]}), flush=True)
+        for name, own in owns.items():
+            mapped = dataclasses.replace(on_case(plain, own), name=f"{family} ({name})")
+            m = timed("zenbots/EpuckMapping-v0", mapped, family, a.episodes, a.steps)
+            b = timed("zenbots/EpuckNavigation-v0", plain, family, a.episodes, a.steps)
+            print(json.dumps({"family": family, "world": name,
+                              "mapping_ms": round(m["ms_per_step"], 3),
+                              "plain_ms": round(b["ms_per_step"], 3),
+                              "mapping_over_plain": round(m["ms_per_step"] / b["ms_per_step"],
+                                                         2),
+                              "replans_per_100_steps": round(m["replans_per_100"], 1),
+                              "steps": m["steps"]}), flush=True)
     return 0
 
 
