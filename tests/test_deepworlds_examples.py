@@ -119,7 +119,8 @@ class DDPGAgent:
 
 def test_a_resumed_ideal_arm_run_scores_as_one_never_stopped(tmp_path):
     """panda_ideal_arm.py --checkpoint: 2 episodes, then a resume to 4, give the same four
-    scores as 4 episodes in one go (the agent, its memory and both generators are saved)."""
+    scores as 4 episodes in one go (the agent, its memory and both generators are saved);
+    a resume with other settings is refused by name."""
     from panda_ideal_arm import EXAMPLE, run
 
     deepworlds = tmp_path / "dw"
@@ -129,6 +130,8 @@ def test_a_resumed_ideal_arm_run_scores_as_one_never_stopped(tmp_path):
     checkpoint = tmp_path / "run.pt"
     first = run(deepworlds, seed=3, episodes=2, self_collision=False, checkpoint=checkpoint)
     assert checkpoint.exists() and first == whole[:2]
-    resumed = run(deepworlds, seed=99, episodes=4, self_collision=False, checkpoint=checkpoint)
+    resumed = run(deepworlds, seed=3, episodes=4, self_collision=False, checkpoint=checkpoint)
     assert resumed == whole
     assert len(set(whole)) == 4  # the episodes differ: the draws matter
+    with pytest.raises(ValueError, match="'seed': 3.*not.*'seed': 4"):
+        run(deepworlds, seed=4, episodes=6, self_collision=False, checkpoint=checkpoint)

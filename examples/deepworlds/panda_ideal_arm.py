@@ -104,21 +104,27 @@ def reward(distance: float) -> float:
     return -distance + bonus
 
 
-def save(path: Path, agent, scores: list[float]) -> None:
+def save(path: Path, agent, scores: list[float], settings: dict) -> None:
     """The run after its last episode, written whole or not at all."""
     tmp = path.with_name(path.name + ".tmp")
     torch.save({"agent": agent, "scores": scores, "numpy": np.random.get_state(),
-                "torch": torch.get_rng_state()}, tmp)
+                "torch": torch.get_rng_state(), "settings": settings}, tmp)
     os.replace(tmp, path)
 
 
 def run(deepworlds: Path, seed: int, episodes: int, self_collision: bool,
         seed_torch: bool = True, checkpoint: Path | None = None,
         checkpoint_every: int = 500) -> list[float]:
+    settings = {"seed": seed, "self_collision": self_collision, "seed_torch": seed_torch}
     agent_class = load_agent_class(deepworlds)
-    arm = IdealArm(self_collision)
     if checkpoint is not None and checkpoint.exists():
         saved = torch.load(checkpoint, weights_only=False)
+        if saved.get("settings", settings) != settings:  # (the first runs saved none)
+            raise ValueError(f"{checkpoint} is a run with {saved['settings']}, not "
+                             f"{settings}: resume it with its own settings, or start anew "
+                             "with another --checkpoint file")
+    arm = IdealArm(self_collision)
+    if checkpoint is not None and checkpoint.exists():
         agent, scores = saved["agent"], saved["scores"]
         np.random.set_state(saved["numpy"])
         torch.set_rng_state(saved["torch"])
@@ -138,7 +144,7 @@ def run(deepworlds: Path, seed: int, episodes: int, self_collision: bool,
             print(f"Episode # {len(scores) - 1} score: {scores[-1]}", flush=True)
             if checkpoint is not None and (len(scores) % checkpoint_every == 0
                                            or len(scores) == episodes):
-                save(checkpoint, agent, scores)
+                save(checkpoint, agent, scores, settings)
     finally:
         arm.close()
     return scores
