@@ -117,14 +117,14 @@ def run(deepworlds: Path, seed: int, episodes: int, self_collision: bool,
         checkpoint_every: int = 500) -> list[float]:
     settings = {"seed": seed, "self_collision": self_collision, "seed_torch": seed_torch}
     agent_class = load_agent_class(deepworlds)
-    if checkpoint is not None and checkpoint.exists():
-        saved = torch.load(checkpoint, weights_only=False)
-        if saved.get("settings", settings) != settings:  # (the first runs saved none)
-            raise ValueError(f"{checkpoint} is a run with {saved['settings']}, not "
-                             f"{settings}: resume it with its own settings, or start anew "
-                             "with another --checkpoint file")
+    saved = (torch.load(checkpoint, weights_only=False)
+             if checkpoint is not None and checkpoint.exists() else None)
+    if saved is not None and saved.get("settings", settings) != settings:  # (old: none)
+        raise ValueError(f"{checkpoint} is a run with {saved['settings']}, not {settings}: "
+                         "resume it with its own settings, or start anew with another "
+                         "--checkpoint file")
     arm = IdealArm(self_collision)
-    if checkpoint is not None and checkpoint.exists():
+    if saved is not None:
         agent, scores = saved["agent"], saved["scores"]
         np.random.set_state(saved["numpy"])
         torch.set_rng_state(saved["torch"])
@@ -193,9 +193,13 @@ def main() -> None:
     if not (args.deepworlds / EXAMPLE / "agent" / "ddpg.py").is_file():
         sys.exit(f"panda_ideal_arm: {args.deepworlds} has no {EXAMPLE}/agent/ddpg.py")
     warnings.filterwarnings("ignore", category=UserWarning)
-    scores = np.array(run(args.deepworlds, args.seed, args.episodes, args.self_collision,
-                          seed_torch=not args.torch_default_seed, checkpoint=args.checkpoint,
-                          checkpoint_every=args.checkpoint_every))
+    try:
+        scores = np.array(run(args.deepworlds, args.seed, args.episodes, args.self_collision,
+                              seed_torch=not args.torch_default_seed,
+                              checkpoint=args.checkpoint,
+                              checkpoint_every=args.checkpoint_every))
+    except ValueError as e:  # a checkpoint of another run's settings
+        sys.exit(f"panda_ideal_arm: {e}")
     print(f"seed {args.seed}: {len(scores)} episodes, mean {scores.mean():.1f}, "
           f"first 100 {scores[:100].mean():.1f}, last 100 {scores[-100:].mean():.1f}")
 
