@@ -135,3 +135,23 @@ def test_a_resumed_ideal_arm_run_scores_as_one_never_stopped(tmp_path):
     assert len(set(whole)) == 4  # the episodes differ: the draws matter
     with pytest.raises(ValueError, match="'seed': 3.*not.*'seed': 4"):
         run(deepworlds, seed=4, episodes=6, self_collision=False, checkpoint=checkpoint)
+
+
+def test_v2_curve_counts_each_window_across_difficulties():
+    """v2_curve.py's windows: the trainer's counters are cumulative over its whole run, so
+    a window's figure is the rise within it, across a difficulty's edge too, and the last
+    window ends with the log."""
+    from v2_curve import windows
+
+    def at(step, diff, ended, reached):
+        return (step, diff, {"ended": ended, "reached": reached, "collisions": ended - reached,
+                             "timeouts": 0})
+
+    log = [at(2048, "diff_0", 1, 1), at(4096, "diff_0", 3, 2), at(6144, "diff_1", 7, 6),
+           at(8192, "diff_1", 8, 6), at(9000, "diff_1", 12, 10)]
+    rows = windows(log, 4096)
+    assert list(rows) == [4096, 8192, 12288]
+    assert [(r["difficulty"], r["ended"], r["reached"], r["collisions"]) for r in rows.values()] \
+        == [("diff_0", 3, 2, 1), ("diff_1", 5, 4, 1), ("diff_1", 4, 4, 0)]
+    assert rows[12288]["last_step"] == 9000
+    assert windows([], 4096) == {}
