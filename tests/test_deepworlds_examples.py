@@ -155,3 +155,19 @@ def test_v2_curve_counts_each_window_across_difficulties():
         == [("diff_0", 3, 2, 1), ("diff_1", 5, 4, 1), ("diff_1", 4, 4, 0)]
     assert rows[12288]["last_step"] == 9000
     assert windows([], 4096) == {}
+
+
+def test_find_and_avoid_v2_sed_sends_the_envs_own_methods_through_unwrapped(tmp_path):
+    """find_and_avoid_v2.sed: what deepworlds' trainer reads of its env through SB3's
+    wrappers (gymnasium 1.x no longer forwards it) goes through `env.unwrapped`, the end
+    of a difficulty's calls included; gymnasium's own reset and step stay as they are."""
+    src = tmp_path / "trainer.py"
+    src.write_text("env.set_difficulty(d)\nself.env.clear_smoothness_list()\n"
+                   "self.env.clear_min_dist_reached_list()\nn = env.reset_count\n"
+                   "obs = env.reset()\nenv.step(a)\nmy_env.reset_count\n")
+    script = (EXAMPLES / "find_and_avoid_v2.sed").read_text()
+    subprocess.run(["sed", "-i", "-E", "-e", script, str(src)], check=True, timeout=30)
+    assert src.read_text().splitlines() == [
+        "env.unwrapped.set_difficulty(d)", "self.env.unwrapped.clear_smoothness_list()",
+        "self.env.unwrapped.clear_min_dist_reached_list()", "n = env.unwrapped.reset_count",
+        "obs = env.reset()", "env.step(a)", "my_env.reset_count"]
