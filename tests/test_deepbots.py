@@ -354,3 +354,49 @@ def test_gymnasium_api_lets_today_s_sb3_train_a_deepbots_env(monkeypatch):
         PPO("MlpPolicy", env, n_steps=64, batch_size=32, n_epochs=1, seed=0).learn(128)
     finally:
         env.close()
+
+
+def test_deepbots_runs_repeat_as_webots_runs_do():
+    """Webots seeds its random streams with WorldInfo.randomSeed (0 by default), so a
+    deepbots program that seeds its own generators repeats its run; so does it here. The
+    world's sensor noise and randomised start are the same in two runs without a seed, and
+    differ with ``seed=None`` (Webots' randomSeed -1)."""
+    from zenbots.deepbots.supervisor import RobotSupervisorEnv
+
+    class Epuck(RobotSupervisorEnv):
+        def __init__(self, **kw):
+            super().__init__(world="nav_all_random", **kw)
+            self.observation_space, self.action_space = 9, 2
+            self.ps = [self.getDevice(f"ps{i}") for i in range(8)]
+            for p in self.ps:
+                p.enable(self.timestep)
+            self.wheels = [self.getDevice(f"{s} wheel motor") for s in ("left", "right")]
+
+        def get_observations(self):
+            return [p.getValue() for p in self.ps] + [self.getSelf().getPosition()[0]]
+
+        def get_reward(self, action):
+            return 0.0
+
+        def is_done(self):
+            return False
+
+        def get_info(self):
+            return None
+
+        def apply_action(self, action):
+            for w, v in zip(self.wheels, action, strict=True):
+                w.setPosition(float("inf"))
+                w.setVelocity(v)
+
+    def run(**kw):
+        env = Epuck(**kw)
+        try:
+            return [env.reset()] + [env.step([3.0, 2.0])[0] for _ in range(20)]
+        finally:
+            env.close()
+
+    first = run()
+    assert first == run()
+    assert len({tuple(x) for x in first}) > 1  # the robot moved and its readings changed
+    assert run(seed=None) != run(seed=None)

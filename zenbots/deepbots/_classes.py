@@ -21,6 +21,11 @@ until read, and nothing ever waits for a packet. So a supervisor may step before
 robots run deepbots' loop (``step``, ``handle_receiver``, ``handle_emitter``). The delay
 is Webots': a packet sent during step *t* is read after step *t + 1*.
 
+Randomness is Webots': without ``seed=``, the world's random streams (sensor noise, the
+layouts it randomises) start from Webots' default ``WorldInfo.randomSeed`` of 0, so a
+program that seeds its own generators repeats its run exactly, as on Webots. zenbots'
+native envs keep gymnasium's convention (unseeded until ``reset(seed=...)``).
+
 What zenbots does better stays: nothing of an old episode is read after a reset, and the
 simulation ending returns instead of calling ``exit()``.
 """
@@ -59,6 +64,9 @@ class _Simulation:
                 return getattr(owner, name)
         raise AttributeError(f"supervisor.{name}: zenbots has no such Webots supervisor call; "
                              "see the migration guide (docs/deepbots.md) for what exists")
+
+
+WEBOTS_RANDOM_SEED = 0  # WorldInfo.randomSeed's default: Webots' runs repeat
 
 
 class _DeepbotsFace(_Timestep):
@@ -150,6 +158,7 @@ class DeepbotsSupervisorEnv(_DeepbotsFace, Supervisor, _NativeEnv):
 
     def __init__(self, timestep: int | None = None, *, time_step: int | None = None,
                  world=None, **kw):
+        kw.setdefault("seed", WEBOTS_RANDOM_SEED)
         _NativeEnv.__init__(self, world, timestep=timestep or time_step, **kw)
         self._init_face()
 
@@ -168,6 +177,7 @@ class EmitterReceiverSupervisorEnv(_DeepbotsFace, Supervisor, _NativeSupER):
                  timestep: int | None = None, *, time_step: int | None = None, world=None,
                  **kw):
         kw.setdefault("stepping", "webots")
+        kw.setdefault("seed", WEBOTS_RANDOM_SEED)
         _NativeSupER.__init__(self, world, emitter_name, receiver_name, timestep or time_step,
                               **kw)
         self._init_face()
@@ -211,6 +221,7 @@ class RobotSupervisorEnv(_DeepbotsFace, Supervisor, _NativeRobotSup):
 
     def __init__(self, timestep: int | None = None, *, time_step: int | None = None,
                  world=None, **kw):
+        kw.setdefault("seed", WEBOTS_RANDOM_SEED)
         _NativeRobotSup.__init__(self, world, timestep or time_step, **kw)
         self._init_face()
 
