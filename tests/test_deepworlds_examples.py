@@ -121,7 +121,7 @@ def test_a_resumed_ideal_arm_run_scores_as_one_never_stopped(tmp_path):
     """panda_ideal_arm.py --checkpoint: 2 episodes, then a resume to 4, give the same four
     scores as 4 episodes in one go (the agent, its memory and both generators are saved);
     a resume with other settings is refused by name."""
-    from panda_ideal_arm import EXAMPLE, run
+    from panda_ideal_arm import EXAMPLE, SettingsMismatchError, run
 
     deepworlds = tmp_path / "dw"
     (deepworlds / EXAMPLE / "agent").mkdir(parents=True)
@@ -133,7 +133,7 @@ def test_a_resumed_ideal_arm_run_scores_as_one_never_stopped(tmp_path):
     resumed = run(deepworlds, seed=3, episodes=4, self_collision=False, checkpoint=checkpoint)
     assert resumed == whole
     assert len(set(whole)) == 4  # the episodes differ: the draws matter
-    with pytest.raises(ValueError, match="'seed': 3.*not.*'seed': 4"):
+    with pytest.raises(SettingsMismatchError, match="'seed': 3.*not.*'seed': 4"):
         run(deepworlds, seed=4, episodes=6, self_collision=False, checkpoint=checkpoint)
 
 

@@ -104,6 +104,10 @@ def reward(distance: float) -> float:
     return -distance + bonus
 
 
+class SettingsMismatchError(ValueError):
+    """A checkpoint of a run with other settings than the ones asked for."""
+
+
 def save(path: Path, agent, scores: list[float], settings: dict) -> None:
     """The run after its last episode, written whole or not at all."""
     tmp = path.with_name(path.name + ".tmp")
@@ -120,9 +124,9 @@ def run(deepworlds: Path, seed: int, episodes: int, self_collision: bool,
     saved = (torch.load(checkpoint, weights_only=False)
              if checkpoint is not None and checkpoint.exists() else None)
     if saved is not None and saved.get("settings", settings) != settings:  # (old: none)
-        raise ValueError(f"{checkpoint} is a run with {saved['settings']}, not {settings}: "
-                         "resume it with its own settings, or start anew with another "
-                         "--checkpoint file")
+        raise SettingsMismatchError(
+            f"{checkpoint} is a run with {saved['settings']}, not {settings}: resume it "
+            "with its own settings, or start anew with another --checkpoint file")
     arm = IdealArm(self_collision)
     if saved is not None:
         agent, scores = saved["agent"], saved["scores"]
@@ -198,7 +202,7 @@ def main() -> None:
                               seed_torch=not args.torch_default_seed,
                               checkpoint=args.checkpoint,
                               checkpoint_every=args.checkpoint_every))
-    except ValueError as e:  # a checkpoint of another run's settings
+    except SettingsMismatchError as e:  # deepworlds' own errors keep their traceback
         sys.exit(f"panda_ideal_arm: {e}")
     print(f"seed {args.seed}: {len(scores)} episodes, mean {scores.mean():.1f}, "
           f"first 100 {scores[:100].mean():.1f}, last 100 {scores[-100:].mean():.1f}")
