@@ -160,14 +160,38 @@ def test_v2_curve_counts_each_window_across_difficulties():
 def test_find_and_avoid_v2_sed_sends_the_envs_own_methods_through_unwrapped(tmp_path):
     """find_and_avoid_v2.sed: what deepworlds' trainer reads of its env through SB3's
     wrappers (gymnasium 1.x no longer forwards it) goes through `env.unwrapped`, the end
-    of a difficulty's calls included; gymnasium's own reset and step stay as they are."""
+    of a difficulty's calls included; its test loop's gym 0.21 reset and four-tuple step
+    become gymnasium's, and other calls of reset and step stay as they are."""
     src = tmp_path / "trainer.py"
     src.write_text("env.set_difficulty(d)\nself.env.clear_smoothness_list()\n"
                    "self.env.clear_min_dist_reached_list()\nn = env.reset_count\n"
-                   "obs = env.reset()\nenv.step(a)\nmy_env.reset_count\n")
+                   "env.step(a)\nmy_env.reset_count\nobs, info = env.reset(seed=1)\n"
+                   "    obs = env.reset()\n"
+                   "        obs, rewards, done, info = env.step(action)\n")
     script = (EXAMPLES / "find_and_avoid_v2.sed").read_text()
     subprocess.run(["sed", "-i", "-E", "-e", script, str(src)], check=True, timeout=30)
     assert src.read_text().splitlines() == [
         "env.unwrapped.set_difficulty(d)", "self.env.unwrapped.clear_smoothness_list()",
         "self.env.unwrapped.clear_min_dist_reached_list()", "n = env.unwrapped.reset_count",
-        "obs = env.reset()", "env.step(a)", "my_env.reset_count"]
+        "env.step(a)", "my_env.reset_count", "obs, info = env.reset(seed=1)",
+        "    obs, _ = env.reset()",
+        "        obs, rewards, terminated, truncated, info = env.step(action)",
+        "        done = terminated or truncated"]
+
+
+def test_summarize_reads_a_runners_scores_in_blocks(tmp_path):
+    """summarize.py: the scores a runner prints, by block of 50 and of 500 (the last block
+    ends with the log), the first and last 100, and the tracebacks it printed."""
+    from summarize import summary
+
+    scores = [float(i % 7) - (i // 500) * 10 for i in range(1200)]
+    lines = [f"===episode_count: {i} ===\nEpisode # {i} score: {x!r}"
+             for i, x in enumerate(scores)]
+    (tmp_path / "log.txt").write_text("\n".join(lines + ["Traceback (most recent call last):"]))
+    out = summary(tmp_path)
+    assert out["episodes"] == 1200 and out["tracebacks"] == 1
+    assert out["by_500"] == [round(float(np.mean(scores[i:i + 500])), 3)
+                             for i in (0, 500, 1000)]
+    assert len(out["by_50"]) == 24 and out["by_50"][-1] == round(float(np.mean(scores[-50:])), 3)
+    assert out["first_100"] == round(float(np.mean(scores[:100])), 3)
+    assert out["last_100"] == round(float(np.mean(scores[-100:])), 3)

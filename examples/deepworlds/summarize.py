@@ -4,8 +4,9 @@
 
 For each run folder (examples/deepworlds/run.sh's OUT): episodes played, mean score of the
 first and the last 100, whether the runner printed its own "solved" line and after how
-many episodes, the test episodes' mean reward, the mean of each block of 50 episodes (the
-moving average deepworlds' own plots draw), and the wall clock. Prints one JSON line per
+many episodes, the test episodes' mean reward, the mean of each block of 50 and of 500
+episodes (the moving averages deepworlds' own plots draw: 50 for most examples, 500 for the
+Panda), and the wall clock. Prints one JSON line per
 run.
 """
 
@@ -37,6 +38,7 @@ def summary(folder: Path) -> dict:
     return {"run": folder.name, "episodes": len(scores), "first_100": mean(scores[:100]),
             "last_100": mean(scores[-100:]), "solved_after": solved_at,
             "by_50": [mean(scores[i:i + 50]) for i in range(0, len(scores), 50)],
+            "by_500": [mean(scores[i:i + 500]) for i in range(0, len(scores), 500)],
             "targets_reached": sum("+ Solved +" in x for x in lines),
             "test_episodes": len(tests), "test_mean": mean(tests), "wall": wall,
             "tracebacks": sum(x.startswith("Traceback") for x in lines)}
