@@ -356,16 +356,14 @@ def test_gymnasium_api_lets_today_s_sb3_train_a_deepbots_env(monkeypatch):
         env.close()
 
 
-def test_deepbots_runs_repeat_as_webots_runs_do():
-    """Webots seeds its random streams with WorldInfo.randomSeed (0 by default), so a
-    deepbots program that seeds its own generators repeats its run; so does it here. The
-    world's sensor noise and randomised start are the same in two runs without a seed, and
-    differ with ``seed=None`` (Webots' randomSeed -1)."""
+def _noisy_epuck_run(**kw) -> list:
+    """21 observations of an e-puck with noisy IR on a randomised start, under the deepbots
+    layer (``kw`` to the env)."""
     from zenbots.deepbots.supervisor import RobotSupervisorEnv
 
     class Epuck(RobotSupervisorEnv):
-        def __init__(self, **kw):
-            super().__init__(world="nav_all_random", **kw)
+        def __init__(self, world="nav_all_random", **kw):
+            super().__init__(world=world, **kw)
             self.observation_space, self.action_space = 9, 2
             self.ps = [self.getDevice(f"ps{i}") for i in range(8)]
             for p in self.ps:
@@ -389,14 +387,62 @@ def test_deepbots_runs_repeat_as_webots_runs_do():
                 w.setPosition(float("inf"))
                 w.setVelocity(v)
 
-    def run(**kw):
-        env = Epuck(**kw)
-        try:
-            return [env.reset()] + [env.step([3.0, 2.0])[0] for _ in range(20)]
-        finally:
-            env.close()
+    env = Epuck(**kw)
+    try:
+        return [env.reset()] + [env.step([3.0, 2.0])[0] for _ in range(20)]
+    finally:
+        env.close()
 
+
+def test_deepbots_runs_repeat_as_webots_runs_do():
+    """Webots seeds its random streams with WorldInfo.randomSeed (0 by default), so a
+    deepbots program that seeds its own generators repeats its run; so does it here. The
+    world's sensor noise and randomised start are the same in two runs without a seed, and
+    differ with ``seed=None`` (Webots' randomSeed -1)."""
+    run = _noisy_epuck_run
     first = run()
     assert first == run()
     assert len({tuple(x) for x in first}) > 1  # the robot moved and its readings changed
     assert run(seed=None) != run(seed=None)
+
+
+def test_a_worlds_random_seed_is_webots_randomseed(tmp_path):
+    """``[simulation] random_seed`` is WorldInfo.randomSeed: the deepbots layer starts the
+    world's streams from it (-1: unseeded), and so does a native env given no seed; a seed
+    passed to the env still wins."""
+    import worlds
+    from supervisor_env.registration import make
+    from supervisor_env.tasks import NavigationTask
+    from worlds import WorldError
+
+    run = _noisy_epuck_run
+    text = (Path(worlds.__file__).parent / "data" / "nav_all_random.toml").read_text()
+    assert "basic_time_step_ms = 32\n" in text
+
+    def world(seed) -> str:
+        path = tmp_path / f"seed_{seed}.toml"
+        path.write_text(text.replace("basic_time_step_ms = 32\n",
+                                     f"basic_time_step_ms = 32\nrandom_seed = {seed}\n"))
+        return str(path)
+
+    seven, unseeded = world(7), world(-1)
+    assert load_world(seven).simulation.random_seed == 7
+    assert load_world("nav_all_random").simulation.random_seed is None
+    assert run(world=seven) == run(world=seven) == run(seed=7) != run()
+    assert run(world=unseeded) != run(world=unseeded)
+    assert run(world=unseeded, seed=7) == run(seed=7) == run(world=seven, seed=None)
+
+    def native(path, **kw):
+        env = make(NavigationTask, path, "single-process", **kw)
+        try:
+            return [env.reset()[0]] + [env.step(np.array([0.8, 0.3], np.float32))[0]
+                                       for _ in range(10)]
+        finally:
+            env.close()
+
+    a, b = native(seven), native(seven)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+    c, d = native("nav_all_random"), native("nav_all_random")
+    assert not all(np.array_equal(x, y) for x, y in zip(c, d, strict=True))
+    with pytest.raises(WorldError, match="random_seed.*>= -1"):
+        load_world(world(-2))

@@ -46,7 +46,8 @@ SHAPES = ("box", "cylinder")
 def _simulation(t: _Table | None) -> Simulation:
     if t is None:
         return Simulation()
-    t.check_keys(("basic_time_step_ms", "physics_step_ms", "gravity", "max_step_ms"))
+    t.check_keys(("basic_time_step_ms", "physics_step_ms", "gravity", "max_step_ms",
+                  "random_seed"))
     d = Simulation()  # the defaults live in worlds.spec only
     basic = t.integer("basic_time_step_ms", d.basic_time_step_ms, lo=1)
     phys = t.integer("physics_step_ms", d.physics_step_ms, lo=1)
@@ -59,7 +60,10 @@ def _simulation(t: _Table | None) -> Simulation:
         if longest % basic:
             t.fail("max_step_ms", f"{longest} is not a multiple of basic_time_step_ms={basic}",
                    "a multiple of the basic time step")
-    return Simulation(basic, phys, t.number("gravity", d.gravity), longest)
+    seed = None
+    if t.raw("random_seed", None) is not None:
+        seed = t.integer("random_seed", lo=-1)
+    return Simulation(basic, phys, t.number("gravity", d.gravity), longest, seed)
 
 
 def _arena(t: _Table | None) -> Arena:

@@ -34,12 +34,16 @@ class Simulator:
     """A world in its own PyBullet client (DIRECT unless ``gui=True``)."""
 
     def __init__(self, world: World, *, gui: bool = False, seed: int | None = None):
+        """``seed``: where the world's random streams start; None: the world file's
+        ``[simulation] random_seed`` if it has one (-1 there: unseeded), else unseeded."""
         self.world = world
         if gui and not os.environ.get("DISPLAY"):
             raise RuntimeError("gui=True needs a display, and DISPLAY is not set; "
                                "run headless (the default) or set DISPLAY")
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
-        self._seed(seed)
+        declared = world.simulation.random_seed  # the world file's, as Webots' randomSeed
+        self._seed(declared if seed is None and declared is not None and declared >= 0
+                   else seed)
         self.steps = 0
         self.robots: dict[str, SimRobot] = {}
         self.nodes: dict[str, Node] = {}

@@ -24,6 +24,9 @@ class Simulation:
     physics_step_ms: int = 4
     gravity: float = -9.81
     max_step_ms: int | None = None  # the longest step a robot may ask for; None: the basic
+    # Webots' WorldInfo.randomSeed: the world's random streams start from it when no seed is
+    # given; -1 leaves them unseeded; None (not in the file): the env's own default
+    random_seed: int | None = None
 
     @property
     def substeps(self) -> int:

@@ -35,6 +35,7 @@ from __future__ import annotations
 from robot_controller.webots import Supervisor
 from supervisor_env.emitter_receiver import SupervisorEmitterReceiver as _NativeSupER
 from supervisor_env.env import SupervisorEnv as _NativeEnv
+from supervisor_env.env import resolve_world
 from supervisor_env.robot_supervisor import RobotSupervisor as _NativeRobotSup
 from transport import MalformedMessageError
 from zenbots.deepbots._robots import (  # noqa: F401 - the robots, re-exported
@@ -67,6 +68,16 @@ class _Simulation:
 
 
 WEBOTS_RANDOM_SEED = 0  # WorldInfo.randomSeed's default: Webots' runs repeat
+
+
+def _webots_seed(world, kw: dict):
+    """The world, resolved, and ``kw`` with Webots' seed unless one is given: the world
+    file's ``random_seed`` (WorldInfo.randomSeed; -1 unseeded) or Webots' default 0."""
+    world = resolve_world(world)
+    declared = world.simulation.random_seed
+    kw.setdefault("seed", WEBOTS_RANDOM_SEED if declared is None
+                  else None if declared < 0 else declared)
+    return world
 
 
 class _DeepbotsFace(_Timestep):
@@ -158,7 +169,7 @@ class DeepbotsSupervisorEnv(_DeepbotsFace, Supervisor, _NativeEnv):
 
     def __init__(self, timestep: int | None = None, *, time_step: int | None = None,
                  world=None, **kw):
-        kw.setdefault("seed", WEBOTS_RANDOM_SEED)
+        world = _webots_seed(world, kw)
         _NativeEnv.__init__(self, world, timestep=timestep or time_step, **kw)
         self._init_face()
 
@@ -177,7 +188,7 @@ class EmitterReceiverSupervisorEnv(_DeepbotsFace, Supervisor, _NativeSupER):
                  timestep: int | None = None, *, time_step: int | None = None, world=None,
                  **kw):
         kw.setdefault("stepping", "webots")
-        kw.setdefault("seed", WEBOTS_RANDOM_SEED)
+        world = _webots_seed(world, kw)
         _NativeSupER.__init__(self, world, emitter_name, receiver_name, timestep or time_step,
                               **kw)
         self._init_face()
@@ -221,7 +232,7 @@ class RobotSupervisorEnv(_DeepbotsFace, Supervisor, _NativeRobotSup):
 
     def __init__(self, timestep: int | None = None, *, time_step: int | None = None,
                  world=None, **kw):
-        kw.setdefault("seed", WEBOTS_RANDOM_SEED)
+        world = _webots_seed(world, kw)
         _NativeRobotSup.__init__(self, world, timestep or time_step, **kw)
         self._init_face()
 
