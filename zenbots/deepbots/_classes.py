@@ -23,8 +23,10 @@ is Webots': a packet sent during step *t* is read after step *t + 1*.
 
 Randomness is Webots': without ``seed=``, the world's random streams (sensor noise, the
 layouts it randomises) start from Webots' default ``WorldInfo.randomSeed`` of 0, so a
-program that seeds its own generators repeats its run exactly, as on Webots. zenbots'
-native envs keep gymnasium's convention (unseeded until ``reset(seed=...)``).
+program that seeds its own generators repeats its run exactly, as on Webots. A world
+file's ``[simulation] random_seed`` is ``randomSeed`` (-1: unseeded) and takes its place,
+in zenbots' native envs too, which otherwise keep gymnasium's convention (unseeded until
+``reset(seed=...)``).
 
 What zenbots does better stays: nothing of an old episode is read after a reset, and the
 simulation ending returns instead of calling ``exit()``.
@@ -71,12 +73,11 @@ WEBOTS_RANDOM_SEED = 0  # WorldInfo.randomSeed's default: Webots' runs repeat
 
 
 def _webots_seed(world, kw: dict):
-    """The world, resolved, and ``kw`` with Webots' seed unless one is given: the world
-    file's ``random_seed`` (WorldInfo.randomSeed; -1 unseeded) or Webots' default 0."""
+    """The world, resolved, and ``kw`` with Webots' default seed unless a seed is given or
+    the world file declares its own ``random_seed`` (which the simulator then uses)."""
     world = resolve_world(world)
-    declared = world.simulation.random_seed
-    kw.setdefault("seed", WEBOTS_RANDOM_SEED if declared is None
-                  else None if declared < 0 else declared)
+    if world.simulation.random_seed is None:
+        kw.setdefault("seed", WEBOTS_RANDOM_SEED)
     return world
 
 
