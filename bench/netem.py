@@ -36,6 +36,23 @@ def _ip(*args: str) -> None:
     subprocess.run(["ip", *args], check=True, capture_output=True, text=True, timeout=30)
 
 
+def _del_netns(ns: str, timeout: float = 10.0) -> None:
+    """Delete namespace ``ns`` and check that it is gone: ``ip netns del`` can fail while
+    a process that just left it still holds its mount; then it is tried again."""
+    deadline = time.monotonic() + timeout
+    while True:
+        r = subprocess.run(["ip", "netns", "del", ns], capture_output=True, text=True,
+                           timeout=30)
+        listed = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True,
+                                timeout=30).stdout.split()
+        if ns not in listed:
+            return
+        if time.monotonic() > deadline:
+            raise RuntimeError(f"network namespace {ns} could not be deleted: "
+                               f"{r.stderr.strip() or 'ip netns del gave no reason'}")
+        time.sleep(0.2)
+
+
 def has_netem() -> bool:
     """Whether the kernel can add a netem qdisc (tried in a scratch namespace)."""
     ns = f"zbprobe{uuid.uuid4().hex[:6]}"
@@ -46,7 +63,7 @@ def has_netem() -> bool:
                             "root", "netem", "delay", "1ms"], capture_output=True, timeout=30)
         return r.returncode == 0
     finally:
-        subprocess.run(["ip", "netns", "del", ns], capture_output=True, timeout=30)
+        _del_netns(ns)
 
 
 def relay(listen: str, upstream: str, delay_ms: float) -> None:
@@ -118,7 +135,7 @@ def two_hosts(delay_ms: float, netem: bool):
         yield sup, bot, f"{net}.1", f"{net}.2"
     finally:
         for ns in made:
-            subprocess.run(["ip", "netns", "del", ns], capture_output=True, timeout=30)
+            _del_netns(ns)
 
 
 def supervise(endpoint: str | None, steps: int, credentials_out: str | None) -> dict:
