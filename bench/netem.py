@@ -37,8 +37,8 @@ def _ip(*args: str) -> None:
 
 
 def _del_netns(ns: str, timeout: float = 10.0) -> None:
-    """Delete namespace ``ns`` and check that it is gone: ``ip netns del`` can fail while
-    a process that just left it still holds its mount; then it is tried again."""
+    """Delete namespace ``ns`` and check that it is gone, trying again until ``timeout``
+    (a CI run once found a name still listed after an unchecked ``ip netns del``)."""
     deadline = time.monotonic() + timeout
     while True:
         r = subprocess.run(["ip", "netns", "del", ns], capture_output=True, text=True,
@@ -134,8 +134,14 @@ def two_hosts(delay_ms: float, netem: bool):
                                capture_output=True, timeout=30)
         yield sup, bot, f"{net}.1", f"{net}.2"
     finally:
-        for ns in made:
-            _del_netns(ns)
+        errors = []
+        for ns in made:  # each one, even if another cannot be deleted
+            try:
+                _del_netns(ns)
+            except RuntimeError as e:
+                errors.append(str(e))
+        if errors:
+            raise RuntimeError("; ".join(errors))
 
 
 def supervise(endpoint: str | None, steps: int, credentials_out: str | None) -> dict:
