@@ -59,7 +59,7 @@ def run(run_dir: Path | None, planner: str | None, episodes: int,
 def policy_name(run_dir: Path | None, planner: str | None, checkpoint: str | None,
                 sb3: Path | None = None) -> str:
     if sb3 is not None:
-        return f"sb3 {sb3.name}"
+        return f"sb3 {sb3.name}" + (f" ({checkpoint})" if checkpoint else "")
     if run_dir is None:
         return f"planner {planner}"
     return run_dir.name + (f" ({checkpoint})" if checkpoint else "")
@@ -99,8 +99,8 @@ def _makers(run_dir: Path | None, planner: str | None, checkpoint: str | None,
         if meta is not None:
             from stable_baselines3 import PPO, TD3
 
-            model = {"TD3": TD3, "PPO": PPO}[meta["algo"]].load(sb3 / "model.zip",
-                                                                device="cpu")
+            name = "best.zip" if checkpoint == "best" else "model.zip"
+            model = {"TD3": TD3, "PPO": PPO}[meta["algo"]].load(sb3 / name, device="cpu")
             return lambda obs: model.predict(obs, deterministic=True)[0]
         if spec is not None:
             agent, _, _ = load_agent(run_dir, env, checkpoint)
@@ -154,13 +154,16 @@ def main(argv: list[str] | None = None) -> int:
     who.add_argument("--planner", help="a planner with the true map (astar: the ceiling)")
     who.add_argument("--sb3", type=Path, metavar="DIR",
                      help="an SB3 model from experiments/generalisation_sb3.py")
-    p.add_argument("--checkpoint", help="with --run: best, latest (default) or a file")
+    p.add_argument("--checkpoint", help="with --run: best, latest (default) or a file; "
+                   "with --sb3: best (best.zip) or the last policy (default)")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--cases", help="a comma list of case names (default: the whole suite)")
     p.add_argument("--out", type=Path)
     p.add_argument("--gifs", type=Path, metavar="DIR", help="then render the hardest solved "
                    "and the first failure of each mode into DIR")
     args = p.parse_args(argv)
+    if args.sb3 and args.checkpoint not in (None, "best"):
+        p.error(f"--checkpoint {args.checkpoint}: with --sb3, expected best or none")
     if args.episodes < 1:
         p.error(f"--episodes {args.episodes}: expected at least 1")
     names = [c.strip() for c in args.cases.split(",")] if args.cases else None
