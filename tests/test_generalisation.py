@@ -100,3 +100,61 @@ def test_a_mapping_policy_meets_each_case_with_its_own_map_and_reruns_equal(tmp_
     for row in first:
         assert sum(row["failures"].values()) + round(row["success_rate"] * 2) == 2
         assert [e["episode"] for e in row["episode_rows"]] == [0, 1]
+
+
+def _sb3_anchor():
+    import importlib.util
+
+    path = Path(__file__).resolve().parents[1] / "experiments" / "generalisation_sb3.py"
+    spec = importlib.util.spec_from_file_location("generalisation_sb3", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_sb3_anchor_evaluates_keeps_its_best_and_rises_through_the_curriculum(tmp_path):
+    """SB3's anchor is evaluated and promoted as ``zenbots train`` is: each evaluation at
+    the level it trains on, logged where bench/curriculum_curve.py reads it, the best
+    policy in best.zip, which the benchmark plays with ``--checkpoint best``."""
+    import generalisation as bench
+    from stable_baselines3 import PPO
+
+    out = tmp_path / "sb3"
+    assert _sb3_anchor().main(["--algo", "PPO", "--world", "map_nav_mixed",
+                               "--curriculum", "easy,medium", "--promote-at", "0",
+                               "--eval-every", "200", "--eval-episodes", "1",
+                               "--minutes", "0.1", "--out", str(out)]) == 0
+    rows = [json.loads(line) for line in (out / "metrics.jsonl").read_text().splitlines()]
+    evals = [r for r in rows if r["kind"] == "eval"]
+    assert evals and [r["step"] for r in evals] == [200 * (i + 1) for i in range(len(evals))]
+    assert evals[0]["level"] == 0.2 and all(r["level"] == 0.5 for r in evals[1:])
+    assert [r for r in rows if r["kind"] == "curriculum"] == [
+        {"kind": "curriculum", "step": 200, "level": 0.5, "index": 1}]
+    meta = json.loads((out / "sb3.json").read_text())
+    assert meta["levels"] == [0.2, 0.5] and meta["difficulty"] == 0.5
+    assert meta["best"]["step"] in [r["step"] for r in evals]
+    assert meta["steps"] >= evals[-1]["step"]
+    best, last = PPO.load(out / "best.zip"), PPO.load(out / "model.zip")
+    assert last.num_timesteps == meta["steps"] and best.num_timesteps == meta["best"]["step"]
+    env_for, policy_for = bench._makers(None, None, "best", 5, out)
+    env = env_for("family:clutter", "easy")
+    try:
+        obs, _ = env.reset(seed=1)
+        assert policy_for(env)(obs).shape == env.action_space.shape
+    finally:
+        env.close()
+    assert bench.policy_name(None, None, "best", out) == "sb3 sb3 (best)"
+
+
+def test_the_sb3_anchors_bad_arguments_are_named(capsys, tmp_path):
+    anchor = _sb3_anchor()
+    with pytest.raises(SystemExit) as e:
+        anchor.main(["--algo", "TD3", "--curriculum", "easy,hard", "--out", str(tmp_path)])
+    assert e.value.code == 2
+    assert "--curriculum rises on the periodic evaluations: set --eval-every" in \
+        capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        anchor.main(["--algo", "TD3", "--curriculum", "hard,easy", "--eval-every", "10",
+                     "--out", str(tmp_path)])
+    assert "expected them in increasing difficulty" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())  # nothing made before the arguments were checked
