@@ -85,6 +85,39 @@ def test_the_route_of_the_robots_map_grows_as_it_meets_the_wall():
         env.close()
 
 
+def test_the_stall_value_counts_the_steps_since_the_way_last_got_shorter():
+    """``stall_obs=N``: one more observed value, 0 at the reset, rising by 1/N a step
+    while the robot stands still (its way does not change) up to 1, and back to 0 when
+    the way shortens by 1 cm, or grows 5 cm past its shortest as the map meets a wall."""
+    env = make("wall_gap", "hard", stall_obs=50)
+    try:
+        assert env.observation_space.shape == (11,) and env.observation_space.high[-1] == 1
+        obs, _ = env.reset(seed=9)
+        assert obs[-1] == 0
+        still = np.array([-1.0, 0.0], np.float32)  # no gas: reverse=False stands still
+        values = [env.step(still)[0][-1] for _ in range(60)]
+        assert np.allclose(values[:50], np.arange(1, 51) / 50) and values[-1] == 1.0
+        states, grew = [env.unwrapped.state], 0
+        for _ in range(400):
+            obs, _, term, _, _ = env.step(np.array([1.0, 0.0], np.float32))
+            s, prev = env.unwrapped.state, states[-1]
+            if s.best_way != prev.best_way:  # a new shortest way, or a longer one
+                assert s.stalled == 0 and obs[-1] == 0
+                grew += s.best_way > prev.best_way
+            else:
+                assert s.stalled == prev.stalled + 1
+                assert obs[-1] == np.float32(min(s.stalled / 50, 1.0))
+            states.append(s)
+            if term:
+                break
+        assert grew >= 1  # the wall lengthened the way, and the count began again
+        assert sum(s.stalled == 0 for s in states[1:]) >= 10  # driving on shortens it
+    finally:
+        env.close()
+    with pytest.raises(ValueError, match=r"stall_obs=-1: expected a number of steps >= 0"):
+        make(stall_obs=-1)
+
+
 def test_the_margin_world_routes_with_its_margin_and_costs_more_by_walls():
     """map_nav_mixed_margin's controller plans with a 5 cm margin: on the same episode as
     map_nav_mixed's, its route is never shorter (a cost of at least the length) and grows

@@ -85,6 +85,10 @@ RECIPES: dict[str, dict] = {
     # at a gap's mouth pays 50 over an episode, five crashes' worth, not 10 (an ablation:
     # it stalls less and crashes more, docs/results/generalisation.md)
     "tuned+map+hurry": {"preset": "tuned", "env": {**TUNED_ENV, "time_penalty": 0.05}},
+    # tuned+map observing the steps since its way to the goal last got shorter (300 fill
+    # it: the failure window's 9.6 s), so a policy stalled at a gap's mouth sees its
+    # observation change and need not repeat its action
+    "tuned+map+stall": {"preset": "tuned", "env": {**TUNED_ENV, "stall_obs": 300}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},

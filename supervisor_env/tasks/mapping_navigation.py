@@ -10,7 +10,12 @@ NavigationTask`'s 10 values, with the distance and bearing taken from the robot'
 
 - ``ps0..ps7`` as ``ir_obs`` says;
 - the route's length through the robot's map over the arena diagonal, clipped to 1;
-- the bearing of the route's waypoint (10 cm along it) from the odometry pose, over pi.
+- the bearing of the route's waypoint (10 cm along it) from the odometry pose, over pi;
+- with ``stall_obs=N``, one more value: the steps since the robot's way to the goal last
+  got 1 cm shorter, over N, clipped to 1 (a way grown 5 cm past its shortest, as when the map
+  finds a wall across it, restarts the count). A deterministic policy whose
+  observation stops changing repeats its action; this value keeps changing while the
+  robot stalls, and it is the robot's own quantity.
 
 Before the robot knows the goal (the reset's message) or when its map shows no way, the
 straight line from the odometry pose to the goal stands in. Nothing privileged enters
@@ -42,6 +47,7 @@ from supervisor_env.tasks.navigation import (
 from worlds.layout import PathField
 
 MAP_FIELDS = 6  # x, y, theta, route length, waypoint x, y
+SHORTER_M, LONGER_M = 0.01, 0.05  # stall_obs: progress, and a way found to be longer
 
 
 @dataclass(frozen=True)
@@ -52,11 +58,27 @@ class MapStepState:
     goal: tuple[float, float]  # the target in the robot's start frame
     route: float  # the robot's own route length (NO_WAY_M: none known)
     odometry: tuple[float, float, float]
+    best_way: float = math.inf  # m: the shortest since the count began
+    stalled: int = 0  # steps since best_way last fell by SHORTER_M
 
 
 class MappingNavigationTask(NavigationTask):
     controller = "robot_controller.controllers.epuck_mapping:EpuckMappingController"
     default_world = "map_nav_mixed"
+
+    def __init__(self, *, stall_obs: int = 0, **options):
+        """``stall_obs``: 0 (off) or the steps that fill the stall value (see the module);
+        the other options are :class:`NavigationTask`'s."""
+        if not (type(stall_obs) is int and stall_obs >= 0):
+            raise ValueError(f"stall_obs={stall_obs!r}: expected a number of steps >= 0 "
+                             "(0: off)")
+        super().__init__(**options)
+        self.stall_obs = stall_obs
+        if stall_obs:
+            space = self.observation_space
+            self.observation_space = type(space)(
+                np.append(space.low, 0.0).astype(np.float32),
+                np.append(space.high, 1.0).astype(np.float32), dtype=np.float32)
 
     def observe(self, env, message, previous, action):
         if len(message) != self.sensors + MAP_FIELDS:
@@ -79,12 +101,19 @@ class MappingNavigationTask(NavigationTask):
         bearing = math.remainder(math.atan2(aim[1] - y, aim[0] - x) - th, math.tau)
         obs = obs.copy()
         obs[self.sensors:self.sensors + 2] = [min(d / self.diagonal, 1.0), bearing / math.pi]
+        if previous is None or not previous.best_way - SHORTER_M <= d \
+                <= previous.best_way + LONGER_M:
+            best, stalled = d, 0
+        else:
+            best, stalled = previous.best_way, previous.stalled + 1
+        if self.stall_obs:
+            obs = np.append(obs, min(stalled / self.stall_obs, 1.0))
         xy = env.getFromDef(self.robot).getPosition()[:2]
         path = self._path.at(xy)
         if not math.isfinite(path):
             path = nav.distance
         state = MapStepState(nav, path, path if previous is None else previous.path, goal,
-                             float(route), (float(x), float(y), float(th)))
+                             float(route), (float(x), float(y), float(th)), best, stalled)
         return obs.astype(np.float32), state
 
     def command(self, action) -> list[float]:
