@@ -6,8 +6,7 @@ For each run folder (examples/deepworlds/run.sh's OUT): episodes played, mean sc
 first and the last 100, whether the runner printed its own "solved" line and after how
 many episodes, the test episodes' mean reward, the mean of each block of 50 and of 500
 episodes (the moving averages deepworlds' own plots draw: 50 for most examples, 500 for the
-Panda), and the wall clock. Prints one JSON line per
-run.
+Panda), and the wall clock. Prints one JSON line per run.
 """
 
 import json
