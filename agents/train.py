@@ -72,7 +72,7 @@ class TrainConfig:
         return cls(**d)
 
 
-def _better(ev: dict, best: dict | None) -> bool:
+def better_evaluation(ev: dict, best: dict | None) -> bool:
     """Whether evaluation ``ev`` beats ``best``: a harder curriculum level, then more
     successes, then fewer collisions, then a higher mean return (SB3's EvalCallback keeps
     the best mean return alone; here the outcome a user asks for comes first)."""
@@ -330,7 +330,7 @@ class Trainer:
         if self.curriculum is not None:
             self.last_eval["level"] = self.curriculum.level
         self.metrics.log("eval", step, **self.last_eval)
-        if _better(self.last_eval, self.best_eval):
+        if better_evaluation(self.last_eval, self.best_eval):
             self.best_eval = {**self.last_eval, "step": step}
             save_best(self.run_dir, {"format": 1, "step": step, "eval": self.best_eval,
                                      "ddpg": dataclasses.asdict(self.cfg),

@@ -46,9 +46,9 @@ def main(argv: list[str] | None = None) -> int:
 
     from agents.curriculum import Curriculum
     from agents.evaluate import evaluate
-    from agents.train import _better
+    from agents.train import better_evaluation
     from worlds.families import difficulty_value
-    from zenbots.cli import _levels, summary
+    from zenbots.cli import curriculum_levels, summary
     from zenbots.recipes import RECIPES
     from zenbots.runs import make_env
 
@@ -57,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--recipe", default="tuned+map", choices=sorted(RECIPES))
     p.add_argument("--world", default="map_nav_mixed")
     p.add_argument("--difficulty", default="medium", help="without --curriculum")
-    p.add_argument("--curriculum", type=_levels, metavar="LEVELS",
+    p.add_argument("--curriculum", type=curriculum_levels, metavar="LEVELS",
                    help="a comma list of difficulties, easiest first (needs --eval-every)")
     p.add_argument("--promote-at", type=float, default=0.9)
     p.add_argument("--eval-every", type=int, default=0, help="env steps (0: no evaluations)")
@@ -101,7 +101,7 @@ def main(argv: list[str] | None = None) -> int:
                 ev = {**evaluate(lambda o: self.model.predict(o, deterministic=True)[0],
                                  eval_env, a.eval_episodes, a.seed), "level": level}
                 metrics.write(json.dumps({"kind": "eval", "step": step, **ev}) + "\n")
-                if _better(ev, best):
+                if better_evaluation(ev, best):
                     best = {**ev, "step": step}
                     self.model.save(a.out / "best.zip")
                 if curriculum is not None and curriculum.update(ev["success_rate"]):

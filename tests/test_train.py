@@ -137,15 +137,15 @@ class Graded(Corridor):
 
 
 def test_better_evaluation_ranks_success_then_collision_then_return():
-    from agents.train import _better
+    from agents.train import better_evaluation
 
     def ev(s, c, r):
         return {"success_rate": s, "collision_rate": c, "mean_return": r}
-    assert _better(ev(0, 1, -9), None)
-    assert _better(ev(0.5, 0.5, -9), ev(0.4, 0, 9))
-    assert _better(ev(0.5, 0.1, -9), ev(0.5, 0.2, 9))
-    assert _better(ev(0.5, 0.1, 2), ev(0.5, 0.1, 1))
-    assert not _better(ev(0.5, 0.1, 1), ev(0.5, 0.1, 1))  # the earlier of equals stays
+    assert better_evaluation(ev(0, 1, -9), None)
+    assert better_evaluation(ev(0.5, 0.5, -9), ev(0.4, 0, 9))
+    assert better_evaluation(ev(0.5, 0.1, -9), ev(0.5, 0.2, 9))
+    assert better_evaluation(ev(0.5, 0.1, 2), ev(0.5, 0.1, 1))
+    assert not better_evaluation(ev(0.5, 0.1, 1), ev(0.5, 0.1, 1))  # the earlier of equals stays
 
 
 def test_best_checkpoint_holds_the_policy_of_the_best_evaluation(tmp_path):

@@ -179,7 +179,7 @@ FIXED_ON_RESUME = ("world", "scheme", "preset", "recipe", "seed", "out", "eval_e
                    "reward", "warmup", "envs", "utd", "curriculum", "promote_at")
 
 
-def _levels(text: str) -> list[float]:
+def curriculum_levels(text: str) -> list[float]:
     """--curriculum's comma list of difficulties (numbers in [0, 1] or easy/medium/hard)."""
     from worlds.families import difficulty_value
 
@@ -562,7 +562,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--max-episode-steps", type=_positive_int, help="the env's step limit")
     t.add_argument("--reward", help="the task's reward preset (e.g. seed, progress)")
     t.add_argument("--warmup", type=_count, help="random steps before learning (preset's)")
-    t.add_argument("--curriculum", type=_levels, metavar="LEVELS",
+    t.add_argument("--curriculum", type=curriculum_levels, metavar="LEVELS",
                    help="a family world's difficulty levels, easiest first (e.g. "
                    "easy,medium,hard or 0.2,0.5,0.8): the next one once a periodic "
                    "evaluation reaches --promote-at success")
