@@ -222,7 +222,7 @@ def run(delay_ms: float, steps: int) -> dict:
         if s.returncode:
             raise RuntimeError(f"the supervisor failed (exit {s.returncode})")
         return {"delay_ms": delay_ms, "delay_by": "netem" if netem else "relay",
-                **json.loads(out.splitlines()[-1])}
+                "namespaces": [sup, bot], **json.loads(out.splitlines()[-1])}
 
 
 def main() -> None:

@@ -32,4 +32,5 @@ def test_a_robot_on_another_host_under_latency_steps_exactly_as_on_one():
     assert far["steps_per_s"] < 1000 / (4 * 5)  # four 5 ms hops a step: the delay applies
     assert one["steps_per_s"] > 3 * far["steps_per_s"]
     out = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
-    assert "zbsup" not in out and "zbbot" not in out  # the namespaces are gone
+    # this run's namespaces are gone (another suite on the host may hold its own)
+    assert len(far["namespaces"]) == 2 and not set(far["namespaces"]) & set(out.split())
