@@ -10,8 +10,10 @@ world ``zenbots run`` started this process in, else the task's), ``scheme``
 with gymnasium's ``FrameStackObservation``), ``effects`` (sim-to-real effects over the
 world's: a dict in the world file's syntax, ``{"latency": {...}, "dynamics": {...}}``, or
 a :class:`~worlds.effects.Effects`), ``difficulty`` (of a generated family's layouts:
-``world="family:clutter", difficulty="hard"``), the scheme env's own options (:data:`ENV_KEYS`), and
-the rest to the task. ``max_episode_steps`` is gymnasium's ``TimeLimit``.
+``world="family:clutter", difficulty="hard"``), ``prior`` (the policy's action is a residual
+on a hand-written controller's, :mod:`supervisor_env.residual`), the scheme env's own
+options (:data:`ENV_KEYS`), and the rest to the task. ``max_episode_steps`` is gymnasium's
+``TimeLimit``.
 """
 
 from __future__ import annotations
@@ -31,6 +33,8 @@ from worlds.spec import World
 ENV_KEYS = frozenset({"max_episode_steps", "timestep", "seed", "render_mode", "gui", "check",
                       "transport", "controllers", "external", "join_timeout", "emitter_name",
                       "receiver_name", "stepping"})
+# make's own options, which wrap or alter the env rather than reach the task
+MAKE_KEYS = frozenset({"history", "effects", "difficulty", "prior"})
 
 # id -> (task class, max_episode_steps)
 TASKS = {
@@ -49,7 +53,8 @@ TASKS = {
 
 def make(task: str | type[Task], world: str | Path | World | None = None,
          scheme: str = "two-process", history: int = 1, effects=None,
-         difficulty: float | str | None = None, **kw) -> gym.Env:
+         difficulty: float | str | None = None, prior: str | None = None,
+         **kw) -> gym.Env:
     """The env of ``task`` (a Task class or ``"module:Class"``) in ``scheme``."""
     from robot_controller.launch import import_ref
     from supervisor_env.env import WORLD_VARIABLE, resolve_world
@@ -66,7 +71,17 @@ def make(task: str | type[Task], world: str | Path | World | None = None,
     if not (isinstance(history, int) and not isinstance(history, bool) and history >= 1):
         raise ValueError(f"history={history!r}: expected a number of frames >= 1")
     env_kw = {k: kw.pop(k) for k in list(kw) if k in ENV_KEYS}
-    env = make_task_env(cls(**kw), world, scheme, **env_kw)
+    task = cls(**kw)
+    base = None
+    if prior is not None:
+        from supervisor_env.residual import check_prior
+
+        base = check_prior(prior, task)
+    env = make_task_env(task, world, scheme, **env_kw)
+    if base is not None:
+        from supervisor_env.residual import ResidualAction
+
+        env = ResidualAction(env, base)
     if history > 1:
         env = FlattenObservation(FrameStackObservation(env, history, padding_type="reset"))
     return env

@@ -99,7 +99,8 @@ def test_each_ablation_changes_one_ingredient_of_tuned():
         "tuned+sb3_noise": {"agent.gaussian_sigma"}, "tuned+sb3_batch": {"agent.batch_size"},
         "tuned+warmup2000": {"agent.warmup_steps"}, "tuned+warmup1000": {"agent.warmup_steps"},
         "tuned+dr": {"effects"}, "tuned+dr_mild": {"effects"},
-        "tuned+map+hurry": {"time_penalty"}, "tuned+map+stall": {"stall_obs"}}
+        "tuned+map+hurry": {"time_penalty"}, "tuned+map+stall": {"stall_obs"},
+        "tuned+map+stall+follow": {"stall_obs", "prior"}}
     assert RECIPES["sb3_td3"]["env"] == RECIPES["tuned"]["env"]  # the anchor's very env
 
 

@@ -126,7 +126,7 @@ def _task_options(args: argparse.Namespace, recipe: dict, world) -> dict:
     """The env options of a new run: the recipe's task options that the world's task takes
     (the others are named and left out: a recipe's learner suits any task), then the
     flags, which the task must take; the task checks them before anything is written."""
-    from supervisor_env.registration import ENV_KEYS
+    from supervisor_env.registration import ENV_KEYS, MAKE_KEYS
     from zenbots.runs import task_parameters
 
     env = dict(recipe.get("env", {}))
@@ -143,7 +143,7 @@ def _task_options(args: argparse.Namespace, recipe: dict, world) -> dict:
         env["max_episode_steps"] = args.max_episode_steps
     if args.reward:
         if takes is not None and "reward" not in takes:
-            own = ", ".join(sorted(takes - ENV_KEYS - {"history", "effects", "difficulty"})) \
+            own = ", ".join(sorted(takes - ENV_KEYS - MAKE_KEYS)) \
                 or "none"
             raise ValueError(f"--reward {args.reward}: task {name} takes no 'reward' option "
                              f"(its options: {own}); drop --reward and set the task's own "
@@ -151,7 +151,7 @@ def _task_options(args: argparse.Namespace, recipe: dict, world) -> dict:
         env["reward"] = args.reward
     if cls is not None and takes is not None:
         cls(**{k: v for k, v in env.items()
-               if k not in ENV_KEYS and k not in ("history", "effects", "difficulty")})
+               if k not in ENV_KEYS and k not in MAKE_KEYS})
     return env
 
 

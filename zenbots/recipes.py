@@ -89,6 +89,11 @@ RECIPES: dict[str, dict] = {
     # it: the failure window's 9.6 s), so a policy stalled at a gap's mouth sees its
     # observation change and need not repeat its action
     "tuned+map+stall": {"preset": "tuned", "env": {**TUNED_ENV, "stall_obs": 300}},
+    # tuned+map+stall whose policy acts as a residual on a hand-written route follower
+    # (supervisor_env/residual.py: towards the map's way, away from near IR readings), so
+    # training starts from the follower's behaviour instead of from random driving
+    "tuned+map+stall+follow": {"preset": "tuned", "env": {**TUNED_ENV, "stall_obs": 300,
+                                                          "prior": "follow"}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},

@@ -245,7 +245,7 @@ def task_parameters(world: World) -> tuple[type | None, str, frozenset[str] | No
     Task), so that options meant for another task are named, not a ``TypeError``."""
     import inspect
 
-    from supervisor_env.registration import ENV_KEYS
+    from supervisor_env.registration import ENV_KEYS, MAKE_KEYS
 
     cls = task_class(world)
     if cls is None:
@@ -254,7 +254,7 @@ def task_parameters(world: World) -> tuple[type | None, str, frozenset[str] | No
     if any(p.kind is p.VAR_KEYWORD for p in params):
         return cls, cls.__name__, None
     names = {p.name for p in params if p.name != "self"}
-    return cls, cls.__name__, frozenset(names | ENV_KEYS | {"history", "effects", "difficulty"})
+    return cls, cls.__name__, frozenset(names | ENV_KEYS | MAKE_KEYS)
 
 
 def make_env(world: str | Path | World, scheme: str, **options):
