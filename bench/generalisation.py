@@ -6,6 +6,7 @@ planner with the true map, over the fixed suite of held-out layouts.
     .venv/bin/python bench/generalisation.py --planner astar [--episodes 100] [--out F.jsonl]
         [--cases "maze hard,nav_detour_wall"]
     .venv/bin/python bench/generalisation.py --sb3 DIR  # experiments/generalisation_sb3.py's
+    .venv/bin/python bench/generalisation.py --run RUN_DIR --prior-alone  # its prior, no policy
 
 Prints one JSON row per case (success, collision and timeout rates, the path ratio of the
 successes against A*'s shortest path, the failures by mode) and, with ``--out``, writes
@@ -13,7 +14,9 @@ them with each episode's outcome. A run's policy meets each case's room with its
 robot stack (its controller and task: :func:`zenbots.generalisation.on_case`). Every
 policy plays the same episodes: a re-run gives the same numbers. ``--gifs DIR`` then
 renders the hardest layout solved (by A*'s path over the straight line) and the first
-failure of each mode.
+failure of each mode. ``--prior-alone`` plays a run whose policy is a residual
+(``prior`` in its task options, :mod:`supervisor_env.residual`) with a zero residual: the
+hand-written controller alone, in the run's own robot stack.
 """
 
 from __future__ import annotations
@@ -32,7 +35,7 @@ MAX_EPISODE_STEPS = 1000
 def run(run_dir: Path | None, planner: str | None, episodes: int,
         names: list[str] | None = None, checkpoint: str | None = None,
         max_episode_steps: int = MAX_EPISODE_STEPS, sb3: Path | None = None,
-        on_row=None) -> list[dict]:
+        on_row=None, prior_alone: bool = False) -> list[dict]:
     """Each case's row, in the suite's order; ``on_row(row)`` as each is done."""
     from zenbots.generalisation import cases, evaluate_case
 
@@ -44,11 +47,12 @@ def run(run_dir: Path | None, planner: str | None, episodes: int,
             raise ValueError(f"--cases {', '.join(unknown)}: not in the suite; its cases: "
                              f"{', '.join(sorted(known))}")
         suite = [c for c in suite if c["case"] in names]
-    env_for, policy_for = _makers(run_dir, planner, checkpoint, max_episode_steps, sb3)
+    env_for, policy_for = _makers(run_dir, planner, checkpoint, max_episode_steps, sb3,
+                                  prior_alone)
     rows = []
     for case in suite:
         row = evaluate_case(case, env_for, policy_for, episodes)
-        row["policy"] = policy_name(run_dir, planner, checkpoint, sb3)
+        row["policy"] = policy_name(run_dir, planner, checkpoint, sb3, prior_alone)
         print(json.dumps({k: v for k, v in row.items() if k != "episode_rows"}), flush=True)
         rows.append(row)
         if on_row is not None:
@@ -57,7 +61,9 @@ def run(run_dir: Path | None, planner: str | None, episodes: int,
 
 
 def policy_name(run_dir: Path | None, planner: str | None, checkpoint: str | None,
-                sb3: Path | None = None) -> str:
+                sb3: Path | None = None, prior_alone: bool = False) -> str:
+    if prior_alone:
+        return f"{run_dir.name} (prior alone)"
     if sb3 is not None:
         return f"sb3 {sb3.name}" + (f" ({checkpoint})" if checkpoint else "")
     if run_dir is None:
@@ -66,10 +72,13 @@ def policy_name(run_dir: Path | None, planner: str | None, checkpoint: str | Non
 
 
 def _makers(run_dir: Path | None, planner: str | None, checkpoint: str | None,
-            max_episode_steps: int, sb3: Path | None = None):
+            max_episode_steps: int, sb3: Path | None = None, prior_alone: bool = False):
     from zenbots.runs import RunSpec, load_agent, make_env
 
     spec = RunSpec.load(run_dir) if run_dir else None
+    if prior_alone and (spec is None or not spec.env.get("prior")):
+        raise ValueError(f"--prior-alone: run {run_dir} has no prior in its task options "
+                         "(a recipe with 'prior', such as tuned+map+stall+follow)")
     meta = json.loads((sb3 / "sb3.json").read_text()) if sb3 else None
     from worlds.loader import load_world
 
@@ -102,6 +111,11 @@ def _makers(run_dir: Path | None, planner: str | None, checkpoint: str | None,
             name = "best.zip" if checkpoint == "best" else "model.zip"
             model = {"TD3": TD3, "PPO": PPO}[meta["algo"]].load(sb3 / name, device="cpu")
             return lambda obs: model.predict(obs, deterministic=True)[0]
+        if prior_alone:
+            import numpy as np
+
+            zero = np.zeros(env.action_space.shape, np.float32)
+            return lambda obs: zero
         if spec is not None:
             agent, _, _ = load_agent(run_dir, env, checkpoint)
             return agent.act
@@ -114,7 +128,8 @@ def _makers(run_dir: Path | None, planner: str | None, checkpoint: str | None,
 
 
 def gifs(rows: list[dict], out_dir: Path, run_dir: Path | None, planner: str | None,
-         checkpoint: str | None, sb3: Path | None = None) -> list[dict]:
+         checkpoint: str | None, sb3: Path | None = None,
+         prior_alone: bool = False) -> list[dict]:
     """GIFs of the hardest layout solved and of the first failure of each mode."""
     from zenbots.generalisation import SEED
     from zenbots.media import render_episode
@@ -129,7 +144,8 @@ def gifs(rows: list[dict], out_dir: Path, run_dir: Path | None, planner: str | N
         for e in r["episode_rows"]:
             if e["mode"] and e["mode"] not in picks:
                 picks[e["mode"]] = (r, e)
-    env_for, policy_for = _makers(run_dir, planner, checkpoint, MAX_EPISODE_STEPS, sb3)
+    env_for, policy_for = _makers(run_dir, planner, checkpoint, MAX_EPISODE_STEPS, sb3,
+                                  prior_alone)
     made = []
     for label, (r, e) in picks.items():
         env = env_for(r["world"], r["difficulty"], render_mode="rgb_array")
@@ -154,6 +170,8 @@ def main(argv: list[str] | None = None) -> int:
     who.add_argument("--planner", help="a planner with the true map (astar: the ceiling)")
     who.add_argument("--sb3", type=Path, metavar="DIR",
                      help="an SB3 model from experiments/generalisation_sb3.py")
+    p.add_argument("--prior-alone", action="store_true", help="with --run: its prior (the "
+                   "hand-written controller its policy is a residual on) with no policy")
     p.add_argument("--checkpoint", help="with --run: best, latest (default) or a file; "
                    "with --sb3: best (best.zip) or the last policy (default)")
     p.add_argument("--episodes", type=int, default=100)
@@ -164,6 +182,8 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.sb3 and args.checkpoint not in (None, "best"):
         p.error(f"--checkpoint {args.checkpoint}: with --sb3, expected best or none")
+    if args.prior_alone and (args.run is None or args.checkpoint):
+        p.error("--prior-alone: expected with --run and without --checkpoint")
     if args.episodes < 1:
         p.error(f"--episodes {args.episodes}: expected at least 1")
     names = [c.strip() for c in args.cases.split(",")] if args.cases else None
@@ -176,9 +196,10 @@ def main(argv: list[str] | None = None) -> int:
             with args.out.open("a") as f:
                 f.write(json.dumps(row) + "\n")
     rows = run(args.run, args.planner, args.episodes, names, args.checkpoint,
-               sb3=args.sb3, on_row=on_row)
+               sb3=args.sb3, on_row=on_row, prior_alone=args.prior_alone)
     if args.gifs:
-        gifs(rows, args.gifs, args.run, args.planner, args.checkpoint, args.sb3)
+        gifs(rows, args.gifs, args.run, args.planner, args.checkpoint, args.sb3,
+             args.prior_alone)
     return 0
 
 

@@ -102,6 +102,31 @@ def test_a_mapping_policy_meets_each_case_with_its_own_map_and_reruns_equal(tmp_
         assert [e["episode"] for e in row["episode_rows"]] == [0, 1]
 
 
+def test_a_residual_runs_prior_alone_plays_the_suite_in_the_runs_stack(tmp_path):
+    """``--prior-alone``: the hand-written follower a residual policy adds to, with no
+    policy; it reaches targets in an open room, and a run without a prior is refused."""
+    import generalisation
+
+    from zenbots.cli import main
+
+    run = tmp_path / "follow"
+    assert main(["train", "--world", "map_nav_mixed_tof", "--recipe", "tuned+map+stall+follow",
+                 "--scheme", "single-process", "--steps", "200", "--warmup", "100",
+                 "--eval-every", "0", "--seed", "0", "--out", str(run), "--quiet"]) == 0
+    rows = generalisation.run(run, None, 2, ["nav_unseen_more"], max_episode_steps=600,
+                              prior_alone=True)
+    assert rows[0]["policy"] == "follow (prior alone)"
+    assert rows[0]["success_rate"] == 1.0  # the follower alone drives round the boxes
+    assert rows == generalisation.run(run, None, 2, ["nav_unseen_more"],
+                                      max_episode_steps=600, prior_alone=True)
+    plain = tmp_path / "plain"
+    assert main(["train", "--world", "map_nav_mixed", "--recipe", "tuned+map", "--scheme",
+                 "single-process", "--steps", "50", "--warmup", "50", "--eval-every", "0",
+                 "--seed", "0", "--out", str(plain), "--quiet"]) == 0
+    with pytest.raises(ValueError, match="--prior-alone: run .*plain has no prior"):
+        generalisation.run(plain, None, 1, ["nav_unseen_more"], prior_alone=True)
+
+
 def _sb3_anchor():
     import importlib.util
 
