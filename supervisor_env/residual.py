@@ -56,6 +56,10 @@ def check_prior(name: str, task: object) -> Callable[[np.ndarray], np.ndarray]:
                          "with ir_obs='linear' and target_obs='zenbots' (8 IR proximities, "
                          f"distance, bearing over pi); task {type(task).__name__} observes "
                          "something else")
+    if task.reverse or task.drive != "gas_wheel":
+        raise ValueError(f"prior={name!r} commands the forward-only drive (reverse=False, "
+                         f"drive='gas_wheel': gas -1 is a stop); the task has "
+                         f"reverse={task.reverse!r}, drive={task.drive!r}")
     return PRIORS[name]
 
 
@@ -87,5 +91,3 @@ class ResidualAction(gym.Wrapper):
         obs, reward, terminated, truncated, info = self.env.step(final)
         self._base = np.asarray(self.prior(obs), np.float32)
         return obs, reward, terminated, truncated, {**info, "prior_action": base}
-
-

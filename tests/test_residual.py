@@ -131,4 +131,8 @@ def test_a_prior_the_task_cannot_feed_is_refused_by_name():
         gym.make("zenbots/CartPole-v0", scheme="single-process", prior="follow")
     with pytest.raises(ValueError, match=r"ir_obs='linear'"):  # raw IR is not proximity
         gym.make("zenbots/EpuckMapping-v0", world="map_nav_mixed_tof",
-                 scheme="single-process", prior="follow")
+                 scheme="single-process", prior="follow", reverse=False)
+    # with reverse on, the follower's gas -1 (a stop) would drive backwards at full speed
+    with pytest.raises(ValueError, match=r"forward-only drive .* reverse=True"):
+        gym.make("zenbots/EpuckMapping-v0", world="map_nav_mixed_tof",
+                 scheme="single-process", prior="follow", ir_obs="linear")
