@@ -72,15 +72,12 @@ def make(task: str | type[Task], world: str | Path | World | None = None,
         raise ValueError(f"history={history!r}: expected a number of frames >= 1")
     env_kw = {k: kw.pop(k) for k in list(kw) if k in ENV_KEYS}
     task = cls(**kw)
-    base = None
-    if prior is not None:
-        from supervisor_env.residual import check_prior
+    if prior is not None:  # refused before a simulator or a robot process is started
+        from supervisor_env.residual import ResidualAction, check_prior
 
         base = check_prior(prior, task)
     env = make_task_env(task, world, scheme, **env_kw)
-    if base is not None:
-        from supervisor_env.residual import ResidualAction
-
+    if prior is not None:
         env = ResidualAction(env, base)
     if history > 1:
         env = FlattenObservation(FrameStackObservation(env, history, padding_type="reset"))

@@ -45,7 +45,8 @@ PRIORS: dict[str, Callable[[np.ndarray], np.ndarray]] = {"follow": follow}
 
 
 def check_prior(name: str, task: object) -> Callable[[np.ndarray], np.ndarray]:
-    """The prior called ``name``, if ``task`` (the Task instance) observes what it reads."""
+    """The prior called ``name``, if ``task`` (the Task instance) observes what it reads
+    and drives as it commands."""
     from supervisor_env.tasks.navigation import IR_OBS, NavigationTask
 
     if name not in PRIORS:
