@@ -11,9 +11,10 @@ with gymnasium's ``FrameStackObservation``), ``effects`` (sim-to-real effects ov
 world's: a dict in the world file's syntax, ``{"latency": {...}, "dynamics": {...}}``, or
 a :class:`~worlds.effects.Effects`), ``difficulty`` (of a generated family's layouts:
 ``world="family:clutter", difficulty="hard"``), ``prior`` (the policy's action is a residual
-on a hand-written controller's, :mod:`supervisor_env.residual`), the scheme env's own
-options (:data:`ENV_KEYS`), and the rest to the task. ``max_episode_steps`` is gymnasium's
-``TimeLimit``.
+on a hand-written controller's, :mod:`supervisor_env.residual`), ``shield`` (a rule on the
+robot's own readings that may overrule the action, :mod:`supervisor_env.shield`), the
+scheme env's own options (:data:`ENV_KEYS`), and the rest to the task.
+``max_episode_steps`` is gymnasium's ``TimeLimit``.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ ENV_KEYS = frozenset({"max_episode_steps", "timestep", "seed", "render_mode", "g
                       "transport", "controllers", "external", "join_timeout", "emitter_name",
                       "receiver_name", "stepping"})
 # make's own options, which wrap or alter the env rather than reach the task
-MAKE_KEYS = frozenset({"history", "effects", "difficulty", "prior"})
+MAKE_KEYS = frozenset({"history", "effects", "difficulty", "prior", "shield"})
 
 # id -> (task class, max_episode_steps)
 TASKS = {
@@ -54,7 +55,7 @@ TASKS = {
 def make(task: str | type[Task], world: str | Path | World | None = None,
          scheme: str = "two-process", history: int = 1, effects=None,
          difficulty: float | str | None = None, prior: str | None = None,
-         **kw) -> gym.Env:
+         shield: str | None = None, **kw) -> gym.Env:
     """The env of ``task`` (a Task class or ``"module:Class"``) in ``scheme``."""
     from robot_controller.launch import import_ref
     from supervisor_env.env import WORLD_VARIABLE, resolve_world
@@ -72,11 +73,19 @@ def make(task: str | type[Task], world: str | Path | World | None = None,
         raise ValueError(f"history={history!r}: expected a number of frames >= 1")
     env_kw = {k: kw.pop(k) for k in list(kw) if k in ENV_KEYS}
     task = cls(**kw)
-    if prior is not None:  # refused before a simulator or a robot process is started
+    # a prior or a shield the task cannot feed is refused before a simulator or a robot
+    # process is started
+    if prior is not None:
         from supervisor_env.residual import ResidualAction, check_prior
 
         base = check_prior(prior, task)
+    if shield is not None:
+        from supervisor_env.shield import ShieldAction, check_shield
+
+        rule = check_shield(shield, task)
     env = make_task_env(task, world, scheme, **env_kw)
+    if shield is not None:  # innermost: it has the last word on the action
+        env = ShieldAction(env, rule)
     if prior is not None:
         env = ResidualAction(env, base)
     if history > 1:

@@ -47,21 +47,29 @@ PRIORS: dict[str, Callable[[np.ndarray], np.ndarray]] = {"follow": follow}
 def check_prior(name: str, task: object) -> Callable[[np.ndarray], np.ndarray]:
     """The prior called ``name``, if ``task`` (the Task instance) observes what it reads
     and drives as it commands."""
-    from supervisor_env.tasks.navigation import IR_OBS, NavigationTask
-
     if name not in PRIORS:
         raise ValueError(f"prior={name!r}: expected one of {', '.join(PRIORS)}")
+    check_epuck_task(f"prior={name!r}", task)
+    return PRIORS[name]
+
+
+def check_epuck_task(option: str, task: object) -> None:
+    """Refuse, naming ``option``, a task whose observation is not the e-puck navigation
+    tasks' (8 IR proximities, distance, bearing over pi) or whose drive is not the
+    forward-only one (on which gas -1 is a stop): the controllers here read and command
+    those."""
+    from supervisor_env.tasks.navigation import IR_OBS, NavigationTask
+
     if not (isinstance(task, NavigationTask) and task.sensors == 8
             and task.ir_obs is IR_OBS["linear"] and task.target_obs == "zenbots"):
-        raise ValueError(f"prior={name!r} reads the e-puck navigation tasks' observation "
+        raise ValueError(f"{option} reads the e-puck navigation tasks' observation "
                          "with ir_obs='linear' and target_obs='zenbots' (8 IR proximities, "
                          f"distance, bearing over pi); task {type(task).__name__} observes "
                          "something else")
     if task.reverse or task.drive != "gas_wheel":
-        raise ValueError(f"prior={name!r} commands the forward-only drive (reverse=False, "
+        raise ValueError(f"{option} commands the forward-only drive (reverse=False, "
                          f"drive='gas_wheel': gas -1 is a stop); the task has "
                          f"reverse={task.reverse!r}, drive={task.drive!r}")
-    return PRIORS[name]
 
 
 class ResidualAction(gym.Wrapper):

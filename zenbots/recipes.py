@@ -94,6 +94,11 @@ RECIPES: dict[str, dict] = {
     # training starts from the follower's behaviour instead of from random driving
     "tuned+map+stall+follow": {"preset": "tuned", "env": {**TUNED_ENV, "stall_obs": 300,
                                                           "prior": "follow"}},
+    # tuned+map+stall behind the IR shield (supervisor_env/shield.py): the forward gas capped
+    # as the front IR sensors near an obstacle, a stop at 1.4 cm, so that a crash needs the
+    # policy to turn into what it sees
+    "tuned+map+stall+shield": {"preset": "tuned", "env": {**TUNED_ENV, "stall_obs": 300,
+                                                          "shield": "ir"}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},
