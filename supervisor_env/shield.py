@@ -22,28 +22,29 @@ import gymnasium as gym
 import numpy as np
 
 # Where the forward gas starts to be capped and where it is a stop, in IR proximity
-# (1 - distance / 7 cm): for the front pair (ps0, ps7 at +-17 degrees) 0.3 and 0.6 (4.9 and
-# 2.8 cm), since a box's corner dead ahead passes between their beams, which read 0.64 as
-# the body touches it; for the diagonal pair (ps1, ps6 at +-46 degrees) 0.5 and 0.8 (3.5
-# and 1.4 cm), since a wall alongside 1 cm off the body already reads 0.56 there. The robot
-# covers at most 5 mm in a control step, and a generated wall's gap (15 cm or more) keeps
-# its edges beyond the diagonal pair's 3.5 cm.
-FRONT_SLOW, FRONT_STOP = 0.3, 0.6
-DIAGONAL_SLOW, DIAGONAL_STOP = 0.5, 0.8
+# (1 - distance / 7 cm), per pair of sensors: (indices, slow, stop). The front pair (ps0,
+# ps7 at +-17 degrees) stops at 3.5 cm, since a box's corner dead ahead passes between
+# their beams, which read 0.64 as the body touches it; the diagonal pair (ps1, ps6 at
+# +-46) at 2.1 cm, since a wall alongside 1 cm off the body already reads 0.56 there; the
+# side pair (ps2, ps5 at +-90) only at a scrape (1 cm from the sensor, ~0.5 cm off the
+# body). The robot covers at most 5 mm in a control step. Chosen on training layouts.
+IR_PAIRS: tuple[tuple[tuple[int, int], float, float], ...] = (
+    ((0, 7), 0.2, 0.5), ((1, 6), 0.4, 0.7), ((2, 5), 0.6, 0.85))
 
 Shield = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
 def ir_shield(obs: np.ndarray, action: np.ndarray) -> np.ndarray:
-    """Cap the forward gas by the nearest obstacle the front IR sensors see, from full
-    speed at the ``*_SLOW`` proximities down to a stop at ``*_STOP``; the wheel (the turn)
-    is left to the policy, so a robot stopped at a wall turns away on the spot (the e-puck
-    is round: turning in place touches nothing). For the e-puck navigation tasks'
-    observation and forward-only drive, on which gas -1 is a stop. Returns ``action``
-    itself when it leaves it."""
-    front, diagonal = max(float(obs[0]), float(obs[7])), max(float(obs[1]), float(obs[6]))
-    room = min(1.0, max(0.0, (FRONT_STOP - front) / (FRONT_STOP - FRONT_SLOW)),
-               max(0.0, (DIAGONAL_STOP - diagonal) / (DIAGONAL_STOP - DIAGONAL_SLOW)))
+    """Cap the forward gas by the nearest obstacle the front and side IR sensors see,
+    from full speed at a pair's ``slow`` proximity down to a stop at its ``stop``
+    (:data:`IR_PAIRS`); the wheel (the turn) is left to the policy, so a robot stopped at a
+    wall turns away on the spot (the e-puck is round: turning in place touches nothing).
+    For the e-puck navigation tasks' observation and forward-only drive, on which gas -1
+    is a stop. Returns ``action`` itself when it leaves it."""
+    room = 1.0
+    for (i, j), slow, stop in IR_PAIRS:
+        near = max(float(obs[i]), float(obs[j]))
+        room = min(room, max(0.0, (stop - near) / (stop - slow)))
     cap = 2.0 * room - 1.0
     if action[0] <= cap:
         return action

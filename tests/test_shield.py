@@ -6,14 +6,7 @@ import numpy as np
 import pytest
 
 import zenbots  # noqa: F401  (registers the envs)
-from supervisor_env.shield import (
-    DIAGONAL_SLOW,
-    DIAGONAL_STOP,
-    FRONT_SLOW,
-    FRONT_STOP,
-    ShieldAction,
-    ir_shield,
-)
+from supervisor_env.shield import IR_PAIRS, ShieldAction, ir_shield
 
 
 def frame(ir=(0.0,) * 8, distance=0.5, bearing=0.0):
@@ -29,23 +22,24 @@ def near(sensor: int, proximity: float) -> np.ndarray:
 def test_the_ir_shield_caps_the_gas_by_the_nearest_front_obstacle_and_keeps_the_turn():
     full = np.array([1.0, 0.4], np.float32)
     assert ir_shield(frame(), full) is full  # nothing near: the action itself
-    for sensor in (2, 3, 4, 5):  # the sides and the back do not stop a forward drive
+    for sensor in (3, 4):  # the back does not stop a forward drive
         assert ir_shield(near(sensor, 1.0), full) is full
-    for sensors, slow, stop in (((0, 7), FRONT_SLOW, FRONT_STOP),
-                                ((1, 6), DIAGONAL_SLOW, DIAGONAL_STOP)):
+    for sensors, slow, stop in IR_PAIRS:
         for sensor in sensors:
             assert ir_shield(near(sensor, slow - 0.01), full) is full  # short of the cap
-            stopped = ir_shield(near(sensor, stop), full)
+            stopped = ir_shield(near(sensor, stop + 0.001), full)
             np.testing.assert_array_equal(stopped, np.float32([-1.0, 0.4]))  # turning
             np.testing.assert_array_equal(ir_shield(near(sensor, 1.0), full),
                                           np.float32([-1.0, 0.4]))
         halfway = ir_shield(near(sensors[0], (slow + stop) / 2), full)
         np.testing.assert_allclose(halfway, [0.0, 0.4], atol=1e-6)  # half of full speed
-    # the diagonal pair stops only nearer than the front pair does
-    assert ir_shield(near(0, FRONT_STOP), full)[0] == -1.0
-    assert ir_shield(near(1, FRONT_STOP), full)[0] > -1.0
+    # the nearest pair rules: the front one stopped, the side one at the same reading not
+    (front, _, front_stop), (side, side_slow, _) = IR_PAIRS[0], IR_PAIRS[2]
+    assert side_slow > front_stop
+    assert ir_shield(near(front[0], front_stop + 0.001), full)[0] == -1.0
+    assert ir_shield(near(side[0], front_stop), full) is full
     slow = np.array([-0.5, -1.0], np.float32)  # already under the cap: left alone
-    assert ir_shield(near(0, (FRONT_SLOW + FRONT_STOP) / 2), slow) is slow
+    assert ir_shield(near(0, sum(IR_PAIRS[0][1:]) / 2), slow) is slow
 
 
 class Recorder(gym.Env):
