@@ -24,10 +24,12 @@ import numpy as np
 # Where the forward gas starts to be capped and where it is a stop, in IR proximity
 # (1 - distance / 7 cm), per pair of sensors: (indices, slow, stop). The front pair (ps0,
 # ps7 at +-17 degrees) stops at 3.5 cm, since a box's corner dead ahead passes between
-# their beams, which read 0.64 as the body touches it; the diagonal pair (ps1, ps6 at
-# +-46) at 2.1 cm, since a wall alongside 1 cm off the body already reads 0.56 there; the
-# side pair (ps2, ps5 at +-90) only at a scrape (1 cm from the sensor, ~0.5 cm off the
-# body). The robot covers at most 5 mm in a control step. Chosen on training layouts.
+# their beams, which read 0.64 as the body touches it (row 3's box, tests/test_shield.py);
+# the diagonal pair (ps1, ps6 at +-46) at 2.1 cm, since by the beams' geometry a wall
+# alongside 1 cm off the body already reads ~0.56 there; the side pair (ps2, ps5 at +-90)
+# only at a scrape (1 cm from the sensor, ~0.5 cm off the body). The robot covers at most
+# 5 mm in a control step. Chosen on training layouts. Blind spot: a wall's end, 2 cm
+# thick, dead ahead passes between the front beams unseen.
 IR_PAIRS: tuple[tuple[tuple[int, int], float, float], ...] = (
     ((0, 7), 0.2, 0.5), ((1, 6), 0.4, 0.7), ((2, 5), 0.6, 0.85))
 
