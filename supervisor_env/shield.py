@@ -40,9 +40,9 @@ def ir_shield(obs: np.ndarray, action: np.ndarray) -> np.ndarray:
     """Cap the forward gas by the nearest obstacle the front and side IR sensors see,
     from full speed at a pair's ``slow`` proximity down to a stop at its ``stop``
     (:data:`IR_PAIRS`); the wheel (the turn) is left to the policy, so a robot stopped at a
-    wall turns away on the spot (the e-puck is round: turning in place touches nothing).
-    For the e-puck navigation tasks' observation and forward-only drive, on which gas -1
-    is a stop. Returns ``action`` itself when it leaves it."""
+    wall turns away on the spot (the e-puck is round: turning in place sweeps no new
+    ground). For the e-puck navigation tasks' observation and forward-only drive, on
+    which gas -1 is a stop. Returns ``action`` itself when it leaves it."""
     room = 1.0
     for (i, j), slow, stop in IR_PAIRS:
         near = max(float(obs[i]), float(obs[j]))
