@@ -29,7 +29,7 @@ import numpy as np
 # alongside 1 cm off the body already reads ~0.56 there; the side pair (ps2, ps5 at +-90)
 # only at a scrape (1 cm from the sensor, ~0.5 cm off the body). The robot covers at most
 # 5 mm in a control step. Chosen on training layouts. Blind spot: a wall's end, 2 cm
-# thick, dead ahead passes between the front beams unseen.
+# thick, dead ahead passes between the front beams unseen (ir_tof_shield's ToF sees it).
 IR_PAIRS: tuple[tuple[tuple[int, int], float, float], ...] = (
     ((0, 7), 0.2, 0.5), ((1, 6), 0.4, 0.7), ((2, 5), 0.6, 0.85))
 
@@ -53,7 +53,28 @@ def ir_shield(obs: np.ndarray, action: np.ndarray) -> np.ndarray:
     return np.array([cap, action[1]], np.float32)
 
 
-SHIELDS: dict[str, Shield] = {"ir": ir_shield}
+# The time-of-flight reading's cap (ir_tof_shield), in mm from the sensor at the body's
+# front: full gas from TOF_SLOW_MM, a stop at TOF_STOP_MM. Its one beam, dead ahead, is
+# where the front IR pair is blind (a wall's 2 cm end passes between their beams).
+TOF_SLOW_MM, TOF_STOP_MM = 60.0, 20.0
+
+
+def ir_tof_shield(obs: np.ndarray, action: np.ndarray) -> np.ndarray:
+    """:func:`ir_shield` that also caps the forward gas by the time-of-flight reading dead
+    ahead, from full speed at ``TOF_SLOW_MM`` to a stop at ``TOF_STOP_MM``. Reads the
+    ToF proximity as the observation's last value (the mapping task's ``tof_obs``)."""
+    from supervisor_env.tasks.mapping_navigation import TOF_OBS_MM
+
+    mm = (1.0 - float(obs[-1])) * TOF_OBS_MM
+    room = min(1.0, max(0.0, (mm - TOF_STOP_MM) / (TOF_SLOW_MM - TOF_STOP_MM)))
+    safe = ir_shield(obs, action)
+    cap = 2.0 * room - 1.0
+    if safe[0] <= cap:
+        return safe
+    return np.array([cap, safe[1]], np.float32)
+
+
+SHIELDS: dict[str, Shield] = {"ir": ir_shield, "ir+tof": ir_tof_shield}
 
 
 def check_shield(name: str, task: object) -> Shield:
@@ -64,6 +85,11 @@ def check_shield(name: str, task: object) -> Shield:
     if name not in SHIELDS:
         raise ValueError(f"shield={name!r}: expected one of {', '.join(SHIELDS)}")
     check_epuck_task(f"shield={name!r}", task)
+    if name == "ir+tof" and not getattr(task, "tof_obs", False):
+        raise ValueError(f"shield={name!r} reads the time-of-flight reading as the "
+                         "observation's last value; give the task tof_obs=True (a "
+                         f"mapping task) on a world whose robot sends it "
+                         f"(map_nav_mixed_tof_obs); task {type(task).__name__} does not")
     return SHIELDS[name]
 
 

@@ -95,10 +95,15 @@ RECIPES: dict[str, dict] = {
     "tuned+map+stall+follow": {"preset": "tuned", "env": {**TUNED_ENV, "stall_obs": 300,
                                                           "prior": "follow"}},
     # tuned+map+stall behind the IR shield (supervisor_env/shield.py): the forward gas capped
-    # as the front IR sensors near an obstacle, a stop at 1.4 cm, so that a crash needs the
-    # policy to turn into what it sees
+    # as the IR sensors near an obstacle (a stop at 3.5 cm ahead), so that a crash needs
+    # the policy to turn into what it sees
     "tuned+map+stall+shield": {"preset": "tuned", "env": {**TUNED_ENV, "stall_obs": 300,
                                                           "shield": "ir"}},
+    # the same observing the e-puck2's time-of-flight reading ahead and shielded by it too
+    # (world map_nav_mixed_tof_obs: a stop 2 cm short of what its beam sees dead ahead,
+    # between the front IR beams)
+    "tuned+map+stall+tof_shield": {"preset": "tuned", "env": {
+        **TUNED_ENV, "stall_obs": 300, "tof_obs": True, "shield": "ir+tof"}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},

@@ -13,7 +13,8 @@ Message: the 8 raw IR values (as
 then its dead-reckoned pose ``x, y, theta`` in its start frame, the route's length to the
 goal through its map (its cost, with ``route_margin``; ``slam.geodesic.NO_WAY_M`` when
 none is known, or no goal yet), and
-the route's waypoint ``x, y`` 10 cm along it. Command: ``[gas, wheel, goal_x, goal_y]``,
+the route's waypoint ``x, y`` 10 cm along it (:class:`EpuckTofSensingController` adds its
+time-of-flight reading). Command: ``[gas, wheel, goal_x, goal_y]``,
 the goal in the start frame. A world reset (the simulated time going back) starts a new
 map. Nothing here reads the simulator: only the robot's own devices.
 """
@@ -143,6 +144,16 @@ class EpuckTofMappingController(EpuckMarginMappingController):
             reach = TOF_X + TOF_MAX_MM / 1000.0
             hit = TOF_X + mm / 1000.0 if mm < 0.99 * TOF_MAX_MM else reach
             self.mapper.sense([hit], [0.0], reach)
+
+
+class EpuckTofSensingController(EpuckTofMappingController):
+    """:class:`EpuckTofMappingController` whose message ends with the time-of-flight
+    reading itself, in mm (world ``map_nav_mixed_tof_obs``; the task's ``tof_obs``): the
+    one reading dead ahead, between the front IR beams, for the task's observation and
+    for a shield (``shield="ir+tof"``, :mod:`supervisor_env.shield`)."""
+
+    def create_message(self) -> list[float]:
+        return [*super().create_message(), float(self.tof.getValue())]
 
 
 if __name__ == "__main__":

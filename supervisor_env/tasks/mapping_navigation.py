@@ -15,7 +15,12 @@ NavigationTask`'s 10 values, with the distance and bearing taken from the robot'
   got 1 cm shorter, over N, clipped to 1 (a way grown 5 cm past its shortest, as when the map
   finds a wall across it, restarts the count). A deterministic policy whose
   observation stops changing repeats its action; this value keeps changing while the
-  robot stalls, and it is the robot's own quantity.
+  robot stalls, and it is the robot's own quantity;
+- with ``tof_obs=True``, one more value, last: the e-puck2's time-of-flight reading
+  dead ahead as a proximity, ``1 - mm / TOF_OBS_MM`` clipped to [0, 1] (the robot's
+  controller must send it:
+  :class:`~robot_controller.controllers.epuck_mapping.EpuckTofSensingController`, world
+  ``map_nav_mixed_tof_obs``).
 
 Before the robot knows the goal (the reset's message) or when its map shows no way, the
 straight line from the odometry pose to the goal stands in. Nothing privileged enters
@@ -48,6 +53,7 @@ from worlds.layout import PathField
 
 MAP_FIELDS = 6  # x, y, theta, route length, waypoint x, y
 SHORTER_M, LONGER_M = 0.01, 0.05  # stall_obs: progress, and a way found to be longer
+TOF_OBS_MM = 300.0  # tof_obs: the reading at which its proximity is 0 (the ToF reads to 2 m)
 
 
 @dataclass(frozen=True)
@@ -66,26 +72,35 @@ class MappingNavigationTask(NavigationTask):
     controller = "robot_controller.controllers.epuck_mapping:EpuckMappingController"
     default_world = "map_nav_mixed"
 
-    def __init__(self, *, stall_obs: int = 0, **options):
-        """``stall_obs``: 0 (off) or the steps that fill the stall value (see the module);
-        the other options are :class:`NavigationTask`'s."""
+    def __init__(self, *, stall_obs: int = 0, tof_obs: bool = False, **options):
+        """``stall_obs``: 0 (off) or the steps that fill the stall value; ``tof_obs``:
+        observe the time-of-flight reading (see the module); the other options are
+        :class:`NavigationTask`'s."""
         if not (type(stall_obs) is int and stall_obs >= 0):
             raise ValueError(f"stall_obs={stall_obs!r}: expected a number of steps >= 0 "
                              "(0: off)")
+        if type(tof_obs) is not bool:
+            raise ValueError(f"tof_obs={tof_obs!r}: expected true or false")
         super().__init__(**options)
-        self.stall_obs = stall_obs
-        if stall_obs:
+        self.stall_obs, self.tof_obs = stall_obs, tof_obs
+        extra = int(bool(stall_obs)) + int(tof_obs)
+        if extra:
             space = self.observation_space
             self.observation_space = type(space)(
-                np.append(space.low, 0.0).astype(np.float32),
-                np.append(space.high, 1.0).astype(np.float32), dtype=np.float32)
+                np.append(space.low, [0.0] * extra).astype(np.float32),
+                np.append(space.high, [1.0] * extra).astype(np.float32), dtype=np.float32)
 
     def observe(self, env, message, previous, action):
-        if len(message) != self.sensors + MAP_FIELDS:
-            raise ValueError(f"robot sent {len(message)} values, expected {self.sensors} IR "
-                             f"and {MAP_FIELDS} map values (is its controller "
-                             "EpuckMappingController?)")
-        ir, (x, y, th, route, wx, wy) = message[:self.sensors], message[self.sensors:]
+        expected = self.sensors + MAP_FIELDS + int(self.tof_obs)
+        if len(message) != expected:
+            sender = ("EpuckTofSensingController, as world map_nav_mixed_tof_obs declares"
+                      if self.tof_obs else "EpuckMappingController")
+            raise ValueError(f"robot sent {len(message)} values, expected {self.sensors} IR, "
+                             f"{MAP_FIELDS} map values"
+                             + (" and the time-of-flight reading" if self.tof_obs else "")
+                             + f" (is its controller {sender}?)")
+        ir = message[:self.sensors]
+        x, y, th, route, wx, wy = message[self.sensors:self.sensors + MAP_FIELDS]
         obs, nav = super().observe(env, ir, None if previous is None else previous.nav,
                                    action)
         if previous is None:
@@ -108,6 +123,10 @@ class MappingNavigationTask(NavigationTask):
             best, stalled = previous.best_way, previous.stalled + 1
         if self.stall_obs:
             obs = np.append(obs, min(stalled / self.stall_obs, 1.0))
+        if self.tof_obs:
+            mm = float(message[-1])  # a reading that is not a number sees nothing
+            obs = np.append(obs, min(max(1.0 - mm / TOF_OBS_MM, 0.0), 1.0)
+                            if math.isfinite(mm) else 0.0)
         xy = env.getFromDef(self.robot).getPosition()[:2]
         path = self._path.at(xy)
         if not math.isfinite(path):
