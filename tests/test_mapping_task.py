@@ -240,3 +240,39 @@ def test_the_tof_controller_names_the_missing_sensor():
     with pytest.raises(LookupError, match="no 'tof' distance sensor"):
         gym.make("zenbots/EpuckMapping-v0", world=dataclasses.replace(world, robots=(robot,)),
                  scheme="single-process")
+
+
+def test_tof_obs_observes_the_reading_dead_ahead_as_a_proximity():
+    """tof_obs=True: one more value, last, 1 - mm / TOF_OBS_MM clipped, from the reading
+    EpuckTofSensingController sends; 0 while the wall ahead is beyond TOF_OBS_MM."""
+    from supervisor_env.tasks.mapping_navigation import TOF_OBS_MM
+
+    env = make("wall_gap", "hard", world="map_nav_mixed_tof_obs", stall_obs=300,
+               tof_obs=True)
+    try:
+        obs, _ = env.reset(seed=9)
+        assert obs.shape == (12,) and env.observation_space.contains(obs)
+        seen = []
+        for _ in range(60):
+            obs, _, term, _, _ = env.step(np.array([1.0, 0.0], np.float32))
+            mm = env.unwrapped.controller.tof.getValue()
+            assert obs[-1] == pytest.approx(min(max(1 - mm / TOF_OBS_MM, 0.0), 1.0), abs=1e-6)
+            seen.append(float(obs[-1]))
+            if term:
+                break
+        assert seen[0] == 0.0 and max(seen) > 0.3  # the wall ~0.4 m ahead comes near
+    finally:
+        env.close()
+
+
+def test_tof_obs_names_the_controller_that_sends_the_reading():
+    env = make("wall_gap", "hard", world="map_nav_mixed_tof", tof_obs=True)
+    try:
+        with pytest.raises(ValueError, match=r"robot sent 14 values, expected 8 IR, 6 map "
+                           r"values and the time-of-flight reading \(is its controller "
+                           r"EpuckTofSensingController"):
+            env.reset(seed=0)
+    finally:
+        env.close()
+    with pytest.raises(ValueError, match=r"tof_obs='yes': expected true or false"):
+        make(tof_obs="yes")

@@ -6,7 +6,15 @@ import numpy as np
 import pytest
 
 import zenbots  # noqa: F401  (registers the envs)
-from supervisor_env.shield import IR_PAIRS, ShieldAction, ir_shield
+from supervisor_env.shield import (
+    IR_PAIRS,
+    TOF_SLOW_MM,
+    TOF_STOP_MM,
+    ShieldAction,
+    ir_shield,
+    ir_tof_shield,
+)
+from supervisor_env.tasks.mapping_navigation import TOF_OBS_MM
 
 
 def frame(ir=(0.0,) * 8, distance=0.5, bearing=0.0):
@@ -40,6 +48,76 @@ def test_the_ir_shield_caps_the_gas_by_the_nearest_front_obstacle_and_keeps_the_
     assert ir_shield(near(side[0], front_stop), full) is full
     slow = np.array([-0.5, -1.0], np.float32)  # already under the cap: left alone
     assert ir_shield(near(0, sum(IR_PAIRS[0][1:]) / 2), slow) is slow
+
+
+def tof_frame(mm: float, ir=(0.0,) * 8) -> np.ndarray:
+    """The mapping task's frame with stall_obs and tof_obs: ..., stall, ToF proximity."""
+    return np.array([*ir, 0.5, 0.0, 0.0, 1.0 - mm / TOF_OBS_MM], np.float32)
+
+
+def test_the_tof_shield_also_caps_the_gas_by_the_reading_dead_ahead():
+    full = np.array([1.0, -0.3], np.float32)
+    assert ir_tof_shield(tof_frame(TOF_OBS_MM), full) is full  # nothing ahead
+    assert ir_tof_shield(tof_frame(TOF_SLOW_MM + 1), full) is full
+    for mm in (TOF_STOP_MM - 1, 0.0):
+        np.testing.assert_array_equal(ir_tof_shield(tof_frame(mm), full),
+                                      np.float32([-1.0, -0.3]))  # stopped, turning
+    np.testing.assert_allclose(ir_tof_shield(tof_frame((TOF_SLOW_MM + TOF_STOP_MM) / 2),
+                                             full), [0.0, -0.3], atol=1e-5)
+    # the IR pairs still rule when they see nearer
+    ir = [0.0] * 8
+    ir[7] = 1.0
+    np.testing.assert_array_equal(ir_tof_shield(tof_frame(TOF_OBS_MM, ir), full),
+                                  np.float32([-1.0, -0.3]))
+
+
+def wall_end_world(tmp_path) -> str:
+    """map_nav_mixed_tof_obs's robot facing the 2 cm end of a 30 cm wall dead ahead,
+    the target beyond it: the end passes between the front IR beams."""
+    from worlds.loader import DATA_DIR
+
+    text = (DATA_DIR / "map_nav_mixed_tof_obs.toml").read_text().split("[randomize")[0]
+    text = text.replace("position = [0.35, 0.35]", "position = [0.40, 0.0]").replace(
+        "position = [-0.35, -0.35]\nyaw_deg = 45", "position = [-0.35, 0.0]\nyaw_deg = 0")
+    text = text.replace("[target]", "[[obstacle]]\ndef = \"WALL_END\"\nshape = \"box\"\n"
+                        "size = [0.30, 0.02, 0.10]\nposition = [0.0, 0.0]\n\n[target]")
+    path = tmp_path / "wall_end.toml"
+    path.write_text(text + '[supervisor]\ntask = "zenbots/EpuckMapping-v0"\n'
+                    'controller = "supervisor_env.controllers.episodes"\n')
+    return str(path)
+
+
+def drive_straight(world: str, shield, steps: int = 120, scheme="single-process") -> dict:
+    env = gym.make("zenbots/EpuckMapping-v0", world=world, scheme=scheme,
+                   ir_obs="linear", reverse=False, tof_obs=True, shield=shield)
+    try:
+        obs, _ = env.reset(seed=0)
+        seen = {"collision": False, "front": 0.0, "tof": 0.0, "observations": [obs]}
+        for _ in range(steps):
+            obs, _, term, trunc, info = env.step(np.array([1.0, 0.0], np.float32))
+            seen["observations"].append(obs)
+            seen["front"] = max(seen["front"], float(obs[[0, 7]].max()))
+            seen["tof"] = max(seen["tof"], float(obs[-1]))
+            if term or trunc:
+                seen["collision"] = bool(info["collision"])
+                break
+        return seen
+    finally:
+        env.close()
+
+
+def test_the_tof_shield_stops_at_a_wall_end_the_ir_shield_drives_into(tmp_path):
+    world = wall_end_world(tmp_path)
+    ir_only = drive_straight(world, "ir")
+    assert ir_only["collision"] and ir_only["front"] < 0.2  # the front beams never saw it
+    with_tof = drive_straight(world, "ir+tof")
+    assert not with_tof["collision"]
+    assert with_tof["tof"] > 1.0 - TOF_SLOW_MM / TOF_OBS_MM  # stopped within its slow zone
+    # the reading crosses the wire as it is: the two-process run is bit-identical
+    remote = drive_straight(world, "ir+tof", scheme="two-process")
+    assert len(remote["observations"]) == len(with_tof["observations"])
+    for x, y in zip(with_tof["observations"], remote["observations"], strict=True):
+        np.testing.assert_array_equal(x, y)
 
 
 class Recorder(gym.Env):
@@ -119,6 +197,10 @@ def test_a_shield_the_task_cannot_feed_is_refused_by_name():
                  reverse=False, shield="nope")
     with pytest.raises(ValueError, match=r"shield='ir' reads .* task CartPoleTask"):
         gym.make("zenbots/CartPole-v0", scheme="single-process", shield="ir")
+    with pytest.raises(ValueError, match=r"shield='ir\+tof' reads the time-of-flight .*"
+                                         r"tof_obs=True"):
+        gym.make("zenbots/EpuckMapping-v0", scheme="single-process", ir_obs="linear",
+                 reverse=False, shield="ir+tof")
     with pytest.raises(ValueError, match=r"shield='ir' commands the forward-only drive"):
         gym.make("zenbots/EpuckNavigation-v0", scheme="single-process", ir_obs="linear",
                  shield="ir")
