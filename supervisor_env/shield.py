@@ -16,6 +16,7 @@ and inside a ``prior``'s residual, so it has the last word on the action.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 
 import gymnasium as gym
@@ -36,6 +37,15 @@ IR_PAIRS: tuple[tuple[tuple[int, int], float, float], ...] = (
 Shield = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
+def _capped(action: np.ndarray, room: float) -> np.ndarray:
+    """``action`` with its gas capped to ``room`` of full speed (0: a stop); ``action``
+    itself when it is under the cap."""
+    cap = 2.0 * min(1.0, max(0.0, room)) - 1.0
+    if action[0] <= cap:
+        return action
+    return np.array([cap, action[1]], np.float32)
+
+
 def ir_shield(obs: np.ndarray, action: np.ndarray) -> np.ndarray:
     """Cap the forward gas by the nearest obstacle the front and side IR sensors see,
     from full speed at a pair's ``slow`` proximity down to a stop at its ``stop``
@@ -47,50 +57,68 @@ def ir_shield(obs: np.ndarray, action: np.ndarray) -> np.ndarray:
     for (i, j), slow, stop in IR_PAIRS:
         near = max(float(obs[i]), float(obs[j]))
         room = min(room, max(0.0, (stop - near) / (stop - slow)))
-    cap = 2.0 * room - 1.0
-    if action[0] <= cap:
-        return action
-    return np.array([cap, action[1]], np.float32)
+    return _capped(action, room)
 
 
 # The time-of-flight reading's cap (ir_tof_shield), in mm from the sensor at the body's
 # front: full gas from TOF_SLOW_MM, a stop at TOF_STOP_MM. Its one beam, dead ahead, is
 # where the front IR pair is blind (a wall's 2 cm end passes between their beams).
 TOF_SLOW_MM, TOF_STOP_MM = 60.0, 20.0
+# The free travel's cap (ir_tof_sweep_shield), in m the body can move straight ahead
+# before it touches a hit its sensors saw lately: full gas from SWEEP_SLOW_M, a stop at
+# SWEEP_STOP_M. The robot covers at most ~4 mm in a control step.
+SWEEP_SLOW_M, SWEEP_STOP_M = 0.015, 0.003
 
 
-def ir_tof_shield(obs: np.ndarray, action: np.ndarray) -> np.ndarray:
+def ir_tof_shield(obs: np.ndarray, action: np.ndarray, tof: int = -1) -> np.ndarray:
     """:func:`ir_shield` that also caps the forward gas by the time-of-flight reading dead
     ahead, from full speed at ``TOF_SLOW_MM`` to a stop at ``TOF_STOP_MM``. Reads the
-    ToF proximity as the observation's last value (the mapping task's ``tof_obs``)."""
+    ToF proximity (the mapping task's ``tof_obs``) at index ``tof``."""
     from supervisor_env.tasks.mapping_navigation import TOF_OBS_MM
 
-    mm = (1.0 - float(obs[-1])) * TOF_OBS_MM
-    room = min(1.0, max(0.0, (mm - TOF_STOP_MM) / (TOF_SLOW_MM - TOF_STOP_MM)))
-    safe = ir_shield(obs, action)
-    cap = 2.0 * room - 1.0
-    if safe[0] <= cap:
-        return safe
-    return np.array([cap, safe[1]], np.float32)
+    mm = (1.0 - float(obs[tof])) * TOF_OBS_MM
+    return _capped(ir_shield(obs, action), (mm - TOF_STOP_MM) / (TOF_SLOW_MM - TOF_STOP_MM))
 
 
-SHIELDS: dict[str, Shield] = {"ir": ir_shield, "ir+tof": ir_tof_shield}
+def ir_tof_sweep_shield(obs: np.ndarray, action: np.ndarray, tof: int = -2,
+                        sweep: int = -1) -> np.ndarray:
+    """:func:`ir_tof_shield` that also caps the forward gas by the body's free travel
+    ahead against the hits its sensors saw lately (the mapping task's ``sweep_obs``, at
+    index ``sweep``), from full speed at ``SWEEP_SLOW_M`` to a stop at ``SWEEP_STOP_M``:
+    what slipped between the beams is still remembered."""
+    from supervisor_env.tasks.mapping_navigation import SWEEP_OBS_M
+
+    free = (1.0 - float(obs[sweep])) * SWEEP_OBS_M
+    return _capped(ir_tof_shield(obs, action, tof),
+                   (free - SWEEP_STOP_M) / (SWEEP_SLOW_M - SWEEP_STOP_M))
+
+
+SHIELDS: dict[str, Shield] = {"ir": ir_shield, "ir+tof": ir_tof_shield,
+                              "ir+tof+sweep": ir_tof_sweep_shield}
+# what each shield reads beside the e-puck frame: the mapping task's extras
+READS: dict[str, tuple[str, ...]] = {"ir": (), "ir+tof": ("tof",),
+                                     "ir+tof+sweep": ("tof", "sweep")}
 
 
 def check_shield(name: str, task: object) -> Shield:
     """The shield called ``name``, if ``task`` (the Task instance) observes what it reads
-    and drives as it commands."""
+    and drives as it commands; bound to where the task's observation holds its reads."""
     from supervisor_env.residual import check_epuck_task
 
     if name not in SHIELDS:
         raise ValueError(f"shield={name!r}: expected one of {', '.join(SHIELDS)}")
     check_epuck_task(f"shield={name!r}", task)
-    if name == "ir+tof" and not getattr(task, "tof_obs", False):
-        raise ValueError(f"shield={name!r} reads the time-of-flight reading as the "
-                         "observation's last value; give the task tof_obs=True (a "
-                         f"mapping task) on a world whose robot sends it "
-                         f"(map_nav_mixed_tof_obs); task {type(task).__name__} does not")
-    return SHIELDS[name]
+    extras = getattr(task, "extras", {})
+    missing = [r for r in READS[name] if r not in extras]
+    if missing:
+        options = " and ".join(f"{r}_obs=True" for r in READS[name])
+        raise ValueError(f"shield={name!r} reads the observation's {', '.join(missing)} "
+                         f"value; give the mapping task {options} on a world whose robot "
+                         f"sends them (map_nav_mixed_tof_obs, map_nav_mixed_sweep); task "
+                         f"{type(task).__name__} does not observe them")
+    if not READS[name]:
+        return SHIELDS[name]
+    return functools.partial(SHIELDS[name], **{r: extras[r] for r in READS[name]})
 
 
 class ShieldAction(gym.Wrapper):

@@ -276,3 +276,41 @@ def test_tof_obs_names_the_controller_that_sends_the_reading():
         env.close()
     with pytest.raises(ValueError, match=r"tof_obs='yes': expected true or false"):
         make(tof_obs="yes")
+
+
+def test_sweep_obs_observes_the_free_travel_the_robot_reckons():
+    """sweep_obs=True: one more value, last, 1 - m / SWEEP_OBS_M of the free travel the
+    robot's hit memory gives at its own pose; it falls as the robot nears the wall."""
+    from supervisor_env.tasks.mapping_navigation import SWEEP_OBS_M
+
+    env = make("wall_gap", "hard", world="map_nav_mixed_sweep", tof_obs=True,
+               sweep_obs=True)
+    try:
+        obs, _ = env.reset(seed=9)
+        u = env.unwrapped
+        assert obs.shape == (12,) and u.task.extras == {"tof": 10, "sweep": 11}
+        seen = []
+        for _ in range(80):
+            obs, _, term, _, _ = env.step(np.array([1.0, 0.0], np.float32))
+            free = u.controller.hits.travel(u.controller.mapper.pose)
+            assert obs[-1] == pytest.approx(1 - free / SWEEP_OBS_M, abs=1e-6)
+            seen.append(float(obs[-1]))
+            if term:
+                break
+        assert seen[0] == 0.0 and max(seen) > 0.5
+    finally:
+        env.close()
+
+
+def test_sweep_obs_needs_the_tof_and_the_controller_that_sends_it():
+    with pytest.raises(ValueError, match=r"sweep_obs=True needs tof_obs=True"):
+        make(sweep_obs=True)
+    env = make("wall_gap", "hard", world="map_nav_mixed_tof_obs", tof_obs=True,
+               sweep_obs=True)
+    try:
+        with pytest.raises(ValueError, match=r"robot sent 15 values, expected 8 IR, 6 map "
+                           r"values and the time-of-flight reading and the free travel "
+                           r"\(is its controller EpuckSweepSensingController"):
+            env.reset(seed=0)
+    finally:
+        env.close()

@@ -8,13 +8,16 @@ import pytest
 import zenbots  # noqa: F401  (registers the envs)
 from supervisor_env.shield import (
     IR_PAIRS,
+    SWEEP_SLOW_M,
+    SWEEP_STOP_M,
     TOF_SLOW_MM,
     TOF_STOP_MM,
     ShieldAction,
     ir_shield,
     ir_tof_shield,
+    ir_tof_sweep_shield,
 )
-from supervisor_env.tasks.mapping_navigation import TOF_OBS_MM
+from supervisor_env.tasks.mapping_navigation import SWEEP_OBS_M, TOF_OBS_MM
 
 
 def frame(ir=(0.0,) * 8, distance=0.5, bearing=0.0):
@@ -69,6 +72,43 @@ def test_the_tof_shield_also_caps_the_gas_by_the_reading_dead_ahead():
     ir[7] = 1.0
     np.testing.assert_array_equal(ir_tof_shield(tof_frame(TOF_OBS_MM, ir), full),
                                   np.float32([-1.0, -0.3]))
+
+
+def test_the_sweep_shield_also_caps_the_gas_by_the_free_travel_ahead():
+    def frame(free_m, mm=TOF_OBS_MM, ir=(0.0,) * 8):
+        return np.array([*ir, 0.5, 0.0, 1.0 - mm / TOF_OBS_MM, 1.0 - free_m / SWEEP_OBS_M],
+                        np.float32)
+
+    full = np.array([1.0, 0.6], np.float32)
+    assert ir_tof_sweep_shield(frame(SWEEP_OBS_M), full) is full
+    assert ir_tof_sweep_shield(frame(SWEEP_SLOW_M + 0.001), full) is full
+    for free in (SWEEP_STOP_M - 0.001, 0.0):
+        np.testing.assert_array_equal(ir_tof_sweep_shield(frame(free), full),
+                                      np.float32([-1.0, 0.6]))
+    np.testing.assert_allclose(ir_tof_sweep_shield(frame((SWEEP_SLOW_M + SWEEP_STOP_M) / 2),
+                                                   full), [0.0, 0.6], atol=1e-5)
+    np.testing.assert_array_equal(ir_tof_sweep_shield(frame(SWEEP_OBS_M, mm=0.0), full),
+                                  np.float32([-1.0, 0.6]))  # the ToF still rules
+
+
+def test_a_shield_is_bound_to_where_the_task_keeps_what_it_reads():
+    from supervisor_env.shield import check_shield
+    from supervisor_env.tasks.mapping_navigation import MappingNavigationTask
+
+    task = MappingNavigationTask(ir_obs="linear", reverse=False, stall_obs=300, tof_obs=True,
+                                 sweep_obs=True)
+    assert task.extras == {"stall": 10, "tof": 11, "sweep": 12}
+    rule = check_shield("ir+tof+sweep", task)
+    assert rule.keywords == {"tof": 11, "sweep": 12}
+    obs = np.zeros(13, np.float32)
+    obs[12] = 1.0  # the free travel used up; the stall value and the ToF clear
+    assert rule(obs, np.array([1.0, 0.0], np.float32))[0] == -1.0
+    assert check_shield("ir+tof", task).keywords == {"tof": 11}
+    with pytest.raises(ValueError, match=r"shield='ir\+tof\+sweep' reads the observation's "
+                                         r"sweep value; give the mapping task tof_obs=True "
+                                         r"and sweep_obs=True"):
+        check_shield("ir+tof+sweep", MappingNavigationTask(ir_obs="linear", reverse=False,
+                                                           tof_obs=True))
 
 
 def wall_end_world(tmp_path) -> str:
@@ -197,8 +237,8 @@ def test_a_shield_the_task_cannot_feed_is_refused_by_name():
                  reverse=False, shield="nope")
     with pytest.raises(ValueError, match=r"shield='ir' reads .* task CartPoleTask"):
         gym.make("zenbots/CartPole-v0", scheme="single-process", shield="ir")
-    with pytest.raises(ValueError, match=r"shield='ir\+tof' reads the time-of-flight .*"
-                                         r"tof_obs=True"):
+    with pytest.raises(ValueError, match=r"shield='ir\+tof' reads the observation's tof "
+                                         r"value; give the mapping task tof_obs=True"):
         gym.make("zenbots/EpuckMapping-v0", scheme="single-process", ir_obs="linear",
                  reverse=False, shield="ir+tof")
     with pytest.raises(ValueError, match=r"shield='ir' commands the forward-only drive"):

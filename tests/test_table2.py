@@ -102,7 +102,8 @@ def test_each_ablation_changes_one_ingredient_of_tuned():
         "tuned+map+hurry": {"time_penalty"}, "tuned+map+stall": {"stall_obs"},
         "tuned+map+stall+follow": {"stall_obs", "prior"},
         "tuned+map+stall+shield": {"stall_obs", "shield"},
-        "tuned+map+stall+tof_shield": {"stall_obs", "tof_obs", "shield"}}
+        "tuned+map+stall+tof_shield": {"stall_obs", "tof_obs", "shield"},
+        "tuned+map+stall+sweep_shield": {"stall_obs", "tof_obs", "sweep_obs", "shield"}}
     assert RECIPES["sb3_td3"]["env"] == RECIPES["tuned"]["env"]  # the anchor's very env
 
 

@@ -104,6 +104,12 @@ RECIPES: dict[str, dict] = {
     # between the front IR beams)
     "tuned+map+stall+tof_shield": {"preset": "tuned", "env": {
         **TUNED_ENV, "stall_obs": 300, "tof_obs": True, "shield": "ir+tof"}},
+    # the same also observing and shielded by the body's free travel ahead against the
+    # hits its sensors saw in the last 90 steps (world map_nav_mixed_sweep): a wall's end
+    # that slips between the +-46 and +-90 degree beams is still remembered
+    "tuned+map+stall+sweep_shield": {"preset": "tuned", "env": {
+        **TUNED_ENV, "stall_obs": 300, "tof_obs": True, "sweep_obs": True,
+        "shield": "ir+tof+sweep"}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},

@@ -29,6 +29,7 @@ from robot_controller.controllers.epuck_navigation import (
     EpuckNavigationController,
     GoalCommand,
 )
+from slam.clearance import HitMemory
 from slam.geodesic import NO_WAY_M
 from slam.mapper import RouteMapper
 from worlds.epuck import EPUCK, IR_RANGE, IR_SENSORS, ir_distance
@@ -37,6 +38,8 @@ HIT_M = 0.06  # m: an IR reading nearer than this marks an obstacle (7 cm is its
 MAP_SIZE = 2.0  # m: the map, centred on the start (the bundled arenas are 1 m a side)
 # The e-puck2's time-of-flight sensor (ST VL53L0X): one reading ahead, in mm, to 2 m
 TOF_NAME, TOF_MAX_MM, TOF_X = "tof", 2000.0, 0.035  # TOF_X: m ahead of the robot's centre
+# EpuckSweepSensingController: its hit memory's margin round the body, span and reach
+SWEEP_MARGIN_M, SWEEP_STEPS, SWEEP_REACH_M = 0.005, 90, 0.1
 
 
 def ir_beams(distances) -> tuple[np.ndarray, np.ndarray, float]:
@@ -154,6 +157,34 @@ class EpuckTofSensingController(EpuckTofMappingController):
 
     def create_message(self) -> list[float]:
         return [*super().create_message(), float(self.tof.getValue())]
+
+
+
+class EpuckSweepSensingController(EpuckTofSensingController):
+    """:class:`EpuckTofSensingController` whose message also ends with the body's free
+    travel straight ahead, in m up to ``SWEEP_REACH_M``, against the IR and ToF hits of
+    its last ``SWEEP_STEPS`` control steps (:class:`slam.clearance.HitMemory`, the body's
+    radius and ``SWEEP_MARGIN_M``): it remembers a wall's end that has slipped between its
+    beams (world ``map_nav_mixed_sweep``; the task's ``sweep_obs``, the shield
+    ``"ir+tof+sweep"``)."""
+
+    def __init__(self):
+        super().__init__()
+        self.hits = HitMemory(EPUCK.body_radius + SWEEP_MARGIN_M, SWEEP_STEPS, SWEEP_REACH_M)
+
+    def create_message(self) -> list[float]:
+        if self.robot.getTime() < self._last_time:
+            self.hits.reset()  # a new episode: super() starts a new map and frame
+        message = super().create_message()
+        return [*message, self.hits.travel(self.mapper.pose)]
+
+    def map_readings(self, ir: list[float]) -> None:
+        super().map_readings(ir)
+        ranges, angles, _ = ir_beams(ir_distance(ir))
+        mm = self.tof.getValue()
+        if math.isfinite(mm) and mm < 0.99 * TOF_MAX_MM:
+            ranges, angles = np.append(ranges, TOF_X + mm / 1000.0), np.append(angles, 0.0)
+        self.hits.add(self.mapper.pose, ranges, angles)
 
 
 if __name__ == "__main__":

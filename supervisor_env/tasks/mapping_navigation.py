@@ -16,11 +16,17 @@ NavigationTask`'s 10 values, with the distance and bearing taken from the robot'
   finds a wall across it, restarts the count). A deterministic policy whose
   observation stops changing repeats its action; this value keeps changing while the
   robot stalls, and it is the robot's own quantity;
-- with ``tof_obs=True``, one more value, last: the e-puck2's time-of-flight reading
-  dead ahead as a proximity, ``1 - mm / TOF_OBS_MM`` clipped to [0, 1] (the robot's
+- with ``tof_obs=True``, one more value: the e-puck2's time-of-flight reading dead
+  ahead as a proximity, ``1 - mm / TOF_OBS_MM`` clipped to [0, 1] (the robot's
   controller must send it:
   :class:`~robot_controller.controllers.epuck_mapping.EpuckTofSensingController`, world
-  ``map_nav_mixed_tof_obs``).
+  ``map_nav_mixed_tof_obs``);
+- with ``sweep_obs=True`` as well, one more value, last: the body's free travel straight
+  ahead against the hits its sensors saw lately, as ``1 - m / SWEEP_OBS_M`` clipped to
+  [0, 1] (:class:`~robot_controller.controllers.epuck_mapping.
+  EpuckSweepSensingController`, world ``map_nav_mixed_sweep``).
+
+:attr:`MappingNavigationTask.extras` says where each of these values sits.
 
 Before the robot knows the goal (the reset's message) or when its map shows no way, the
 straight line from the odometry pose to the goal stands in. Nothing privileged enters
@@ -54,6 +60,13 @@ from worlds.layout import PathField
 MAP_FIELDS = 6  # x, y, theta, route length, waypoint x, y
 SHORTER_M, LONGER_M = 0.01, 0.05  # stall_obs: progress, and a way found to be longer
 TOF_OBS_MM = 300.0  # tof_obs: the reading at which its proximity is 0 (the ToF reads to 2 m)
+SWEEP_OBS_M = 0.1  # sweep_obs: the free travel at which its proximity is 0
+
+
+def as_proximity(value: float, far: float) -> float:
+    """``1 - value / far`` clipped to [0, 1]; a value that is not a number sees nothing."""
+    value = float(value)
+    return min(max(1.0 - value / far, 0.0), 1.0) if math.isfinite(value) else 0.0
 
 
 @dataclass(frozen=True)
@@ -72,32 +85,46 @@ class MappingNavigationTask(NavigationTask):
     controller = "robot_controller.controllers.epuck_mapping:EpuckMappingController"
     default_world = "map_nav_mixed"
 
-    def __init__(self, *, stall_obs: int = 0, tof_obs: bool = False, **options):
+    def __init__(self, *, stall_obs: int = 0, tof_obs: bool = False,
+                 sweep_obs: bool = False, **options):
         """``stall_obs``: 0 (off) or the steps that fill the stall value; ``tof_obs``:
-        observe the time-of-flight reading (see the module); the other options are
-        :class:`NavigationTask`'s."""
+        observe the time-of-flight reading; ``sweep_obs`` (with ``tof_obs``): the free
+        travel ahead (see the module); the other options are :class:`NavigationTask`'s."""
         if not (type(stall_obs) is int and stall_obs >= 0):
             raise ValueError(f"stall_obs={stall_obs!r}: expected a number of steps >= 0 "
                              "(0: off)")
-        if type(tof_obs) is not bool:
-            raise ValueError(f"tof_obs={tof_obs!r}: expected true or false")
+        for name, value in (("tof_obs", tof_obs), ("sweep_obs", sweep_obs)):
+            if type(value) is not bool:
+                raise ValueError(f"{name}={value!r}: expected true or false")
+        if sweep_obs and not tof_obs:
+            raise ValueError("sweep_obs=True needs tof_obs=True: the robot that sends its "
+                             "free travel (EpuckSweepSensingController) sends its ToF first")
         super().__init__(**options)
-        self.stall_obs, self.tof_obs = stall_obs, tof_obs
-        extra = int(bool(stall_obs)) + int(tof_obs)
-        if extra:
+        self.stall_obs, self.tof_obs, self.sweep_obs = stall_obs, tof_obs, sweep_obs
+        base = self.observation_space.shape[0]
+        names = [n for n, on in (("stall", stall_obs), ("tof", tof_obs),
+                                 ("sweep", sweep_obs)) if on]
+        self.extras: dict[str, int] = {n: base + i for i, n in enumerate(names)}
+        """Where each optional value sits in the observation (``stall``, ``tof``,
+        ``sweep``)."""
+        if names:
             space = self.observation_space
             self.observation_space = type(space)(
-                np.append(space.low, [0.0] * extra).astype(np.float32),
-                np.append(space.high, [1.0] * extra).astype(np.float32), dtype=np.float32)
+                np.append(space.low, [0.0] * len(names)).astype(np.float32),
+                np.append(space.high, [1.0] * len(names)).astype(np.float32),
+                dtype=np.float32)
 
     def observe(self, env, message, previous, action):
-        expected = self.sensors + MAP_FIELDS + int(self.tof_obs)
-        if len(message) != expected:
-            sender = ("EpuckTofSensingController, as world map_nav_mixed_tof_obs declares"
+        extra = [what for what, on in (("the time-of-flight reading", self.tof_obs),
+                                       ("the free travel", self.sweep_obs)) if on]
+        if len(message) != self.sensors + MAP_FIELDS + len(extra):
+            sender = ("EpuckSweepSensingController, as world map_nav_mixed_sweep declares"
+                      if self.sweep_obs else
+                      "EpuckTofSensingController, as world map_nav_mixed_tof_obs declares"
                       if self.tof_obs else "EpuckMappingController")
             raise ValueError(f"robot sent {len(message)} values, expected {self.sensors} IR, "
                              f"{MAP_FIELDS} map values"
-                             + (" and the time-of-flight reading" if self.tof_obs else "")
+                             + "".join(f" and {e}" for e in extra)
                              + f" (is its controller {sender}?)")
         ir = message[:self.sensors]
         x, y, th, route, wx, wy = message[self.sensors:self.sensors + MAP_FIELDS]
@@ -123,10 +150,11 @@ class MappingNavigationTask(NavigationTask):
             best, stalled = previous.best_way, previous.stalled + 1
         if self.stall_obs:
             obs = np.append(obs, min(stalled / self.stall_obs, 1.0))
+        tail = message[self.sensors + MAP_FIELDS:]
         if self.tof_obs:
-            mm = float(message[-1])  # a reading that is not a number sees nothing
-            obs = np.append(obs, min(max(1.0 - mm / TOF_OBS_MM, 0.0), 1.0)
-                            if math.isfinite(mm) else 0.0)
+            obs = np.append(obs, as_proximity(tail[0], TOF_OBS_MM))
+        if self.sweep_obs:
+            obs = np.append(obs, as_proximity(tail[1], SWEEP_OBS_M))
         xy = env.getFromDef(self.robot).getPosition()[:2]
         path = self._path.at(xy)
         if not math.isfinite(path):
