@@ -1,13 +1,13 @@
 """The body's free travel straight ahead, against what the range sensors saw lately.
 
 A robot with a few narrow beams (the e-puck's 8 IR sensors) is blind between them: the
-end of a 2 cm wall can sit at 60-75 degrees off its heading, between the +-46 and +-90
-degree beams, and be swept into by a turn or a drive that brings it into the body's path,
-though a beam saw it a second earlier. :class:`HitMemory` keeps the hit points of the last
-few control steps in the odometry frame (over a few seconds dead reckoning drifts by
-millimetres) and answers how far the body can move straight ahead before touching one: a
-local obstacle memory, as a navigation stack's costmap keeps marks its sensors no longer
-see. It reads only the robot's own pose and sensors.
+end of a 2 cm wall can sit 60-75 degrees off its heading, between the +-46 and +-90
+degree beams, and a turn or a drive brings it into the body's path while no beam sees
+it. :class:`HitMemory` keeps the hit points of the last few control steps in the
+odometry frame and answers how far the body can move straight ahead before touching
+one: a local obstacle memory, as a navigation stack's costmap keeps marks its sensors
+no longer see. It catches what a beam saw a moment earlier, not a corner no beam ever
+touched; it reads only the robot's own pose and sensors.
 """
 
 from __future__ import annotations

@@ -14,7 +14,8 @@ then its dead-reckoned pose ``x, y, theta`` in its start frame, the route's leng
 goal through its map (its cost, with ``route_margin``; ``slam.geodesic.NO_WAY_M`` when
 none is known, or no goal yet), and
 the route's waypoint ``x, y`` 10 cm along it (:class:`EpuckTofSensingController` adds its
-time-of-flight reading). Command: ``[gas, wheel, goal_x, goal_y]``,
+time-of-flight reading, :class:`EpuckSweepSensingController` then its free travel ahead).
+Command: ``[gas, wheel, goal_x, goal_y]``,
 the goal in the start frame. A world reset (the simulated time going back) starts a new
 map. Nothing here reads the simulator: only the robot's own devices.
 """
@@ -157,7 +158,6 @@ class EpuckTofSensingController(EpuckTofMappingController):
 
     def create_message(self) -> list[float]:
         return [*super().create_message(), float(self.tof.getValue())]
-
 
 
 class EpuckSweepSensingController(EpuckTofSensingController):
