@@ -4,7 +4,9 @@
 # map_nav_mixed_margin, whose e-puck's route keeps 5 cm off what it has mapped
 # (EpuckMarginMappingController), then the same benchmark (suite v1, 20 episodes a case).
 # RECIPE, NAME and SEEDS run a variant the same way: "A step that costs more" is
-# RECIPE=tuned+map+hurry NAME=hurry SEEDS=1; the ToF's is WORLD=map_nav_mixed_tof NAME=tof.
+# RECIPE=tuned+map+hurry NAME=hurry SEEDS=1; the ToF's is WORLD=map_nav_mixed_tof NAME=tof;
+# the memory's RECIPE=tuned+map+stall+sweep_shield WORLD=map_nav_mixed_sweep NAME=sweep
+# EPISODES=100.
 # Run from a snapshot worktree: git worktree add --detach /tmp/zb-snap HEAD.
 set -euo pipefail
 OUT=${OUT:-runs/generalisation}
