@@ -22,6 +22,8 @@ from collections.abc import Callable
 import gymnasium as gym
 import numpy as np
 
+from supervisor_env.tasks.mapping_navigation import SWEEP_OBS_M, TOF_OBS_MM
+
 # Where the forward gas starts to be capped and where it is a stop, in IR proximity
 # (1 - distance / 7 cm), per pair of sensors: (indices, slow, stop). The front pair (ps0,
 # ps7 at +-17 degrees) stops at 3.5 cm, since a box's corner dead ahead passes between
@@ -74,8 +76,6 @@ def ir_tof_shield(obs: np.ndarray, action: np.ndarray, tof: int = -1) -> np.ndar
     """:func:`ir_shield` that also caps the forward gas by the time-of-flight reading dead
     ahead, from full speed at ``TOF_SLOW_MM`` to a stop at ``TOF_STOP_MM``. Reads the
     ToF proximity (the mapping task's ``tof_obs``) at index ``tof``."""
-    from supervisor_env.tasks.mapping_navigation import TOF_OBS_MM
-
     mm = (1.0 - float(obs[tof])) * TOF_OBS_MM
     return _capped(ir_shield(obs, action), (mm - TOF_STOP_MM) / (TOF_SLOW_MM - TOF_STOP_MM))
 
@@ -86,8 +86,6 @@ def ir_tof_sweep_shield(obs: np.ndarray, action: np.ndarray, tof: int = -2,
     ahead against the hits its sensors saw lately (the mapping task's ``sweep_obs``, at
     index ``sweep``), from full speed at ``SWEEP_SLOW_M`` to a stop at ``SWEEP_STOP_M``:
     what slipped between the beams is still remembered."""
-    from supervisor_env.tasks.mapping_navigation import SWEEP_OBS_M
-
     free = (1.0 - float(obs[sweep])) * SWEEP_OBS_M
     return _capped(ir_tof_shield(obs, action, tof),
                    (free - SWEEP_STOP_M) / (SWEEP_SLOW_M - SWEEP_STOP_M))
