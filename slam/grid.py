@@ -28,6 +28,16 @@ class OccupancyGrid:
         g.log_odds = self.log_odds.copy()
         return g
 
+    def padded(self, before: tuple[int, int], after: tuple[int, int]) -> OccupancyGrid:
+        """This grid with ``before`` (rows, cols) unknown cells added below and left of it
+        and ``after`` above and right: the same cells at the same places, more room."""
+        g = object.__new__(OccupancyGrid)
+        g.resolution = self.resolution
+        g.log_odds = np.pad(self.log_odds, ((before[0], after[0]), (before[1], after[1])))
+        g.shape = g.log_odds.shape
+        g.origin = self.origin - np.array([before[1], before[0]]) * self.resolution
+        return g
+
     def cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(row, col, inside) of points ``xy`` (..., 2)."""
         ij = np.floor((xy - self.origin) / self.resolution).astype(np.int64)

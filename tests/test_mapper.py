@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from slam.geodesic import NO_WAY_M
+from slam.geodesic import NO_WAY_M, blocked
 from slam.mapper import RouteMapper
 from worlds.kinematics import odometry
 
@@ -37,7 +37,8 @@ def test_a_wall_seen_in_the_way_sends_the_route_round_it():
     straight = m.route((0.6, 0.0))[0]
     m.sense(*wall_readings(m, 0.3, -0.3, 0.2))  # a wall across, open above y = 0.2
     d, (wx, wy) = m.route((0.6, 0.0))
-    assert d > straight + 0.2  # round the wall's open end
+    assert straight < 0.62
+    assert d >= 2 * math.hypot(0.3, 0.2)  # no shorter than round the wall's open end
     assert wy > 0.03  # the waypoint turns towards the open end
     assert m.replans == 2
 
@@ -52,11 +53,20 @@ def test_a_wall_off_the_route_does_not_replan():
     assert m.route((0.6, 0.0))[0] > 0.8 and m.replans == 2
 
 
+def box_readings(m: RouteMapper, centre: tuple[float, float], half: float):
+    """Readings of a square box's four walls round ``centre``, as beams from the pose."""
+    x, y, th = m.pose
+    side = np.arange(-half, half + 1e-9, 0.01)
+    pts = [(centre[0] + a, centre[1] + b) for v in side
+           for a, b in ((v, -half), (v, half), (-half, v), (half, v))]
+    ranges = [math.hypot(px - x, py - y) for px, py in pts]
+    angles = [math.atan2(py - y, px - x) - th for px, py in pts]
+    return np.array(ranges), np.array(angles), max(ranges) + 0.1
+
+
 def test_a_walled_in_goal_has_no_way_and_the_pose_is_the_waypoint():
     m = mapper()
-    for x in (-0.2, 0.2):
-        m.sense(*wall_readings(m, x, -0.95, 0.95))  # two walls across the whole map
-    m.pose = (0.0, 0.0, 0.0)
+    m.sense(*box_readings(m, (0.6, 0.0), 0.15))  # a closed box round the goal
     d, way = m.route((0.6, 0.0))
     assert d == NO_WAY_M and way == (0.0, 0.0)
 
@@ -72,8 +82,34 @@ def test_dead_reckoning_is_the_kinematics_odometry_and_reset_forgets_everything(
     assert m.pose == (0.0, 0.0, 0.0) and not (m.grid.log_odds != 0).any() and m.replans == 0
 
 
-def test_a_goal_outside_the_map_has_no_way():
-    assert mapper().route((5.0, 0.0))[0] == NO_WAY_M
+def test_a_goal_beyond_the_map_grows_it_and_what_was_mapped_stays_put():
+    """The 2 m map grows to hold a goal 5 m off (a route, not "no way"); its cells keep
+    their places in the start frame, and the wall seen before still bends the route."""
+    m = mapper()
+    m.sense(*wall_readings(m, 0.3, -0.3, 0.3))
+    before = m.grid.log_odds[m.grid.log_odds != 0].copy()
+    wall_cell = m.grid.cells(np.array([[0.3, 0.0]]))
+    assert m.grid.log_odds[wall_cell[0][0], wall_cell[1][0]] > 0
+    d, _ = m.route((5.0, 0.0))
+    assert m.grid.shape[1] * m.grid.resolution >= 5.0 + 1.0 + 0.15
+    assert m.grid.shape[0] == 80  # grown along x only
+    np.testing.assert_array_equal(m.grid.log_odds[m.grid.log_odds != 0], before)
+    row, col, inside = m.grid.cells(np.array([[0.3, 0.0]]))
+    assert inside[0] and m.grid.log_odds[row[0], col[0]] > 0
+    assert 5.0 + 0.05 < d < NO_WAY_M  # round the wall
+    # the pose driven towards the map's edge grows it too, and its readings are mapped
+    m = mapper()
+    m.pose = (-0.95, 0.0, math.pi)
+    m.sense(*wall_readings(m, -1.02, -0.1, 0.1))
+    row, col, inside = m.grid.cells(np.array([[-1.02, 0.0]]))
+    assert inside[0] and m.grid.log_odds[row[0], col[0]] > 0
+
+
+@pytest.mark.parametrize("goal", [(20.0, 0.0), (math.nan, 0.0), (0.0, -math.inf)])
+def test_a_goal_beyond_the_largest_map_or_not_a_point_has_no_way(goal):
+    m = mapper()
+    assert m.route(goal) == (NO_WAY_M, (0.0, 0.0))
+    assert m.grid.shape == (80, 80)  # not grown
 
 
 def test_bad_sizes_are_named():
@@ -167,14 +203,18 @@ def test_the_lazy_route_is_the_full_plans_as_walls_appear(margin):
             m.move(0.5, 0.5)
             d, _ = m.route(goal)
             row, col, _ = m.grid.cells(np.asarray(goal)[None])
-            wall = m._wall.copy()
+            assert not m.thin
+            wall = blocked(m.grid, m.radius)
+            walls = wall.copy()
             wall[int(row[0]), int(col[0])] = False
             src = np.full(wall.shape, np.inf)
             src[int(row[0]), int(col[0])] = 0.0
-            cost = margin_cost(m._wall, 0.025, margin) if margin else None
+            cost = margin_cost(walls, 0.025, margin) if margin else None
             full = distance_at(wavefront(src, 0.025, wall, cell_cost=cost), m.grid,
                                m.pose[:2])
-            if np.isfinite(full) and d < NO_WAY_M:
+            if m.thin:  # the thin walls only where the robot's radius shows no way
+                assert not np.isfinite(full)
+            elif np.isfinite(full) and d < NO_WAY_M:
                 assert d == pytest.approx(full, rel=1e-9, abs=1e-9)
 
 
@@ -196,8 +236,9 @@ def test_a_wall_behind_the_robot_within_the_margin_replans_its_costs():
     row, col, _ = m.grid.cells(np.asarray([(0.6, 0.0)]))
     src = np.full(m.grid.shape, np.inf)
     src[int(row[0]), int(col[0])] = 0.0
-    cost = margin_cost(m._wall, 0.025, 0.075)
-    full = distance_at(wavefront(src, 0.025, m._wall, cell_cost=cost), m.grid, (0.0, 0.0))
+    wall = blocked(m.grid, m.radius)
+    cost = margin_cost(wall, 0.025, 0.075)
+    full = distance_at(wavefront(src, 0.025, wall, cell_cost=cost), m.grid, (0.0, 0.0))
     assert d == pytest.approx(full) and d > before + 0.005 and m.replans == 2
 
 
@@ -219,3 +260,23 @@ def test_grown_is_the_union_of_the_cells_shifted_over_a_disc():
         shape, k = tuple(rng.integers(1, 60, 2)), int(rng.integers(0, 6))
         cells = rng.random(shape) < rng.uniform(0.0, 0.1)
         assert np.array_equal(grown(cells, k), rolled(cells, k))
+
+
+@pytest.mark.parametrize("gap, thin", [(0.30, False), (0.12, True), (0.04, None)])
+def test_a_gap_the_radius_closes_is_routed_through_on_thin_walls_only(gap, thin):
+    """A wall across the whole map with one gap: 30 cm is open with the occupied cells grown
+    by the radius rounded up (2 cells); 12 cm, which the 7.4 cm robot passes, only with it
+    rounded to the nearest cell (1); 4 cm with neither (None: no way)."""
+    m = mapper()
+    m.sense(*wall_readings(m, 0.3, -1.0, 0.0))
+    m.sense(*wall_readings(m, 0.3, gap, 1.0))
+    d, _ = m.route((0.6, 0.0))
+    if thin is None:
+        assert d == NO_WAY_M and not m.thin
+    else:
+        assert m.thin is thin and d < 0.75  # through the gap, 6 cm off the straight line
+    # the thin walls' way is cached as the full walls' is: no new wavefront a step
+    replans = m.replans
+    m.move(0.2, 0.2)
+    m.route((0.6, 0.0))
+    assert m.replans - replans <= 1

@@ -36,7 +36,7 @@ from slam.mapper import RouteMapper
 from worlds.epuck import EPUCK, IR_RANGE, IR_SENSORS, ir_distance
 
 HIT_M = 0.06  # m: an IR reading nearer than this marks an obstacle (7 cm is its floor)
-MAP_SIZE = 2.0  # m: the map, centred on the start (the bundled arenas are 1 m a side)
+MAP_SIZE = 2.0  # m: the map at the start, centred on it; it grows to hold the goal and the pose
 # The e-puck2's time-of-flight sensor (ST VL53L0X): one reading ahead, in mm, to 2 m
 TOF_NAME, TOF_MAX_MM, TOF_X = "tof", 2000.0, 0.035  # TOF_X: m ahead of the robot's centre
 # EpuckSweepSensingController: its hit memory's margin round the body, span and reach
