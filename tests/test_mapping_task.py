@@ -72,6 +72,27 @@ def test_dead_reckoning_follows_the_true_pose_in_the_start_frame():
         env.close()
 
 
+def test_a_goal_beyond_the_robots_first_map_has_a_route_from_the_first_step():
+    """A hard layout whose target lies more than 1 m off the start along the start frame's
+    y axis, beyond the e-puck's first 2 m map: the map grows to hold it and the route is
+    known from the step that brings the goal (before, "no way" all episode long)."""
+    from slam.geodesic import NO_WAY_M
+
+    env = make("maze", "hard")
+    try:
+        env.reset(seed=29)
+        still = np.array([-1.0, 0.0], np.float32)
+        env.step(still)  # the reset's message carried no goal; this command carries it
+        info = env.step(still)[-1]
+        goal = env.unwrapped.task.goal_now
+        mapper = env.unwrapped.controller.mapper
+        assert abs(goal[1]) > 1.0 and info["route"] < NO_WAY_M
+        assert info["route"] == pytest.approx(math.hypot(*goal), abs=0.1)
+        assert mapper.grid.shape == (100, 80)  # 0.5 m more along y
+    finally:
+        env.close()
+
+
 def test_the_route_of_the_robots_map_grows_as_it_meets_the_wall():
     """Driving straight into a wall_gap layout's wall: the route shortens as the robot
     drives along the straight line, then lengthens once the IR has seen the wall."""
