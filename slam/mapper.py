@@ -74,7 +74,7 @@ class RouteMapper:
         self.wheel_radius, self.axle = wheel_radius, axle
         self.size, self.resolution, self.radius = size, resolution, radius
         self.waypoint_m, self.margin, self.max_size = waypoint_m, margin, max_size
-        self.inflation = int(math.floor(radius / resolution + 0.5))  # cells, thin walls
+        self._thin_cells = int(math.floor(radius / resolution + 0.5))  # the thin walls
         self.reset()
 
     def reset(self) -> None:
@@ -84,7 +84,7 @@ class RouteMapper:
         self._occupied = np.zeros(self.grid.shape, bool)
         # the occupied cells grown by the radius, and (where that shows no way) by it
         # rounded to whole cells
-        cells = [int(math.ceil(self.radius / self.resolution)), self.inflation]
+        cells = [int(math.ceil(self.radius / self.resolution)), self._thin_cells]
         self._plans = [_Plan(k, self.margin, self.resolution)
                        for k in dict.fromkeys(cells)]
         self.thin = False  # whether the last route took the thin walls
