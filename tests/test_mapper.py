@@ -203,18 +203,15 @@ def test_the_lazy_route_is_the_full_plans_as_walls_appear(margin):
             m.move(0.5, 0.5)
             d, _ = m.route(goal)
             row, col, _ = m.grid.cells(np.asarray(goal)[None])
-            assert not m.thin
+            assert not m.thin  # these walls never close every way (the gap test's do)
             wall = blocked(m.grid, m.radius)
-            walls = wall.copy()
+            cost = margin_cost(wall, 0.025, margin) if margin else None
             wall[int(row[0]), int(col[0])] = False
             src = np.full(wall.shape, np.inf)
             src[int(row[0]), int(col[0])] = 0.0
-            cost = margin_cost(walls, 0.025, margin) if margin else None
             full = distance_at(wavefront(src, 0.025, wall, cell_cost=cost), m.grid,
                                m.pose[:2])
-            if m.thin:  # the thin walls only where the robot's radius shows no way
-                assert not np.isfinite(full)
-            elif np.isfinite(full) and d < NO_WAY_M:
+            if np.isfinite(full) and d < NO_WAY_M:
                 assert d == pytest.approx(full, rel=1e-9, abs=1e-9)
 
 
@@ -275,6 +272,16 @@ def test_a_gap_the_radius_closes_is_routed_through_on_thin_walls_only(gap, thin)
         assert d == NO_WAY_M and not m.thin
     else:
         assert m.thin is thin and d < 0.75  # through the gap, 6 cm off the straight line
+        # the length is a full plan's on the walls it took: grown by 2 cells, or by 1
+        from slam.geodesic import distance_at, grown, wavefront
+
+        row, col, _ = m.grid.cells(np.asarray([(0.6, 0.0)]))
+        wall = grown(m.grid.log_odds > 0, 1 if thin else 2)
+        wall[int(row[0]), int(col[0])] = False
+        src = np.full(wall.shape, np.inf)
+        src[int(row[0]), int(col[0])] = 0.0
+        full = distance_at(wavefront(src, 0.025, wall), m.grid, (0.0, 0.0))
+        assert d == pytest.approx(full, rel=1e-9)
     # the thin walls' way is cached as the full walls' is: no new wavefront a step
     replans = m.replans
     m.move(0.2, 0.2)
