@@ -14,11 +14,14 @@ a :class:`~worlds.effects.Effects`), ``difficulty`` (of a generated family's lay
 on a hand-written controller's, :mod:`supervisor_env.residual`), ``shield`` (a rule on the
 robot's own readings that may overrule the action, :mod:`supervisor_env.shield`), the
 scheme env's own options (:data:`ENV_KEYS`), and the rest to the task.
-``max_episode_steps`` is gymnasium's ``TimeLimit``.
+``max_episode_steps`` is gymnasium's ``TimeLimit``: the id's default (:data:`TASKS`), or
+``gymnasium.make``'s argument, longer or shorter; a world file's ``[supervisor]
+max_episode_steps`` caps it (:func:`make_registered`).
 """
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -72,6 +75,8 @@ def make(task: str | type[Task], world: str | Path | World | None = None,
     if not (isinstance(history, int) and not isinstance(history, bool) and history >= 1):
         raise ValueError(f"history={history!r}: expected a number of frames >= 1")
     env_kw = {k: kw.pop(k) for k in list(kw) if k in ENV_KEYS}
+    if env_kw.get("max_episode_steps") is _GYMNASIUM_LIMIT:
+        env_kw["max_episode_steps"] = world.max_episode_steps or math.inf
     task = cls(**kw)
     # a prior or a shield the task cannot feed is refused before a simulator or a robot
     # process is started
@@ -91,6 +96,22 @@ def make(task: str | type[Task], world: str | Path | World | None = None,
     if history > 1:
         env = FlattenObservation(FrameStackObservation(env, history, padding_type="reset"))
     return env
+
+
+# make_registered's step limit: gymnasium's TimeLimit's, and the world file's if it has one
+_GYMNASIUM_LIMIT = object()
+
+
+def make_registered(task: str, **kw) -> gym.Env:
+    """``gymnasium.make``'s entry point for the ids of :data:`TASKS`: :func:`make`, whose env
+    keeps no step limit of its own but the world file's, since gymnasium wraps it in its
+    ``TimeLimit`` (the id's default, or ``make``'s ``max_episode_steps``, which never
+    reaches the entry point). Without this a longer ``max_episode_steps`` than the task's
+    default was cut at the default."""
+    if "max_episode_steps" in kw:
+        raise TypeError("make_registered: max_episode_steps is gymnasium.make's own "
+                        "argument; pass it there")
+    return make(task, **kw, max_episode_steps=_GYMNASIUM_LIMIT)
 
 
 def with_effects(world: World, effects) -> World:
@@ -137,5 +158,5 @@ def register_envs() -> None:
     """Register the bundled tasks (once; importing :mod:`zenbots` calls this)."""
     for env_id, (task, steps) in TASKS.items():
         if env_id not in gym.registry:
-            gym.register(env_id, entry_point="supervisor_env.registration:make",
+            gym.register(env_id, entry_point="supervisor_env.registration:make_registered",
                          max_episode_steps=steps, kwargs={"task": task})

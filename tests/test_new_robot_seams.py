@@ -3,17 +3,21 @@ with no step limit, recipe options for another task, errors that blamed the wron
 or hid the traceback, a missing main guard, a wrong-shape message, duplicate device names,
 motor limits a URDF does not give, and a missing extra."""
 
+import dataclasses
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
+import zenbots  # noqa: F401  (registers the tasks)
 from supervisor_env import make
 from supervisor_env.task import DEFAULT_MAX_EPISODE_STEPS
 from worlds import WorldError, load_world
+from zenbots.runs import make_env
 
 ROOT = Path(__file__).resolve().parents[1]
 MY_ROBOT = ROOT / "examples" / "my_robot"
@@ -80,6 +84,49 @@ def test_the_world_file_then_the_task_set_the_limit(my_robot):
                max_episode_steps=12)
     try:
         assert standing_still(env) == 12  # the argument's, over both
+    finally:
+        env.close()
+
+
+def test_gymnasium_makes_max_episode_steps_is_the_limit_longer_or_shorter():
+    """The id's TimeLimit is the only limit: one longer than the env's own default (1,000)
+    was cut at that default."""
+    for steps, ends in ((1200, 1200), (None, 600)):  # 600: the id's default
+        kw = {} if steps is None else {"max_episode_steps": steps}
+        env = gym.make("zenbots/EpuckNavigation-v0", world="nav_fixed_empty",
+                       scheme="single-process", **kw)
+        try:
+            assert standing_still(env) == ends
+        finally:
+            env.close()
+
+
+def test_a_runs_step_limit_is_the_argument_over_the_world_files(my_robot):
+    """``zenbots.runs.make_env`` (``zenbots train --max-episode-steps``): the argument, longer
+    or shorter, over a world file's limit, for a bundled task and for a user's."""
+    world = load_world("nav_fixed_empty")
+    capped = dataclasses.replace(world, max_episode_steps=30)
+    for w, steps, ends in ((world, 1100, 1100), (capped, None, 30), (capped, 45, 45)):
+        kw = {} if steps is None else {"max_episode_steps": steps}
+        env = make_env(w, "single-process", **kw)
+        try:
+            assert standing_still(env) == ends, (w.max_episode_steps, steps)
+        finally:
+            env.close()
+    edit(my_robot / "world.toml", "[supervisor]\n", "[supervisor]\nmax_episode_steps = 25\n")
+    env = make_env(my_robot / "world.toml", "single-process", max_episode_steps=1100)
+    try:
+        assert standing_still(env) == 1100  # over the world file's and the default 1,000
+    finally:
+        env.close()
+
+
+def test_a_world_files_limit_caps_a_registered_ids():
+    env = gym.make("zenbots/EpuckNavigation-v0", scheme="single-process",
+                   world=dataclasses.replace(load_world("nav_fixed_empty"),
+                                             max_episode_steps=20))
+    try:
+        assert standing_still(env) == 20
     finally:
         env.close()
 

@@ -259,7 +259,9 @@ def task_parameters(world: World) -> tuple[type | None, str, frozenset[str] | No
 
 def make_env(world: str | Path | World, scheme: str, **options):
     """The env of ``world`` in ``scheme``: its registered task through ``gymnasium.make``
-    (``max_episode_steps`` is then gymnasium's TimeLimit), or its deepbots-style classes."""
+    (``max_episode_steps`` is then gymnasium's TimeLimit), or its deepbots-style classes.
+    A ``max_episode_steps`` given here is the episode's limit, over the world file's and
+    the task's."""
     w = world if isinstance(world, World) else load_world(world)
     if w.task is not None:
         import gymnasium
@@ -271,8 +273,8 @@ def make_env(world: str | Path | World, scheme: str, **options):
         if w.task not in gymnasium.registry and ":" in w.task and "/" not in w.task:
             from supervisor_env.registration import make  # a Task class of the user's
 
-            steps = options.pop("max_episode_steps", None)
-            env = make(w.task, w, scheme, **options)
-            return gymnasium.wrappers.TimeLimit(env, steps) if steps else env
+            return make(w.task, w, scheme, **options)
+        if options.get("max_episode_steps") is not None:  # the argument over the world's
+            w = dataclasses.replace(w, max_episode_steps=None)
         return gymnasium.make(w.task, world=w, scheme=scheme, **options)
     return env_class(w, scheme)(w, **options)
