@@ -101,6 +101,24 @@ def test_gymnasium_makes_max_episode_steps_is_the_limit_longer_or_shorter():
             env.close()
 
 
+def test_a_users_task_registered_as_the_docs_show_takes_gymnasiums_limit(my_robot):
+    """docs/own-robot.md's registration: the id's limit, or gymnasium.make's, longer than
+    the default 1,000."""
+    env_id = "zenbots-test/MyTask-v0"
+    gym.register(env_id, entry_point="supervisor_env.registration:make_registered",
+                 kwargs={"task": "task:MyTask"}, max_episode_steps=30)
+    try:
+        for kw, ends in (({}, 30), ({"max_episode_steps": 1100}, 1100)):
+            env = gym.make(env_id, world=str(my_robot / "world.toml"),
+                           scheme="single-process", **kw)
+            try:
+                assert standing_still(env) == ends
+            finally:
+                env.close()
+    finally:
+        del gym.registry[env_id]
+
+
 def test_a_runs_step_limit_is_the_argument_over_the_world_files(my_robot):
     """``zenbots.runs.make_env`` (``zenbots train --max-episode-steps``): the argument, longer
     or shorter, over a world file's limit, for a bundled task and for a user's."""
