@@ -2,7 +2,7 @@
 planner with the true map, over the fixed suite of held-out layouts.
 
     .venv/bin/python bench/generalisation.py --run RUN_DIR [--episodes 100] [--out F.jsonl]
-        [--checkpoint best] [--gifs DIR]
+        [--checkpoint best] [--gifs DIR] [--max-episode-steps 1000]
     .venv/bin/python bench/generalisation.py --planner astar [--episodes 100] [--out F.jsonl]
         [--cases "maze hard,nav_detour_wall"]
     .venv/bin/python bench/generalisation.py --sb3 DIR  # experiments/generalisation_sb3.py's
@@ -53,6 +53,8 @@ def run(run_dir: Path | None, planner: str | None, episodes: int,
     for case in suite:
         row = evaluate_case(case, env_for, policy_for, episodes)
         row["policy"] = policy_name(run_dir, planner, checkpoint, sb3, prior_alone)
+        if max_episode_steps != MAX_EPISODE_STEPS:  # not the suite's: the row says so
+            row["max_episode_steps"] = max_episode_steps
         print(json.dumps({k: v for k, v in row.items() if k != "episode_rows"}), flush=True)
         rows.append(row)
         if on_row is not None:
@@ -176,6 +178,9 @@ def main(argv: list[str] | None = None) -> int:
                    "with --sb3: best (best.zip) or the last policy (default)")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--cases", help="a comma list of case names (default: the whole suite)")
+    p.add_argument("--max-episode-steps", type=int, default=MAX_EPISODE_STEPS,
+                   help=f"each episode's step limit (default: the suite's "
+                        f"{MAX_EPISODE_STEPS}; another is a diagnostic, not the suite)")
     p.add_argument("--out", type=Path)
     p.add_argument("--gifs", type=Path, metavar="DIR", help="then render the hardest solved "
                    "and the first failure of each mode into DIR")
@@ -186,6 +191,8 @@ def main(argv: list[str] | None = None) -> int:
         p.error("--prior-alone: expected with --run and without --checkpoint")
     if args.episodes < 1:
         p.error(f"--episodes {args.episodes}: expected at least 1")
+    if args.max_episode_steps < 1:
+        p.error(f"--max-episode-steps {args.max_episode_steps}: expected at least 1")
     names = [c.strip() for c in args.cases.split(",")] if args.cases else None
     on_row = None
     if args.out:  # each case's row as it is done: a failure later keeps the cases before it
@@ -196,7 +203,8 @@ def main(argv: list[str] | None = None) -> int:
             with args.out.open("a") as f:
                 f.write(json.dumps(row) + "\n")
     rows = run(args.run, args.planner, args.episodes, names, args.checkpoint,
-               sb3=args.sb3, on_row=on_row, prior_alone=args.prior_alone)
+               max_episode_steps=args.max_episode_steps, sb3=args.sb3, on_row=on_row,
+               prior_alone=args.prior_alone)
     if args.gifs:
         gifs(rows, args.gifs, args.run, args.planner, args.checkpoint, args.sb3,
              args.prior_alone)

@@ -74,6 +74,20 @@ def test_out_keeps_each_finished_case_when_a_later_one_fails(tmp_path, monkeypat
     assert [r["case"] for r in rows] == [calls[0]] and rows[0]["episodes"] == 1
 
 
+def test_another_step_limit_is_applied_and_the_row_says_so(tmp_path):
+    import generalisation
+
+    out = tmp_path / "rows.jsonl"
+    assert generalisation.main(["--planner", "astar", "--episodes", "1", "--cases",
+                                "maze hard", "--max-episode-steps", "5",
+                                "--out", str(out)]) == 0
+    (row,) = [json.loads(line) for line in out.read_text().splitlines()]
+    assert row["max_episode_steps"] == 5 and row["timeout_rate"] == 1.0
+    assert row["episode_rows"][0]["steps"] == 5
+    with pytest.raises(SystemExit):
+        generalisation.main(["--planner", "astar", "--max-episode-steps", "0"])
+
+
 def test_an_unknown_case_is_named():
     import generalisation
 
