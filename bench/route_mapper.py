@@ -3,10 +3,12 @@ the route replanned lazily) against zenbots/EpuckNavigation-v0 on the same layou
 by side in one run, driven by the same steering rule (towards the observed bearing).
 
     .venv/bin/python bench/route_mapper.py [--episodes 6] [--steps 300] [--world W ...]
+        [--task-options '{"tof_obs": true, "sweep_obs": true}']
 
 Prints per family and mapping world (default ``map_nav_mixed``; ``map_nav_mixed_margin``
 and ``map_nav_mixed_tof`` are its variants): ms per env step of each env, their ratio,
-and the mapper's replans per 100 steps.
+and the mapper's replans per 100 steps. ``--task-options`` are the mapping task's for a
+world whose robot sends more (``map_nav_mixed_sweep`` needs the two above).
 """
 
 from __future__ import annotations
@@ -33,13 +35,14 @@ def steer(obs) -> list[float]:
     return [2.0 * gas - 1.0, wheel]
 
 
-def timed(env_id: str, world: str, family: str, episodes: int, steps: int) -> dict:
+def timed(env_id: str, world: str, family: str, episodes: int, steps: int,
+          options: dict | None = None) -> dict:
     import gymnasium as gym
 
     import zenbots  # noqa: F401
 
     env = gym.make(env_id, world=world, scheme="single-process", difficulty="medium",
-                   **OPTIONS)
+                   **OPTIONS, **(options or {}))
     try:
         n, spent, replans = 0, 0.0, 0
         for ep in range(episodes):
@@ -70,13 +73,18 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--steps", type=int, default=300)
     p.add_argument("--world", nargs="+", default=["map_nav_mixed"],
                    help="the mapping worlds whose robot stack maps (each beside the plain env)")
+    p.add_argument("--task-options", type=json.loads, default={}, metavar="JSON",
+                   help="the mapping task's options, a JSON object")
     a = p.parse_args(argv)
+    if not isinstance(a.task_options, dict):
+        p.error(f"--task-options {a.task_options!r}: expected a JSON object")
     owns = {w: load_world(w) for w in a.world}
     for family in FAMILIES:
         plain = family_world(family, "medium")
         for name, own in owns.items():
             mapped = dataclasses.replace(on_case(plain, own), name=f"{family} ({name})")
-            m = timed("zenbots/EpuckMapping-v0", mapped, family, a.episodes, a.steps)
+            m = timed("zenbots/EpuckMapping-v0", mapped, family, a.episodes, a.steps,
+                      a.task_options)
             b = timed("zenbots/EpuckNavigation-v0", plain, family, a.episodes, a.steps)
             print(json.dumps({"family": family, "world": name,
                               "mapping_ms": round(m["ms_per_step"], 3),

@@ -287,3 +287,25 @@ def test_a_gap_the_radius_closes_is_routed_through_on_thin_walls_only(gap, thin)
     m.move(0.2, 0.2)
     m.route((0.6, 0.0))
     assert m.replans - replans <= 1
+
+
+def test_route_mapper_bench_runs_a_world_whose_robot_sends_more(capsys):
+    """bench/route_mapper.py with the mapping task's options for map_nav_mixed_sweep (its
+    robot also sends the ToF reading and the free travel), and a bad --task-options."""
+    import json
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+    try:
+        import route_mapper
+    finally:
+        sys.path.pop(0)
+    assert route_mapper.main(["--world", "map_nav_mixed_sweep", "--task-options",
+                              '{"tof_obs": true, "sweep_obs": true}', "--episodes", "1",
+                              "--steps", "5"]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert [r["family"] for r in rows] == ["clutter", "wall_gap", "maze"]
+    assert all(r["world"] == "map_nav_mixed_sweep" and r["steps"] == 5 for r in rows)
+    with pytest.raises(SystemExit):
+        route_mapper.main(["--task-options", "[1]"])
