@@ -106,8 +106,7 @@ def make_registered(task: str, **kw) -> gym.Env:
     """``gymnasium.make``'s entry point for the ids of :data:`TASKS`: :func:`make`, whose env
     keeps no step limit of its own but the world file's, since gymnasium wraps it in its
     ``TimeLimit`` (the id's default, or ``make``'s ``max_episode_steps``, which never
-    reaches the entry point). Without this a longer ``max_episode_steps`` than the task's
-    default was cut at the default."""
+    reaches the entry point): a limit longer than the task's default is not cut at it."""
     if "max_episode_steps" in kw:
         raise TypeError("make_registered: max_episode_steps is gymnasium.make's own "
                         "argument; pass it there")
