@@ -20,8 +20,10 @@ def eval_seed(seed: int, episode: int) -> int:
 
 
 def evaluate(policy: Callable[[np.ndarray], np.ndarray], env, episodes: int, seed: int = 0,
-             meter=None) -> dict:
+             meter=None, reset_seed: Callable[[int, int], int] = eval_seed) -> dict:
     """Run ``episodes`` episodes with the deterministic ``policy``; outcome rates and means.
+    Episode ``i`` resets with ``reset_seed(seed, i)`` (:func:`eval_seed`'s odd seeds, unless
+    a probe asks for training-type ones).
 
     An episode is a success when its last info says ``success``; otherwise a collision when
     any of its infos said ``collision`` (a task whose collisions do not end the episode
@@ -32,7 +34,7 @@ def evaluate(policy: Callable[[np.ndarray], np.ndarray], env, episodes: int, see
     """
     returns, steps, success, collision, timeout, contact = [], [], 0, 0, 0, 0
     for i in range(episodes):
-        obs, info = env.reset(seed=eval_seed(seed, i))
+        obs, info = env.reset(seed=reset_seed(seed, i))
         if meter is not None:
             meter.reset(env, info)
         total, n, touched = 0.0, 0, False

@@ -96,28 +96,26 @@ def main() -> int:
     args = p.parse_args()
     install(args.guard)
     from generalisation import _makers
+    from unknown_cost_probe import even
+
+    from agents.evaluate import evaluate
 
     env_for, policy_for = _makers(args.run, None, "best", 1000)
     for case in args.cases.split(";"):
         family, level = case.split()
         env = env_for("family:" + family, level)
-        policy, ctrl = policy_for(env), env.unwrapped.controller
-        success = collision = steps = 0
-        ctrl.guarded = 0
-        for i in range(args.episodes):
-            obs, info = env.reset(seed=2 * (args.base + i))
-            done = False
-            while not done:  # the env's TimeLimit (1,000 steps) ends it at the latest
-                obs, _, terminated, truncated, info = env.step(policy(obs))
-                done, steps = terminated or truncated, steps + 1
-            success += bool(info.get("success"))
-            collision += bool(info.get("collision"))
-        env.close()
-        n = args.episodes
+        env.unwrapped.controller.guarded = 0
+        try:
+            r = evaluate(policy_for(env), env, args.episodes, args.base, reset_seed=even)
+            guarded = env.unwrapped.controller.guarded
+        finally:
+            env.close()
+        steps = r["mean_episode_steps"] * args.episodes
         print(json.dumps({"run": args.run.name, "case": case, "guard": args.guard,
-                          "episodes": n, "success": success / n, "collision": collision / n,
-                          "mean_steps": steps / n, "guarded_steps": ctrl.guarded / steps}),
-              flush=True)
+                          "episodes": args.episodes, "success": r["success_rate"],
+                          "collision": r["collision_rate"],
+                          "mean_steps": r["mean_episode_steps"],
+                          "guarded_steps": guarded / steps}), flush=True)
     return 0
 
 

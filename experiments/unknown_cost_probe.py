@@ -47,6 +47,11 @@ def install(alpha: float) -> None:
         sm._Plan.way = way
 
 
+def even(base: int, i: int) -> int:
+    """Episode ``i``'s reset seed: even, a training-type layout the suite never plays."""
+    return 2 * (base + i)
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--run", type=Path, required=True)
@@ -58,24 +63,19 @@ def main() -> int:
     install(args.alpha)
     from generalisation import _makers
 
+    from agents.evaluate import evaluate
+
     env_for, policy_for = _makers(args.run, None, "best", 1000)
     family, level = args.case.split()
     env = env_for("family:" + family, level)
-    policy = policy_for(env)
-    success = collision = steps = 0
-    for i in range(args.episodes):
-        obs, info = env.reset(seed=2 * (args.base + i))
-        done = False
-        while not done:  # the env's TimeLimit (1,000 steps) ends it at the latest
-            obs, _, terminated, truncated, info = env.step(policy(obs))
-            done, steps = terminated or truncated, steps + 1
-        success += bool(info.get("success"))
-        collision += bool(info.get("collision"))
-    env.close()
-    n = args.episodes
+    try:
+        r = evaluate(policy_for(env), env, args.episodes, args.base, reset_seed=even)
+    finally:
+        env.close()
     print(json.dumps({"run": args.run.name, "alpha": args.alpha, "case": args.case,
-                      "episodes": n, "success": success / n, "collision": collision / n,
-                      "mean_steps": steps / n}), flush=True)
+                      "episodes": args.episodes, "success": r["success_rate"],
+                      "collision": r["collision_rate"],
+                      "mean_steps": r["mean_episode_steps"]}), flush=True)
     return 0
 
 

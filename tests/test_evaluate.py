@@ -29,3 +29,21 @@ def test_a_touch_that_does_not_end_the_episode_counts_as_a_collision():
     push = evaluate(lambda o: np.ones(2, np.float32), env, 2)  # touches, then succeeds
     assert push["success_rate"] == 1.0 and push["collision_rate"] == 0.0
     assert push["contact_rate"] == 1.0
+
+
+def test_each_episode_resets_with_the_seed_function_given():
+    env = Corridor()
+    seeds = []
+    reset = env.reset
+
+    def recording(**kw):
+        seeds.append(kw["seed"])
+        return reset(**kw)
+
+    env.reset = recording
+    evaluate(lambda o: np.zeros(2, np.float32), env, 3, seed=5)
+    assert seeds == [eval_seed(5, i) for i in range(3)]
+    seeds.clear()
+    evaluate(lambda o: np.zeros(2, np.float32), env, 3, seed=5,
+             reset_seed=lambda s, i: 2 * (s + i))
+    assert seeds == [10, 12, 14]
