@@ -7,6 +7,7 @@ planner with the true map, over the fixed suite of held-out layouts.
         [--cases "maze hard,nav_detour_wall"]
     .venv/bin/python bench/generalisation.py --sb3 DIR  # experiments/generalisation_sb3.py's
     .venv/bin/python bench/generalisation.py --run RUN_DIR --prior-alone  # its prior, no policy
+    .venv/bin/python bench/generalisation.py --run RUN_DIR --shield cruise+ir+tof+sweep
 
 Prints one JSON row per case (success, collision and timeout rates, the path ratio of the
 successes against A*'s shortest path, the failures by mode) and, with ``--out``, writes
@@ -16,7 +17,9 @@ policy plays the same episodes: a re-run gives the same numbers. ``--gifs DIR`` 
 renders the hardest layout solved (by A*'s path over the straight line) and the first
 failure of each mode. ``--prior-alone`` plays a run whose policy is a residual
 (``prior`` in its task options, :mod:`supervisor_env.residual`) with a zero residual: the
-hand-written controller alone, in the run's own robot stack.
+hand-written controller alone, in the run's own robot stack. ``--shield NAME`` plays the
+run's policy behind another of :data:`supervisor_env.shield.SHIELDS` than it trained
+behind; the rows' policy name says which.
 """
 
 from __future__ import annotations
@@ -35,7 +38,7 @@ MAX_EPISODE_STEPS = 1000
 def run(run_dir: Path | None, planner: str | None, episodes: int,
         names: list[str] | None = None, checkpoint: str | None = None,
         max_episode_steps: int = MAX_EPISODE_STEPS, sb3: Path | None = None,
-        on_row=None, prior_alone: bool = False) -> list[dict]:
+        on_row=None, prior_alone: bool = False, shield: str | None = None) -> list[dict]:
     """Each case's row, in the suite's order; ``on_row(row)`` as each is done."""
     from zenbots.generalisation import cases, evaluate_case
 
@@ -48,11 +51,13 @@ def run(run_dir: Path | None, planner: str | None, episodes: int,
                              f"{', '.join(sorted(known))}")
         suite = [c for c in suite if c["case"] in names]
     env_for, policy_for = _makers(run_dir, planner, checkpoint, max_episode_steps, sb3,
-                                  prior_alone)
+                                  prior_alone, shield)
     rows = []
     for case in suite:
         row = evaluate_case(case, env_for, policy_for, episodes)
-        row["policy"] = policy_name(run_dir, planner, checkpoint, sb3, prior_alone)
+        row["policy"] = policy_name(run_dir, planner, checkpoint, sb3, prior_alone, shield)
+        if shield is not None:
+            row["shield"] = shield
         if max_episode_steps != MAX_EPISODE_STEPS:  # not the suite's: the row says so
             row["max_episode_steps"] = max_episode_steps
         print(json.dumps({k: v for k, v in row.items() if k != "episode_rows"}), flush=True)
@@ -63,7 +68,10 @@ def run(run_dir: Path | None, planner: str | None, episodes: int,
 
 
 def policy_name(run_dir: Path | None, planner: str | None, checkpoint: str | None,
-                sb3: Path | None = None, prior_alone: bool = False) -> str:
+                sb3: Path | None = None, prior_alone: bool = False,
+                shield: str | None = None) -> str:
+    if shield is not None:
+        return f"{policy_name(run_dir, planner, checkpoint)} behind {shield}"
     if prior_alone:
         return f"{run_dir.name} (prior alone)"
     if sb3 is not None:
@@ -74,7 +82,8 @@ def policy_name(run_dir: Path | None, planner: str | None, checkpoint: str | Non
 
 
 def _makers(run_dir: Path | None, planner: str | None, checkpoint: str | None,
-            max_episode_steps: int, sb3: Path | None = None, prior_alone: bool = False):
+            max_episode_steps: int, sb3: Path | None = None, prior_alone: bool = False,
+            shield: str | None = None):
     from zenbots.runs import RunSpec, load_agent, make_env
 
     spec = RunSpec.load(run_dir) if run_dir else None
@@ -89,6 +98,8 @@ def _makers(run_dir: Path | None, planner: str | None, checkpoint: str | None,
 
     def env_for(world: str, difficulty, render_mode: str | None = None):
         extra = {"difficulty": difficulty} if difficulty else {}
+        if shield is not None:
+            extra["shield"] = shield
         if render_mode:
             extra["render_mode"] = render_mode
         if spec is not None:  # the case's room, the run's robot stack and task options
@@ -131,7 +142,7 @@ def _makers(run_dir: Path | None, planner: str | None, checkpoint: str | None,
 
 def gifs(rows: list[dict], out_dir: Path, run_dir: Path | None, planner: str | None,
          checkpoint: str | None, sb3: Path | None = None,
-         prior_alone: bool = False) -> list[dict]:
+         prior_alone: bool = False, shield: str | None = None) -> list[dict]:
     """GIFs of the hardest layout solved and of the first failure of each mode."""
     from zenbots.generalisation import SEED
     from zenbots.media import render_episode
@@ -147,7 +158,7 @@ def gifs(rows: list[dict], out_dir: Path, run_dir: Path | None, planner: str | N
             if e["mode"] and e["mode"] not in picks:
                 picks[e["mode"]] = (r, e)
     env_for, policy_for = _makers(run_dir, planner, checkpoint, MAX_EPISODE_STEPS, sb3,
-                                  prior_alone)
+                                  prior_alone, shield)
     made = []
     for label, (r, e) in picks.items():
         env = env_for(r["world"], r["difficulty"], render_mode="rgb_array")
@@ -181,6 +192,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--max-episode-steps", type=int, default=MAX_EPISODE_STEPS,
                    help=f"each episode's step limit (default: the suite's "
                         f"{MAX_EPISODE_STEPS}; another is a diagnostic, not the suite)")
+    p.add_argument("--shield", help="with --run: play its policy behind this shield in place "
+                   "of its own (supervisor_env.shield.SHIELDS)")
     p.add_argument("--out", type=Path)
     p.add_argument("--gifs", type=Path, metavar="DIR", help="then render the hardest solved "
                    "and the first failure of each mode into DIR")
@@ -189,6 +202,13 @@ def main(argv: list[str] | None = None) -> int:
         p.error(f"--checkpoint {args.checkpoint}: with --sb3, expected best or none")
     if args.prior_alone and (args.run is None or args.checkpoint):
         p.error("--prior-alone: expected with --run and without --checkpoint")
+    if args.shield is not None:
+        from supervisor_env.shield import SHIELDS
+
+        if args.run is None or args.prior_alone:
+            p.error("--shield: expected with --run and without --prior-alone")
+        if args.shield not in SHIELDS:
+            p.error(f"--shield {args.shield}: expected one of {', '.join(SHIELDS)}")
     if args.episodes < 1:
         p.error(f"--episodes {args.episodes}: expected at least 1")
     if args.max_episode_steps < 1:
@@ -204,10 +224,10 @@ def main(argv: list[str] | None = None) -> int:
                 f.write(json.dumps(row) + "\n")
     rows = run(args.run, args.planner, args.episodes, names, args.checkpoint,
                max_episode_steps=args.max_episode_steps, sb3=args.sb3, on_row=on_row,
-               prior_alone=args.prior_alone)
+               prior_alone=args.prior_alone, shield=args.shield)
     if args.gifs:
         gifs(rows, args.gifs, args.run, args.planner, args.checkpoint, args.sb3,
-             args.prior_alone)
+             args.prior_alone, args.shield)
     return 0
 
 

@@ -91,11 +91,40 @@ def ir_tof_sweep_shield(obs: np.ndarray, action: np.ndarray, tof: int = -2,
                    (free - SWEEP_STOP_M) / (SWEEP_SLOW_M - SWEEP_STOP_M))
 
 
+# Where cruise (cruise_ir_tof_sweep_shield) calls the way ahead clear: the free travel at
+# its observed maximum (SWEEP_OBS_M), the ToF reading past CRUISE_TOF_MM and the front IR
+# pair under CRUISE_IR (the ir shield's slow point). Chosen on training-type maze layouts.
+CRUISE_TOF_MM, CRUISE_IR = 100.0, 0.2
+
+
+def cruise(obs: np.ndarray, action: np.ndarray, tof: int = -2, sweep: int = -1) -> np.ndarray:
+    """Full forward gas where the robot's own sensors see the way ahead clear (the free
+    travel at its maximum, the ToF past ``CRUISE_TOF_MM``, the front IR pair under
+    ``CRUISE_IR``); the turn is left to the policy. A drive rule, not a safety one: a
+    policy trained with a time cost still eases off in the open, and in a maze every
+    eased step is late. Returns ``action`` itself where it leaves it."""
+    free = (1.0 - float(obs[sweep])) * SWEEP_OBS_M
+    mm = (1.0 - float(obs[tof])) * TOF_OBS_MM
+    clear = (free >= SWEEP_OBS_M and mm > CRUISE_TOF_MM
+             and max(float(obs[0]), float(obs[7])) < CRUISE_IR)
+    if not clear or action[0] >= 1.0:
+        return action
+    return np.array([1.0, action[1]], np.float32)
+
+
+def cruise_ir_tof_sweep_shield(obs: np.ndarray, action: np.ndarray, tof: int = -2,
+                               sweep: int = -1) -> np.ndarray:
+    """:func:`cruise`, then :func:`ir_tof_sweep_shield`, which keeps the last word."""
+    return ir_tof_sweep_shield(obs, cruise(obs, action, tof, sweep), tof, sweep)
+
+
 SHIELDS: dict[str, Shield] = {"ir": ir_shield, "ir+tof": ir_tof_shield,
-                              "ir+tof+sweep": ir_tof_sweep_shield}
+                              "ir+tof+sweep": ir_tof_sweep_shield,
+                              "cruise+ir+tof+sweep": cruise_ir_tof_sweep_shield}
 # what each shield reads beside the e-puck frame: the mapping task's extras
 READS: dict[str, tuple[str, ...]] = {"ir": (), "ir+tof": ("tof",),
-                                     "ir+tof+sweep": ("tof", "sweep")}
+                                     "ir+tof+sweep": ("tof", "sweep"),
+                                     "cruise+ir+tof+sweep": ("tof", "sweep")}
 
 
 def check_shield(name: str, task: object) -> Shield:

@@ -141,6 +141,45 @@ def test_a_residual_runs_prior_alone_plays_the_suite_in_the_runs_stack(tmp_path)
         generalisation.run(plain, None, 1, ["nav_unseen_more"], prior_alone=True)
 
 
+def test_shield_plays_a_runs_policy_behind_another_shield(tmp_path, capsys):
+    """``--shield``: the run's policy in its own robot stack behind a named shield in place
+    of the one it trained behind; the rows say which, and a bad name is refused."""
+    import generalisation
+
+    from supervisor_env.shield import ShieldAction, cruise_ir_tof_sweep_shield, ir_tof_sweep_shield
+    from zenbots.cli import main
+
+    run = tmp_path / "sweep"
+    assert main(["train", "--world", "map_nav_mixed_sweep", "--recipe",
+                 "tuned+map+stall+sweep_shield", "--scheme", "single-process", "--steps", "60",
+                 "--warmup", "50", "--eval-every", "0", "--seed", "0", "--out", str(run),
+                 "--quiet"]) == 0
+
+    def rule(shield):
+        env_for, _ = generalisation._makers(run, None, None, 50, shield=shield)
+        env = inner = env_for("family:maze", "hard")
+        try:
+            while not isinstance(inner, ShieldAction):
+                inner = inner.env
+            return inner.shield.func
+        finally:
+            env.close()
+
+    assert rule(None) is ir_tof_sweep_shield  # the run's own
+    assert rule("cruise+ir+tof+sweep") is cruise_ir_tof_sweep_shield
+    (row,) = generalisation.run(run, None, 1, ["maze hard"], max_episode_steps=20,
+                                shield="cruise+ir+tof+sweep")
+    assert row["policy"] == "sweep behind cruise+ir+tof+sweep"
+    assert row["shield"] == "cruise+ir+tof+sweep"
+    for bad in (["--run", str(run), "--shield", "fast"],
+                ["--planner", "astar", "--shield", "ir"]):
+        with pytest.raises(SystemExit):
+            generalisation.main(bad)
+    err = capsys.readouterr().err
+    assert "--shield fast: expected one of ir" in err
+    assert "--shield: expected with --run" in err
+
+
 def _sb3_anchor():
     import importlib.util
 

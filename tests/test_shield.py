@@ -7,12 +7,16 @@ import pytest
 
 import zenbots  # noqa: F401  (registers the envs)
 from supervisor_env.shield import (
+    CRUISE_IR,
+    CRUISE_TOF_MM,
     IR_PAIRS,
     SWEEP_SLOW_M,
     SWEEP_STOP_M,
     TOF_SLOW_MM,
     TOF_STOP_MM,
     ShieldAction,
+    cruise,
+    cruise_ir_tof_sweep_shield,
     ir_shield,
     ir_tof_shield,
     ir_tof_sweep_shield,
@@ -91,6 +95,41 @@ def test_the_sweep_shield_also_caps_the_gas_by_the_free_travel_ahead():
                                   np.float32([-1.0, 0.6]))  # the ToF still rules
 
 
+def sweep_frame(free_m=SWEEP_OBS_M, mm=TOF_OBS_MM, ir=(0.0,) * 8) -> np.ndarray:
+    """The mapping task's frame with stall, ToF and sweep: ..., ToF, free travel."""
+    return np.array([*ir, 0.5, 0.0, 0.0, 1.0 - mm / TOF_OBS_MM, 1.0 - free_m / SWEEP_OBS_M],
+                    np.float32)
+
+
+def test_cruise_gives_full_gas_only_where_every_sensor_ahead_sees_clear():
+    eased = np.array([0.2, -0.4], np.float32)
+    np.testing.assert_array_equal(cruise(sweep_frame(), eased), np.float32([1.0, -0.4]))
+    full = np.array([1.0, 0.3], np.float32)
+    assert cruise(sweep_frame(), full) is full  # at full gas already: the action itself
+    side = [0.0] * 8
+    side[2] = side[5] = 0.9  # a corridor's walls alongside do not stop the cruise
+    np.testing.assert_array_equal(cruise(sweep_frame(ir=side), eased), np.float32([1.0, -0.4]))
+    front = [0.0] * 8
+    front[7] = CRUISE_IR
+    for frame_ in (sweep_frame(free_m=SWEEP_OBS_M - 0.005), sweep_frame(mm=CRUISE_TOF_MM),
+                   sweep_frame(ir=front)):
+        assert cruise(frame_, eased) is eased  # anything seen ahead: the policy's gas
+
+
+def test_behind_cruise_the_shield_keeps_the_last_word():
+    eased = np.array([-0.5, 0.1], np.float32)
+    np.testing.assert_array_equal(cruise_ir_tof_sweep_shield(sweep_frame(), eased),
+                                  np.float32([1.0, 0.1]))
+    # the free travel short, so no cruise, and the sweep shield stops it
+    stopped = cruise_ir_tof_sweep_shield(sweep_frame(free_m=SWEEP_STOP_M / 2), eased)
+    np.testing.assert_array_equal(stopped, np.float32([-1.0, 0.1]))
+    # the side pair at a scrape: cruise would go, the IR shield stops it
+    side = [0.0] * 8
+    side[2] = IR_PAIRS[2][2] + 0.01
+    np.testing.assert_array_equal(cruise_ir_tof_sweep_shield(sweep_frame(ir=side), eased),
+                                  np.float32([-1.0, 0.1]))
+
+
 def test_a_shield_is_bound_to_where_the_task_keeps_what_it_reads():
     from supervisor_env.shield import check_shield
     from supervisor_env.tasks.mapping_navigation import MappingNavigationTask
@@ -104,6 +143,7 @@ def test_a_shield_is_bound_to_where_the_task_keeps_what_it_reads():
     obs[12] = 1.0  # the free travel used up; the stall value and the ToF clear
     assert rule(obs, np.array([1.0, 0.0], np.float32))[0] == -1.0
     assert check_shield("ir+tof", task).keywords == {"tof": 11}
+    assert check_shield("cruise+ir+tof+sweep", task).keywords == {"tof": 11, "sweep": 12}
     with pytest.raises(ValueError, match=r"shield='ir\+tof\+sweep' reads the observation's "
                                          r"sweep value; give the mapping task tof_obs=True "
                                          r"and sweep_obs=True"):
