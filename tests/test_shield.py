@@ -284,3 +284,24 @@ def test_a_shield_the_task_cannot_feed_is_refused_by_name():
     with pytest.raises(ValueError, match=r"shield='ir' commands the forward-only drive"):
         gym.make("zenbots/EpuckNavigation-v0", scheme="single-process", ir_obs="linear",
                  shield="ir")
+
+
+def test_the_drive_probe_at_full_gas_where_clear_is_the_cruise_rule():
+    """experiments/drive_probe.py's ``--floor 1 --gate clear`` raises the gas as
+    :func:`cruise` does, on the newest frame of a 3-frame stack."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "experiments" / "drive_probe.py"
+    spec = importlib.util.spec_from_file_location("drive_probe", path)
+    probe = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(probe)
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        frames = [sweep_frame(free_m=rng.choice([SWEEP_OBS_M, 0.05]),
+                              mm=rng.choice([TOF_OBS_MM, 50.0]),
+                              ir=rng.choice([0.0, 0.3], 8)) for _ in range(3)]
+        action = rng.uniform(-1, 1, 2).astype(np.float32)
+        raised = probe.raised(lambda obs, a=action: a, 1.0, "clear", 9.0)
+        np.testing.assert_array_equal(raised(np.concatenate(frames)),
+                                      cruise(frames[-1], action))
