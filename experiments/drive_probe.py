@@ -10,7 +10,9 @@ where ``--gate`` allows it: ``none`` always; ``clear`` where the robot's own sen
 way ahead clear, as :func:`supervisor_env.shield.cruise` does (``--floor 1 --gate clear`` is
 the shield ``cruise+ir+tof+sweep``); ``clear46`` where the diagonal IR pair is also under
 ``CRUISE_IR``. ``--below W`` raises it only while the policy's turn is under W;
-``--keep-turn`` only as far as the outer wheel keeps the policy's turn rate. The run's
+``--keep-turn`` only as far as the outer wheel keeps the policy's turn rate. ``--scan N``
+spins the robot on the spot for N steps at the start and where its route grows
+(:class:`Scanning`). The run's
 shield then has the last word, and ``--guard G`` adds
 :mod:`experiments.guard_probe`'s guard in the robot. ``--floor -1`` is the policy as it
 is. Prints one JSON row per case: success and collision rates, mean steps.
@@ -56,6 +58,43 @@ def raised(policy, floor: float, gate: str, below: float, keep_turn: bool = Fals
     return act
 
 
+class Scanning:
+    """``policy`` that first spins on the spot for ``steps`` steps (a full turn sweeps the
+    ToF beam round the robot, into its map) at an episode's start and whenever its route
+    grows by more than ``jump`` of the arena diagonal in a step (a way it took is closed),
+    at most once every ``cooldown`` steps. Also the meter that resets it each episode."""
+
+    def __init__(self, policy, steps: int, jump: float, cooldown: int = 100):
+        self.policy, self.steps, self.jump, self.cooldown = policy, steps, jump, cooldown
+        self.scans = 0
+
+    def reset(self, env, info) -> None:
+        self.left, self.last, self.since = self.steps, None, 0
+
+    def step(self, env, info) -> None:
+        pass
+
+    def end(self, info, steps: int) -> None:
+        pass
+
+    def result(self) -> dict:
+        return {"scans": self.scans}
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        route = float(obs[-FRAME + 8])
+        self.since += 1
+        if (self.last is not None and route - self.last > self.jump
+                and self.since > self.cooldown):
+            self.left = self.steps
+        self.last = route
+        if self.left > 0:
+            if self.left == self.steps:
+                self.scans, self.since = self.scans + 1, 0
+            self.left -= 1
+            return np.array([-1.0, 1.0], np.float32)  # a stop, the wheels full opposite
+        return self.policy(obs)
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--run", type=Path, required=True)
@@ -64,6 +103,9 @@ def main() -> int:
     p.add_argument("--below", type=float, default=9.0, help="only while |turn| < this")
     p.add_argument("--keep-turn", action="store_true",
                    help="raise the gas only as far as the turn keeps its rate")
+    p.add_argument("--scan", type=int, default=0, help="steps of a spin on the spot at "
+                   "the start and when the route grows by --scan-jump; 0: none")
+    p.add_argument("--scan-jump", type=float, default=0.1)
     p.add_argument("--guard", type=float, default=0.0, help="guard_probe's guard, m; 0: none")
     p.add_argument("--cases", required=True, help="';'-separated 'family level'")
     p.add_argument("--episodes", type=int, default=100)
@@ -83,12 +125,16 @@ def main() -> int:
         try:
             policy = raised(policy_for(env), args.floor, args.gate, args.below,
                             args.keep_turn)
-            r = evaluate(policy, env, args.episodes, args.base, reset_seed=even)
+            meter = None
+            if args.scan:
+                policy = meter = Scanning(policy, args.scan, args.scan_jump)
+            r = evaluate(policy, env, args.episodes, args.base, meter, reset_seed=even)
         finally:
             env.close()
         print(json.dumps({"run": args.run.name, "case": case, "floor": args.floor,
                           "gate": args.gate, "below": args.below, "keep_turn": args.keep_turn,
-                          "guard": args.guard,
+                          "guard": args.guard, "scan": args.scan,
+                          "scan_jump": args.scan_jump, "scans": r.get("scans"),
                           "episodes": args.episodes, "success": r["success_rate"],
                           "collision": r["collision_rate"],
                           "mean_steps": r["mean_episode_steps"]}), flush=True)
