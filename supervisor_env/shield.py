@@ -100,9 +100,9 @@ CRUISE_TOF_MM, CRUISE_IR = 100.0, 0.2
 def cruise(obs: np.ndarray, action: np.ndarray, tof: int = -2, sweep: int = -1) -> np.ndarray:
     """Full forward gas where the robot's own sensors see the way ahead clear (the free
     travel at its maximum, the ToF past ``CRUISE_TOF_MM``, the front IR pair under
-    ``CRUISE_IR``); the turn is left to the policy. A drive rule, not a safety one: a
-    policy trained with a time cost still eases off in the open, and in a maze every
-    eased step is late. Returns ``action`` itself where it leaves it."""
+    ``CRUISE_IR``); the turn is left to the policy. A drive rule, not a safety one, for a
+    policy that eases off the gas in the open too (docs/results/generalisation.md).
+    Returns ``action`` itself where it leaves it."""
     free = (1.0 - float(obs[sweep])) * SWEEP_OBS_M
     mm = (1.0 - float(obs[tof])) * TOF_OBS_MM
     clear = (free >= SWEEP_OBS_M and mm > CRUISE_TOF_MM

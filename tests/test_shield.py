@@ -297,11 +297,14 @@ def test_the_drive_probe_at_full_gas_where_clear_is_the_cruise_rule():
     probe = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(probe)
     rng = np.random.default_rng(0)
+    raised_count = 0
     for _ in range(200):
         frames = [sweep_frame(free_m=rng.choice([SWEEP_OBS_M, 0.05]),
                               mm=rng.choice([TOF_OBS_MM, 50.0]),
                               ir=rng.choice([0.0, 0.3], 8)) for _ in range(3)]
         action = rng.uniform(-1, 1, 2).astype(np.float32)
         raised = probe.raised(lambda obs, a=action: a, 1.0, "clear", 9.0)
-        np.testing.assert_array_equal(raised(np.concatenate(frames)),
-                                      cruise(frames[-1], action))
+        got = raised(np.concatenate(frames))
+        np.testing.assert_array_equal(got, cruise(frames[-1], action))
+        raised_count += bool(got[0] != action[0])
+    assert 0 < raised_count < 200  # both clear and seen-ahead frames were drawn
