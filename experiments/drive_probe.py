@@ -12,10 +12,10 @@ the shield ``cruise+ir+tof+sweep``); ``clear46`` where the diagonal IR pair is a
 ``CRUISE_IR``. ``--below W`` raises it only while the policy's turn is under W;
 ``--keep-turn`` only as far as the outer wheel keeps the policy's turn rate. ``--scan N``
 spins the robot on the spot for N steps at the start and where its route grows
-(:class:`Scanning`). The run's
-shield then has the last word, and ``--guard G`` adds
-:mod:`experiments.guard_probe`'s guard in the robot. ``--floor -1`` is the policy as it
-is. Prints one JSON row per case: success and collision rates, mean steps.
+(:class:`Scanning`). The run's shield then has the last word; ``--guard G`` adds
+:mod:`experiments.guard_probe`'s guard in the robot and ``--alpha A``
+:mod:`experiments.unknown_cost_probe`'s cost on unseen cells to its route. ``--floor -1``
+is the policy as it is. Prints one JSON row per case: success and collision rates, mean steps.
 docs/results/generalisation.md has what it measured.
 """
 
@@ -106,6 +106,8 @@ def main() -> int:
     p.add_argument("--scan", type=int, default=0, help="steps of a spin on the spot at "
                    "the start and when the route grows by --scan-jump; 0: none")
     p.add_argument("--scan-jump", type=float, default=0.1)
+    p.add_argument("--alpha", type=float, default=0.0,
+                   help="unknown_cost_probe's cost on unseen cells; 0: none")
     p.add_argument("--guard", type=float, default=0.0, help="guard_probe's guard, m; 0: none")
     p.add_argument("--cases", required=True, help="';'-separated 'family level'")
     p.add_argument("--episodes", type=int, default=100)
@@ -114,10 +116,12 @@ def main() -> int:
     from generalisation import _makers
     from guard_probe import install
     from unknown_cost_probe import even
+    from unknown_cost_probe import install as install_cost
 
     from agents.evaluate import evaluate
 
     install(args.guard)
+    install_cost(args.alpha)
     env_for, policy_for = _makers(args.run, None, "best", 1000)
     for case in args.cases.split(";"):
         family, level = case.split()
@@ -133,7 +137,7 @@ def main() -> int:
             env.close()
         print(json.dumps({"run": args.run.name, "case": case, "floor": args.floor,
                           "gate": args.gate, "below": args.below, "keep_turn": args.keep_turn,
-                          "guard": args.guard, "scan": args.scan,
+                          "guard": args.guard, "alpha": args.alpha, "scan": args.scan,
                           "scan_jump": args.scan_jump, "scans": r.get("scans"),
                           "episodes": args.episodes, "success": r["success_rate"],
                           "collision": r["collision_rate"],
