@@ -38,17 +38,13 @@ FRAME = 13  # the sweep world's frame: 8 IR, route length and bearing, stall, To
 
 def raised(policy, floor: float, gate: str, below: float, keep_turn: bool = False):
     """``policy`` with its gas raised to ``floor`` where ``gate`` sees clear."""
-    from supervisor_env.shield import CRUISE_IR, CRUISE_TOF_MM
-    from supervisor_env.tasks.mapping_navigation import SWEEP_OBS_M, TOF_OBS_MM
+    from supervisor_env.shield import CRUISE_IR, way_clear
 
     def act(obs: np.ndarray) -> np.ndarray:
         a = np.array(policy(obs), np.float32)
         f = obs[-FRAME:]  # the newest frame of the stack
-        clear = gate == "none" or (
-            (1.0 - float(f[-1])) * SWEEP_OBS_M >= SWEEP_OBS_M
-            and (1.0 - float(f[-2])) * TOF_OBS_MM > CRUISE_TOF_MM
-            and max(float(f[0]), float(f[7])) < CRUISE_IR
-            and (gate == "clear" or max(float(f[1]), float(f[6])) < CRUISE_IR))
+        clear = gate == "none" or (way_clear(f) and (
+            gate == "clear" or max(float(f[1]), float(f[6])) < CRUISE_IR))
         if clear and abs(float(a[1])) < below:
             # keep_turn: no higher than lets the outer wheel keep the policy's turn
             top = min(floor, 1.0 - 2.0 * abs(float(a[1]))) if keep_turn else floor

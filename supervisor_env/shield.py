@@ -97,17 +97,20 @@ def ir_tof_sweep_shield(obs: np.ndarray, action: np.ndarray, tof: int = -2,
 CRUISE_TOF_MM, CRUISE_IR = 100.0, 0.2
 
 
-def cruise(obs: np.ndarray, action: np.ndarray, tof: int = -2, sweep: int = -1) -> np.ndarray:
-    """Full forward gas where the robot's own sensors see the way ahead clear (the free
-    travel at its maximum, the ToF past ``CRUISE_TOF_MM``, the front IR pair under
-    ``CRUISE_IR``); the turn is left to the policy. A drive rule, not a safety one, for a
-    policy that eases off the gas in the open too (docs/results/generalisation.md).
-    Returns ``action`` itself where it leaves it."""
+def way_clear(obs: np.ndarray, tof: int = -2, sweep: int = -1) -> bool:
+    """Whether the robot's own sensors see the way ahead clear: the free travel at its
+    maximum, the ToF past ``CRUISE_TOF_MM`` and the front IR pair under ``CRUISE_IR``."""
     free = (1.0 - float(obs[sweep])) * SWEEP_OBS_M
     mm = (1.0 - float(obs[tof])) * TOF_OBS_MM
-    clear = (free >= SWEEP_OBS_M and mm > CRUISE_TOF_MM
-             and max(float(obs[0]), float(obs[7])) < CRUISE_IR)
-    if not clear or action[0] >= 1.0:
+    return (free >= SWEEP_OBS_M and mm > CRUISE_TOF_MM
+            and max(float(obs[0]), float(obs[7])) < CRUISE_IR)
+
+
+def cruise(obs: np.ndarray, action: np.ndarray, tof: int = -2, sweep: int = -1) -> np.ndarray:
+    """Full forward gas where :func:`way_clear`; the turn is left to the policy. A drive
+    rule, not a safety one, for a policy that eases off the gas in the open too
+    (docs/results/generalisation.md). Returns ``action`` itself where it leaves it."""
+    if not way_clear(obs, tof, sweep) or action[0] >= 1.0:
         return action
     return np.array([1.0, action[1]], np.float32)
 
