@@ -108,6 +108,7 @@ def main() -> int:
     p.add_argument("--cases", required=True, help="';'-separated 'family level'")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--base", type=int, default=500_000, help="reset seeds 2 * (base + i)")
+    p.add_argument("--checkpoint", default="best", help="best, latest or a file")
     args = p.parse_args()
     from generalisation import _makers
     from guard_probe import install
@@ -118,7 +119,8 @@ def main() -> int:
 
     install(args.guard)
     install_cost(args.alpha)
-    env_for, policy_for = _makers(args.run, None, "best", 1000)
+    checkpoint = None if args.checkpoint == "latest" else args.checkpoint
+    env_for, policy_for = _makers(args.run, None, checkpoint, 1000)
     for case in args.cases.split(";"):
         family, level = case.split()
         env = env_for("family:" + family, level)
@@ -131,7 +133,8 @@ def main() -> int:
             r = evaluate(policy, env, args.episodes, args.base, meter, reset_seed=even)
         finally:
             env.close()
-        print(json.dumps({"run": args.run.name, "case": case, "floor": args.floor,
+        print(json.dumps({"run": args.run.name, "checkpoint": args.checkpoint, "case": case,
+                          "floor": args.floor,
                           "gate": args.gate, "below": args.below, "keep_turn": args.keep_turn,
                           "guard": args.guard, "alpha": args.alpha, "scan": args.scan,
                           "scan_jump": args.scan_jump, "scans": r.get("scans"),
