@@ -6,7 +6,9 @@
 # RECIPE, NAME and SEEDS run a variant the same way: "A step that costs more" is
 # RECIPE=tuned+map+hurry NAME=hurry SEEDS=1; the ToF's is WORLD=map_nav_mixed_tof NAME=tof;
 # the memory's RECIPE=tuned+map+stall+sweep_shield WORLD=map_nav_mixed_sweep NAME=sweep
-# EPISODES=100 (run again at d98ffa9, on the mended robot map, as NAME=sweepmap).
+# EPISODES=100 (run again at d98ffa9, on the mended robot map, as NAME=sweepmap); trained
+# behind cruise, RECIPE=tuned+map+stall+sweep_cruise WORLD=map_nav_mixed_sweep NAME=cruise
+# EPISODES=100.
 # Run from a snapshot worktree: git worktree add --detach /tmp/zb-snap HEAD.
 set -euo pipefail
 OUT=${OUT:-runs/generalisation}

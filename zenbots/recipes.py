@@ -110,6 +110,11 @@ RECIPES: dict[str, dict] = {
     "tuned+map+stall+sweep_shield": {"preset": "tuned", "env": {
         **TUNED_ENV, "stall_obs": 300, "tof_obs": True, "sweep_obs": True,
         "shield": "ir+tof+sweep"}},
+    # the same trained behind cruise+ir+tof+sweep: full forward gas where the robot's own
+    # sensors see the way clear, so the policy learns the drive it is played with
+    "tuned+map+stall+sweep_cruise": {"preset": "tuned", "env": {
+        **TUNED_ENV, "stall_obs": 300, "tof_obs": True, "sweep_obs": True,
+        "shield": "cruise+ir+tof+sweep"}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},
