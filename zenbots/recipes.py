@@ -14,6 +14,9 @@ from __future__ import annotations
 TUNED_ENV = {"reward": "progress_time", "reverse": False, "clearance": 0.4,
              "clearance_from": "body", "ir_obs": "linear", "history": 3}
 NO_TD3 = {"twin_critics": False, "target_noise": 0.0, "policy_delay": 1}
+# the memory recipes' observation (world map_nav_mixed_sweep): the stall count, the ToF and
+# the sweep memory's free travel ahead, each shielded as its recipe says
+SWEEP_ENV = {**TUNED_ENV, "stall_obs": 300, "tof_obs": True, "sweep_obs": True}
 # seed's task options and budget, from the find-and-avoid code where the report is silent
 # (agents/presets.py, docs/results/seed_recipe.md): its 0.12 m target threshold, its drive
 # (forward-only gas of 0-4 rad/s), its observation scaling, and its 499-episode loop of
@@ -107,14 +110,12 @@ RECIPES: dict[str, dict] = {
     # the same also observing and shielded by the body's free travel ahead against the
     # hits its sensors saw in the last 90 steps (world map_nav_mixed_sweep): a wall's end
     # that slips between the +-46 and +-90 degree beams is still remembered
-    "tuned+map+stall+sweep_shield": {"preset": "tuned", "env": {
-        **TUNED_ENV, "stall_obs": 300, "tof_obs": True, "sweep_obs": True,
-        "shield": "ir+tof+sweep"}},
+    "tuned+map+stall+sweep_shield": {"preset": "tuned", "env": {**SWEEP_ENV,
+                                                                "shield": "ir+tof+sweep"}},
     # the same trained behind cruise+ir+tof+sweep: full forward gas where the robot's own
     # sensors see the way clear, so the policy learns the drive it is played with
     "tuned+map+stall+sweep_cruise": {"preset": "tuned", "env": {
-        **TUNED_ENV, "stall_obs": 300, "tof_obs": True, "sweep_obs": True,
-        "shield": "cruise+ir+tof+sweep"}},
+        **SWEEP_ENV, "shield": "cruise+ir+tof+sweep"}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},
