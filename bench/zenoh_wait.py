@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import signal
 import socket
 import statistics
 import subprocess
@@ -18,6 +19,16 @@ import threading
 import time
 
 PAYLOAD = b"x" * 350  # about a step message
+LIMIT_S = 120  # a block's deadline: recv() takes no timeout, but wakes for signals
+
+
+def _expired(signum, frame) -> None:
+    raise TimeoutError(f"a ping-pong block took more than {LIMIT_S} s (a lost message?)")
+
+
+def _deadline() -> None:
+    signal.signal(signal.SIGALRM, _expired)
+    signal.alarm(LIMIT_S)
 
 
 def _session(endpoint: str, listen: bool):
@@ -55,6 +66,7 @@ def _receiver(session, key: str, mode: str):
 
 
 def pong(endpoint: str, mode: str, n: int) -> None:
+    _deadline()
     session = _session(endpoint, listen=True)
     try:
         pub = session.declare_publisher("zw/ping")
@@ -63,6 +75,7 @@ def pong(endpoint: str, mode: str, n: int) -> None:
             pub.put(get())
     finally:
         session.close()
+        signal.alarm(0)
 
 
 def block(mode: str, n: int, warmup: int = 200) -> float:
@@ -73,6 +86,7 @@ def block(mode: str, n: int, warmup: int = 200) -> float:
     endpoint = f"tcp/127.0.0.1:{port}"
     child = subprocess.Popen([sys.executable, __file__, "--pong", endpoint, "--mode", mode,
                               "--n", str(n + warmup)])
+    _deadline()
     try:
         session = None
         for _ in range(50):  # the child's listener comes up
@@ -102,6 +116,7 @@ def block(mode: str, n: int, warmup: int = 200) -> float:
             session.close()
         return statistics.median(ts[warmup:]) * 1e6
     finally:
+        signal.alarm(0)
         try:
             child.wait(timeout=10)
         except subprocess.TimeoutExpired:
