@@ -125,7 +125,9 @@ def block(mode: str, n: int, warmup: int = 200) -> float:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    from zenbots.cli import summary
+
+    p = argparse.ArgumentParser(description=summary(__doc__))
     p.add_argument("--rounds", type=int, default=3)
     p.add_argument("--n", type=int, default=2000)
     p.add_argument("--pong", help=argparse.SUPPRESS)
