@@ -41,7 +41,7 @@ def _session(endpoint: str, listen: bool):
 
 
 def _receiver(session, key: str, mode: str):
-    """A subscriber on ``key`` and its ``get(timeout)``."""
+    """A subscriber on ``key`` and its ``get()``, which returns the next message."""
     import zenoh
 
     if mode == "fifo":
@@ -88,22 +88,14 @@ def block(mode: str, n: int, warmup: int = 200) -> float:
                               "--n", str(n + warmup)])
     _deadline()
     try:
-        session = None
-        for _ in range(50):  # the child's listener comes up
-            try:
-                session = _session(endpoint, listen=False)
-                break
-            except Exception:  # noqa: BLE001 - zenoh's own error type varies by version
-                time.sleep(0.1)
-        if session is None:
-            raise RuntimeError(f"cannot reach the pong process at {endpoint}")
+        session = _session(endpoint, listen=False)  # opens at once, connects when it can
         try:
             pub = session.declare_publisher("zw/pong")
             _sub, get = _receiver(session, "zw/ping", mode)
             deadline = time.monotonic() + 10
             while not pub.matching_status.matching:
                 if time.monotonic() > deadline:
-                    raise RuntimeError("the pong process never subscribed")
+                    raise RuntimeError(f"the pong process at {endpoint} never subscribed")
                 time.sleep(0.01)
             time.sleep(0.2)
             ts = []
