@@ -1,19 +1,28 @@
-"""Round trips between two processes over zenoh: the raw floor against zenbots' layers.
+"""Round trips between two processes over zenoh, layer by layer: the raw floor, then each
+of zenbots' layers on top of it, so that what each layer adds is read off one run.
 
     python bench/transport_rtt.py [--n 2000] [--repeats 5]
 
-Measured interleaved in one run, against one peer process that serves all three:
-raw zenoh pub/sub ping-pong (the floor), the same through Emitter/Receiver, and one
-lockstep step over zenoh (command out, readings back). A local (same-process) step is
-timed too. Prints median and p99 in microseconds.
+One thread on each side, and one layer at a time, block by block in turn, on one pair of
+sessions (zenbots' own, with its zenoh runtime):
+
+- raw: a zenoh publisher and a FIFO subscriber's ``recv()``, on keys outside the run's
+  prefix (so zenbots' delivery never sees them); the floor;
+- bus: :class:`transport.ZenohBus` ``put`` and the bounded wait every zenbots receive
+  uses (``wait_until``: the mailbox pulled in the waiting thread, the peer watched);
+- radio: Emitter.send and Receiver.wait (the packet frame, its checks, the queue);
+- step link: one lockstep step (:class:`ZenohStepClient` / :class:`ZenohStepServer`:
+  the JSON command out, validated, and the JSON readings back, validated).
+
+A local (same-process) step is timed too. Prints the median and p99 in microseconds.
 """
 
 from __future__ import annotations
 
 import argparse
 import multiprocessing as mp
+import signal
 import statistics
-import threading
 import time
 
 import numpy as np
@@ -22,124 +31,137 @@ import zenoh
 from transport import Emitter, Receiver, TransportConfig, ZenohBus
 from transport.liveliness import Peer, alive_key
 from transport.steplink import LocalStepLink, ZenohStepClient, ZenohStepServer
+from transport.waiting import wait_until
 
 OBS = {f"ps{i}": 100.0 + i * 0.123456789 for i in range(8)}
+PAYLOAD = ",".join(repr(v) for v in OBS.values()).encode()
+LAYERS = ("raw", "bus", "radio", "step link")
+WARMUP = 200
+LIMIT_S = 300  # the whole run's deadline: a raw recv() takes no timeout
 
 
-def peer(cfg: TransportConfig) -> None:
+def _expired(signum, frame) -> None:
+    raise TimeoutError(f"transport_rtt took more than {LIMIT_S} s (a lost message?)")
+
+
+class _Side:
+    """One process's end of every layer; ``ping`` names the keys it sends on."""
+
+    def __init__(self, bus: ZenohBus, ping: bool):
+        me, other = ("a", "b") if ping else ("b", "a")
+        self.bus = bus
+        self.raw_sub = bus.session.declare_subscriber(f"zenbots_rtt/raw/{other}",
+                                                      zenoh.handlers.FifoChannel(64))
+        self.raw_pub = bus.session.declare_publisher(f"zenbots_rtt/raw/{me}")
+        self.bus_items: list[bytes] = []
+        bus.subscribe(f"{bus.prefix}/rtt/{other}", lambda data, key: self.bus_items.append(data))
+        self.bus_key = f"{bus.prefix}/rtt/{me}"
+        self.tx = Emitter(bus, channel=1 if ping else 2, node=me)
+        self.rx = Receiver(bus, channel=2 if ping else 1, node=me)
+        self.rx.enable(32)
+
+    def matched(self) -> bool:
+        return bool(self.raw_pub.matching_status.matching) and self.bus.matched(self.bus_key)
+
+    def raw_send(self) -> None:
+        self.raw_pub.put(PAYLOAD)
+
+    def raw_recv(self) -> bytes:
+        return self.raw_sub.recv().payload.to_bytes()
+
+    def bus_send(self) -> None:
+        self.bus.put(self.bus_key, PAYLOAD)
+
+    def bus_recv(self) -> bytes:
+        return wait_until(self.bus, lambda: self.bus_items.pop() if self.bus_items else None,
+                          10.0)
+
+    def radio_send(self) -> None:
+        self.tx.send(PAYLOAD)
+
+    def radio_recv(self) -> bytes:
+        packet = self.rx.wait(10.0)
+        self.rx.nextPacket()
+        return packet.payload
+
+
+def peer(cfg: TransportConfig, n: int, repeats: int) -> None:
+    """The echoing side: the same schedule as the measuring side."""
+    signal.signal(signal.SIGALRM, _expired)
+    signal.alarm(LIMIT_S)
     with ZenohBus(cfg) as bus:
-        stop = threading.Event()
-        raw_sub = bus.session.declare_subscriber(f"{bus.prefix}/raw/ping",
-                                                 zenoh.handlers.FifoChannel(64))
-
-        def raw_echo():
-            pub = bus._publisher(f"{bus.prefix}/raw/pong")
-            while not stop.is_set():
-                try:
-                    sample = raw_sub.recv()  # blocking, like the layers
-                except zenoh.ZError:  # the session closed under us: done
-                    return
-                pub.put(sample.payload.to_bytes())
-
-        rx, tx = Receiver(bus, channel=1), Emitter(bus, channel=2)
-        rx.enable(32)
-
-        def er_echo():
-            while not stop.is_set():
-                try:
-                    p = rx.wait(0.2)
-                except Exception:
-                    continue
-                rx.nextPacket()
-                if p.payload == b"quit":
-                    stop.set()
-                    return
-                tx.step = p.step
-                tx.send(p.payload)
-
-        server = ZenohStepServer(bus, ["robot"], timeout=0.2)
-
-        def step_serve():
-            while not stop.is_set():
-                try:
-                    server.serve(lambda cmds, ms: {"robot": OBS})
-                except Exception:
-                    continue
-
-        threads = [threading.Thread(target=f, daemon=True) for f in (raw_echo, er_echo,
-                                                                       step_serve)]
-        for t in threads:
-            t.start()
+        side = _Side(bus, ping=False)
+        server = ZenohStepServer(bus, ["robot"], timeout=10.0)
         bus.token(alive_key(bus.prefix, "peer"))
-        stop.wait(600)
+        echo = {"raw": lambda: (side.raw_recv(), side.raw_send()),
+                "bus": lambda: (side.bus_recv(), side.bus_send()),
+                "radio": lambda: (side.radio_recv(), side.radio_send()),
+                "step link": lambda: server.serve(lambda cmds, ms: {"robot": OBS})}
+        for _ in range(repeats):
+            for layer in LAYERS:
+                for _ in range(n + WARMUP):
+                    echo[layer]()
+        time.sleep(0.5)  # the last replies leave before the session closes
+    signal.alarm(0)
 
 
 def main() -> None:
     from zenbots.cli import summary
 
     ap = argparse.ArgumentParser(description=summary(__doc__))
-    ap.add_argument("--n", type=int, default=2000, help="round trips per repeat and path")
+    ap.add_argument("--n", type=int, default=2000, help="round trips per repeat and layer")
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
+    signal.signal(signal.SIGALRM, _expired)
+    signal.alarm(LIMIT_S)
     cfg = TransportConfig.listener(auth=False)
-    proc = mp.get_context("spawn").Process(target=peer, args=(cfg.connector(),), daemon=True)
+    proc = mp.get_context("spawn").Process(target=peer, args=(cfg.connector(), args.n,
+                                                              args.repeats), daemon=True)
     proc.start()
-    payload = ",".join(repr(v) for v in OBS.values()).encode()
-    samples: dict[str, list[float]] = {"raw zenoh ping-pong (floor)": [],
-                                       "Emitter/Receiver round trip": [],
-                                       "lockstep step over zenoh": [], "lockstep step, local": []}
-    with ZenohBus(cfg) as bus:
-        Peer(bus, "peer").wait_alive(20)
-        raw_pong = bus.session.declare_subscriber(f"{bus.prefix}/raw/pong",
-                                                  zenoh.handlers.FifoChannel(64))
-        raw_pub = bus._publisher(f"{bus.prefix}/raw/ping")
-        while not raw_pub.matching_status.matching:
-            time.sleep(0.01)
-        tx, rx = Emitter(bus, channel=1), Receiver(bus, channel=2)
-        rx.enable(32)
-        client = ZenohStepClient(bus, "robot", timeout=10)
-        local = LocalStepLink(lambda cmds, ms: {"robot": OBS}, "robot")
-        time.sleep(0.5)
-
-        def raw():
-            t = time.perf_counter()
-            raw_pub.put(payload)
-            raw_pong.recv()
-            return time.perf_counter() - t
-
-        def er():
-            t = time.perf_counter()
-            tx.send(payload)
-            rx.wait(10)
-            rx.nextPacket()
-            return time.perf_counter() - t
-
-        def step():
-            t = time.perf_counter()
-            client.step(32, {"left wheel motor": [None, 1.0]})
-            return time.perf_counter() - t
-
-        def step_local():
-            t = time.perf_counter()
-            local.step(32, {"left wheel motor": [None, 1.0]})
-            return time.perf_counter() - t
-
-        fns = dict(zip(samples, (raw, er, step, step_local), strict=True))
-        for _ in range(args.repeats):
-            for name, fn in fns.items():  # interleaved
-                samples[name].extend(fn() * 1e6 for _ in range(args.n))
-        tx.send(b"quit")
-        time.sleep(0.2)
-    proc.join(5)
-    if proc.is_alive():
-        proc.kill()
-    floor = statistics.median(samples["raw zenoh ping-pong (floor)"])
-    print(f"{args.repeats} x {args.n} round trips per path, interleaved; payload "
-          f"{len(payload)} bytes; loopback TCP")
-    print(f"{'path':<30} {'median us':>10} {'p99 us':>9} {'median / floor':>15}")
+    samples: dict[str, list[float]] = {layer: [] for layer in (*LAYERS, "step link, local")}
+    try:
+        with ZenohBus(cfg) as bus:
+            Peer(bus, "peer").wait_alive(30)
+            side = _Side(bus, ping=True)
+            client = ZenohStepClient(bus, "robot", timeout=10.0)
+            deadline = time.monotonic() + 30
+            while not (side.matched() and bus.matched(client.cmd_key)):
+                if time.monotonic() > deadline:
+                    raise RuntimeError("the peer process never subscribed")
+                time.sleep(0.01)
+            time.sleep(0.3)  # every subscription both ways, and the radio's
+            trip = {"raw": lambda: (side.raw_send(), side.raw_recv()),
+                    "bus": lambda: (side.bus_send(), side.bus_recv()),
+                    "radio": lambda: (side.radio_send(), side.radio_recv()),
+                    "step link": lambda: client.step(32, {"left wheel motor": [None, 1.0]})}
+            for _ in range(args.repeats):
+                for layer in LAYERS:
+                    fn, ts = trip[layer], []
+                    for _ in range(args.n + WARMUP):
+                        t = time.perf_counter()
+                        fn()
+                        ts.append(time.perf_counter() - t)
+                    samples[layer].extend(ts[WARMUP:])
+            local = LocalStepLink(lambda cmds, ms: {"robot": OBS}, "robot")
+            for _ in range(args.repeats * args.n):
+                t = time.perf_counter()
+                local.step(32, {"left wheel motor": [None, 1.0]})
+                samples["step link, local"].append(time.perf_counter() - t)
+    finally:
+        signal.alarm(0)
+        proc.join(10)
+        if proc.is_alive():
+            proc.kill()
+            proc.join(5)
+    floor = statistics.median(samples["raw"])
+    print(f"{args.repeats} x {args.n} round trips per layer, block by block in turn; payload "
+          f"{len(PAYLOAD)} bytes; loopback TCP; one thread on each side")
+    print(f"{'layer':<18} {'median us':>10} {'p99 us':>9} {'over raw us':>12} "
+          f"{'median / raw':>13}")
     for name, xs in samples.items():
-        med, p99 = statistics.median(xs), float(np.percentile(xs, 99))
-        print(f"{name:<30} {med:>10.1f} {p99:>9.1f} {med / floor:>15.2f}")
+        med, p99 = statistics.median(xs) * 1e6, float(np.percentile(xs, 99)) * 1e6
+        print(f"{name:<18} {med:>10.1f} {p99:>9.1f} {med - floor * 1e6:>12.1f} "
+              f"{med / (floor * 1e6):>13.2f}")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
-"""How a zenoh receiver waits, measured side by side: a ping-pong between two processes
-whose receivers either wait on a Python condition fed by zenoh's callback thread (as
-``transport/steplink.py``'s inboxes do) or block in a FIFO handler's ``recv()`` (as
-``zenbots bench``'s bare ``zenoh_rtt_us`` does). Alternated block by block.
+"""How a zenoh receiver waits, measured side by side on bare zenoh: a ping-pong between two
+processes whose receivers either wait on a Python condition fed by zenoh's callback
+thread (push delivery, which ``transport.ZenohBus`` used before December 12) or block in
+a FIFO handler's ``recv()`` (as ``ZenohBus`` now pulls its mailbox, and as ``zenbots
+bench``'s bare ``zenoh_rtt_us`` does). Alternated block by block.
 
     .venv/bin/python bench/zenoh_wait.py [--rounds 3] [--n 2000]
 """
