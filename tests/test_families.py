@@ -126,3 +126,50 @@ def test_bad_families_and_difficulties_are_named(capsys):
 
     with pytest.raises(ValueError, match="world 'nav_all_random' generates no layouts"):
         make(NavigationTask, "nav_all_random", "single-process", difficulty=0.5)
+
+
+def test_mixed_weights_shift_the_draw_and_without_them_the_draw_is_as_ever():
+    from worlds.families import _picker
+
+    drawn = FAMILIES[:-1]
+    uniform, ever = _picker((), np.random.default_rng(5)), np.random.default_rng(5)
+    assert [uniform() for _ in range(200)] == [drawn[int(ever.integers(len(drawn)))]
+                                               for _ in range(200)]
+    pick = _picker((("maze", 2.0),), np.random.default_rng(6))
+    names = [pick() for _ in range(6000)]
+    assert abs(names.count("maze") / 6000 - 2 / 6) < 0.03
+    assert all(abs(names.count(f) / 6000 - 1 / 6) < 0.03 for f in drawn if f != "maze")
+    again = _picker((("maze", 2.0),), np.random.default_rng(6))
+    assert [again() for _ in range(6000)] == names  # the same per seed
+    never = _picker((("maze", 0.0), ("utrap", 0.0)), np.random.default_rng(7))
+    assert not {"maze", "utrap"} & {never() for _ in range(2000)}
+    with pytest.raises(ValueError, match="spiral not among clutter"):
+        _picker((("spiral", 1.0),), np.random.default_rng(0))
+    a = generate("mixed", 0.5, np.random.default_rng(3), WORLD, (("maze", 5.0),))
+    b = generate("mixed", 0.5, np.random.default_rng(3), WORLD, (("maze", 5.0),))
+    assert a == b
+
+
+def test_a_world_file_weighs_the_mixed_familys_draw_and_bad_weights_are_named():
+    import tomllib
+
+    from worlds.loader import parse_world
+
+    data = tomllib.loads(load_world("nav_all_random").path.read_text())
+    data.pop("obstacle")
+    data["randomize"] = {"family": {"name": "mixed", "weights": {"maze": 2, "corridor": 0.5}}}
+    w = parse_world(data, "f.toml")
+    assert w.randomization.family.weights == (("corridor", 0.5), ("maze", 2.0))
+    for weights, message in (
+            ({"spiral": 1}, r"randomize.family.weights.spiral: unknown key"),
+            ({"maze": -1}, r"randomize.family.weights.maze: got -1; expected a number >= 0"),
+            ({"maze": "lots"}, r"randomize.family.weights.maze: got 'lots'"),
+            ({f: 0 for f in FAMILIES[:-1]}, r"randomize.family.weights: every family weighs 0")):
+        data["randomize"]["family"]["weights"] = weights
+        with pytest.raises(WorldError, match=message):
+            parse_world(data, "f.toml")
+    data["randomize"] = {"family": {"name": "maze", "weights": {"maze": 2}}}
+    with pytest.raises(WorldError, match="randomize.family.weights: given for family 'maze'"):
+        parse_world(data, "f.toml")
+    bundled = load_world("map_nav_mixed_sweep_maze").randomization.family
+    assert (bundled.name, bundled.weights) == ("mixed", (("maze", 2.0),))

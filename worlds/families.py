@@ -12,7 +12,7 @@ Families (``difficulty`` d in [0, 1]; ``easy`` 0.2, ``medium`` 0.5, ``hard`` 0.8
 - ``wall_gap``: a wall across the way with one gap, narrower and further aside as d grows;
 - ``utrap``: a U open away from the target with the robot inside it, deeper as d grows;
 - ``maze``: a perfect maze on a grid of 2 + 2d cells a side, start and target far apart;
-- ``mixed``: one of the others, drawn per layout.
+- ``mixed``: one of the others, drawn per layout (equally often, or by ``weights``).
 
 Every layout passes the world's feasibility check (nothing on the robot or the target,
 and a grid search proves that a disc of the robot's radius reaches the target), so a
@@ -63,21 +63,42 @@ def difficulty_value(d: float | str) -> float:
 
 
 def generate(family: str, difficulty: float, rng: np.random.Generator,
-             world: World) -> Layout:
-    """A solvable layout of ``family`` for ``world``'s arena and first robot."""
+             world: World, weights: tuple[tuple[str, float], ...] = ()) -> Layout:
+    """A solvable layout of ``family`` for ``world``'s arena and first robot. ``weights``:
+    for ``mixed``, how often each family is drawn relative to the others (1 if not named;
+    none given: uniformly, by the same draws as ever)."""
     if family not in FAMILIES:
         raise ValueError(f"family {family!r}: expected one of {', '.join(FAMILIES)}")
     d = difficulty_value(difficulty)
+    pick = _picker(weights, rng) if family == "mixed" else (lambda: family)
 
     def draw() -> Layout | None:
-        name = FAMILIES[int(rng.integers(len(FAMILIES) - 1))] if family == "mixed" else family
-        return _GENERATORS[name](d, rng, world)
+        return _GENERATORS[pick()](d, rng, world)
     layout = first_feasible(draw, world, MAX_TRIES)
     if layout is not None:
         return layout
     raise LayoutError("randomize.family", f"family {family!r} at difficulty {d:g}: no "
                       f"solvable layout in {MAX_TRIES} tries for this arena",
                       "a larger arena or a lower difficulty")
+
+
+def _picker(weights: tuple[tuple[str, float], ...], rng: np.random.Generator):
+    """The mixed family's draw of a family name: uniform without ``weights``, else by them."""
+    drawn = FAMILIES[:-1]
+    if not weights:
+        return lambda: drawn[int(rng.integers(len(drawn)))]
+    given = dict(weights)
+    unknown = set(given) - set(drawn)
+    if unknown:
+        raise ValueError(f"mixed family weights: {', '.join(sorted(unknown))} not among "
+                         f"{', '.join(drawn)}")
+    w = np.array([float(given.get(f, 1.0)) for f in drawn])
+    if not (np.all(np.isfinite(w)) and np.all(w >= 0) and w.sum() > 0):
+        raise ValueError(f"mixed family weights {dict(weights)}: expected finite numbers "
+                         ">= 0, one positive at least")
+    cum = np.cumsum(w) / w.sum()
+    return lambda: drawn[min(int(np.searchsorted(cum, rng.random(), side="right")),
+                             len(drawn) - 1)]
 
 
 # --- geometry helpers ---------------------------------------------------------------------

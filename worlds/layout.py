@@ -219,7 +219,7 @@ def sample_layout(world: World, rng: np.random.Generator) -> Layout:
     if rz.family is not None:
         from worlds.families import generate
 
-        return generate(rz.family.name, rz.family.difficulty, rng, world)
+        return generate(rz.family.name, rz.family.difficulty, rng, world, rz.family.weights)
     layout = first_feasible(lambda: _draw(world, base, rng), world, rz.max_tries)
     if layout is not None:
         return layout

@@ -409,20 +409,35 @@ def _obstacle_rand(t: _Table | None, arena: Arena) -> ObstacleRandomization | No
 
 
 def _family(t: _Table | None) -> FamilySpec | None:
-    """``[randomize.family]``: ``name`` and ``difficulty`` (0-1, or easy/medium/hard)."""
+    """``[randomize.family]``: ``name``, ``difficulty`` (0-1, or easy/medium/hard) and, for
+    ``mixed``, ``weights`` (a table: family = how often it is drawn, relative; default 1)."""
     from worlds.families import FAMILIES, LEVELS
 
     if t is None:
         return None
-    t.check_keys(("name", "difficulty"))
+    t.check_keys(("name", "difficulty", "weights"))
     name = t.string("name", choices=FAMILIES)
     d = t.raw("difficulty", 0.5)
     if isinstance(d, str):
         if d not in LEVELS:
             t.fail("difficulty", f"got {d!r}", f"a number in [0, 1] or one of "
                    f"{', '.join(LEVELS)}")
-        return FamilySpec(name, LEVELS[d])
-    return FamilySpec(name, t.number("difficulty", 0.5, lo=0.0, hi=1.0))
+        difficulty = LEVELS[d]
+    else:
+        difficulty = t.number("difficulty", 0.5, lo=0.0, hi=1.0)
+    weights: tuple[tuple[str, float], ...] = ()
+    w = t.table("weights", None)
+    if w is not None:
+        if name != "mixed":
+            t.fail("weights", f"given for family {name!r}", "weights only with name = "
+                   '"mixed", which draws one of the others per layout')
+        drawn = FAMILIES[:-1]
+        w.check_keys(drawn)
+        weights = tuple((f, w.number(f, lo=0.0)) for f in drawn if f in w.data)
+        if sum(v for _, v in weights) + sum(1.0 for f in drawn if f not in w.data) <= 0:
+            t.fail("weights", "every family weighs 0", "a positive weight for one "
+                   "family at least")
+    return FamilySpec(name, difficulty, weights)
 
 
 def _randomization(t: _Table | None, arena: Arena) -> Randomization:

@@ -228,10 +228,13 @@ class ObstacleRandomization:
 @dataclass(frozen=True)
 class FamilySpec:
     """Generated layouts (``[randomize.family]``, or ``world="family:NAME"``): a new one of
-    family ``name`` each episode, at ``difficulty`` in [0, 1] (:mod:`worlds.families`)."""
+    family ``name`` each episode, at ``difficulty`` in [0, 1] (:mod:`worlds.families`).
+    ``weights``: for ``mixed``, how often each family is drawn relative to the others
+    (``(family, weight)`` pairs; a family not named weighs 1; none: all equally often)."""
 
     name: str
     difficulty: float = 0.5
+    weights: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass(frozen=True)
