@@ -8,7 +8,8 @@
 # the memory's RECIPE=tuned+map+stall+sweep_shield WORLD=map_nav_mixed_sweep NAME=sweep
 # EPISODES=100 (run again at d98ffa9, on the mended robot map, as NAME=sweepmap); trained
 # behind cruise, RECIPE=tuned+map+stall+sweep_cruise WORLD=map_nav_mixed_sweep NAME=cruise
-# EPISODES=100.
+# EPISODES=100; with the mazes drawn twice as often, the same with
+# WORLD=map_nav_mixed_sweep_maze NAME=cruisemaze.
 # Run from a snapshot worktree: git worktree add --detach /tmp/zb-snap HEAD.
 set -euo pipefail
 OUT=${OUT:-runs/generalisation}
