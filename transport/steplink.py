@@ -158,7 +158,7 @@ def check_reply(msg: dict, where: str) -> dict:
 
 def encode_message(obj: dict) -> bytes:
     try:
-        return json.dumps(obj, allow_nan=False, separators=(",", ":")).encode("utf-8")
+        return _ENCODER.encode(obj).encode("utf-8")
     except ValueError as e:
         raise MalformedMessageError(f"cannot send {obj!r:.80}: {e}") from None
 
@@ -173,11 +173,11 @@ def decode_message(data: bytes, where: str, required: tuple[str, ...]) -> dict:
         raise MalformedMessageError(f"message on {where} nests {depth} levels deep, more than "
                                     f"{MAX_DEPTH}")
     try:
-        obj = json.loads(data.decode("utf-8"), parse_constant=_reject_constant)
+        obj = _DECODER.decode(data.decode("utf-8"))
     except (UnicodeDecodeError, ValueError, RecursionError, MemoryError, TypeError) as e:
         raise MalformedMessageError(f"message on {where} is not valid JSON text: "
                                     f"{type(e).__name__}: {str(e)[:120]}") from None
-    if not isinstance(obj, dict) or any(k not in obj for k in required):
+    if not isinstance(obj, dict) or not obj.keys() >= set(required):
         raise MalformedMessageError(f"message on {where} lacks the fields {required}: "
                                     f"{data[:80]!r}")
     _int(obj, "e", where)
@@ -207,6 +207,11 @@ def _depth(data: bytes) -> int:
 
 def _reject_constant(name: str):
     raise ValueError(f"{name} is not a finite number")
+
+
+# made once: json.dumps and json.loads build a new coder on every call given options
+_ENCODER = json.JSONEncoder(allow_nan=False, separators=(",", ":"))
+_DECODER = json.JSONDecoder(parse_constant=_reject_constant)
 
 
 class LocalStepLink:
@@ -292,9 +297,15 @@ class _Inbox:
                         return msg
             return None
 
-        hint = hint or f"peer {getattr(peer, 'name', '?')!r} hung or stopped?"
-        return wait_until(self.bus, first, timeout, peer,
-                          lambda t: f"no {what} on {self.key} within {t:g} s ({hint})")
+        if timeout is not None or peer is not None:  # else wait_until names the mistake
+            value = first()  # what has come already: no wait, and no message built
+            if value is not None:
+                return value
+
+        def late(t: float) -> str:
+            why = hint or f"peer {getattr(peer, 'name', '?')!r} hung or stopped?"
+            return f"no {what} on {self.key} within {t:g} s ({why})"
+        return wait_until(self.bus, first, timeout, peer, late)
 
 
 class ZenohStepClient:
@@ -416,9 +427,14 @@ class ZenohStepServer:
         self.episode = 0
         self.last: dict[str, int] = {}
         self.hint = hint
+        self._obs_keys = {r: f"{bus.prefix}/step/{r}/obs" for r in self.robots}
+        self._waits = {r: (f"commands from {r!r}",
+                           hint and f"robot {r!r} hung or stopped, or {hint}")
+                       for r in self.robots}
 
     def _send(self, robot: str, msg: dict) -> None:
-        self.bus.put(f"{self.bus.prefix}/step/{robot}/obs", encode_message(msg))
+        key = self._obs_keys.get(robot) or f"{self.bus.prefix}/step/{robot}/obs"
+        self.bus.put(key, encode_message(msg))
 
     def hello(self, robot: str, info: dict) -> None:
         self._send(robot, {"kind": "hello", "e": self.episode, "s": 0, "info": info,
@@ -450,8 +466,7 @@ class ZenohStepServer:
                     return False
                 return m["s"] > last and (m["e"] == self.episode or "error" in m)
 
-            out[r] = inbox.take(accept, self.timeout, self.peers.get(r), f"commands from {r!r}",
-                                self.hint and f"robot {r!r} hung or stopped, or {self.hint}")
+            out[r] = inbox.take(accept, self.timeout, self.peers.get(r), *self._waits[r])
             if "error" in out[r]:
                 raise ControllerError(f"robot {r!r}: its controller failed: {out[r]['error']}",
                                       robot=r)
