@@ -171,5 +171,10 @@ def test_a_world_file_weighs_the_mixed_familys_draw_and_bad_weights_are_named():
     data["randomize"] = {"family": {"name": "maze", "weights": {"maze": 2}}}
     with pytest.raises(WorldError, match="randomize.family.weights: given for family 'maze'"):
         parse_world(data, "f.toml")
-    bundled = load_world("map_nav_mixed_sweep_maze").randomization.family
-    assert (bundled.name, bundled.weights) == ("mixed", (("maze", 2.0),))
+    bundled = load_world("map_nav_mixed_sweep_maze")
+    assert (bundled.randomization.family.name, bundled.randomization.family.weights) == (
+        "mixed", (("maze", 2.0),))
+    from supervisor_env.registration import with_difficulty
+
+    hard = with_difficulty(bundled, "hard").randomization.family  # as a curriculum sets it
+    assert (hard.difficulty, hard.weights) == (LEVELS["hard"], (("maze", 2.0),))
