@@ -9,7 +9,8 @@
 # EPISODES=100 (run again at d98ffa9, on the mended robot map, as NAME=sweepmap); trained
 # behind cruise, RECIPE=tuned+map+stall+sweep_cruise WORLD=map_nav_mixed_sweep NAME=cruise
 # EPISODES=100; with the mazes drawn twice as often, the same with
-# WORLD=map_nav_mixed_sweep_maze NAME=cruisemaze.
+# WORLD=map_nav_mixed_sweep_maze NAME=cruisemaze; with the smoothness term,
+# RECIPE=tuned+map+stall+sweep_cruise+smooth WORLD=map_nav_mixed_sweep NAME=smooth.
 # Run from a snapshot worktree: git worktree add --detach /tmp/zb-snap HEAD.
 set -euo pipefail
 OUT=${OUT:-runs/generalisation}

@@ -104,9 +104,14 @@ def test_each_ablation_changes_one_ingredient_of_tuned():
         "tuned+map+stall+shield": {"stall_obs", "shield"},
         "tuned+map+stall+tof_shield": {"stall_obs", "tof_obs", "shield"},
         "tuned+map+stall+sweep_shield": {"stall_obs", "tof_obs", "sweep_obs", "shield"},
-        "tuned+map+stall+sweep_cruise": {"stall_obs", "tof_obs", "sweep_obs", "shield"}}
+        "tuned+map+stall+sweep_cruise": {"stall_obs", "tof_obs", "sweep_obs", "shield"},
+        "tuned+map+stall+sweep_cruise+smooth": {"stall_obs", "tof_obs", "sweep_obs", "shield",
+                                                "smooth"}}
     assert (RECIPES["tuned+map+stall+sweep_cruise"]["env"]
             == {**RECIPES["tuned+map+stall+sweep_shield"]["env"], "shield": "cruise+ir+tof+sweep"})
+    assert (RECIPES["tuned+map+stall+sweep_cruise+smooth"]["env"]
+            == {**RECIPES["tuned+map+stall+sweep_cruise"]["env"],
+                "smooth": RECIPES["tuned+smooth"]["env"]["smooth"]})
     assert RECIPES["sb3_td3"]["env"] == RECIPES["tuned"]["env"]  # the anchor's very env
 
 
