@@ -10,8 +10,9 @@ the generalisation suite never uses).
 The policy plays as trained (its own shield). ``--budget`` also prints one JSON row per
 episode: its outcome, its steps, A*'s path at the start (m, ``path_distance``), how far the
 robot drove (m), how far its true shortest path grew in the steps it moved away (m,
-``regress``: a dead end entered), and how far its heading turned (rad). The changes, in
-this process only:
+``regress``: a dead end entered), how far its heading turned (rad), and the same counted
+from every 15th step to the next (a weave taken back within 15 steps does not count).
+The changes, in this process only:
 
 - ``--map sticky``: a cell the map holds occupied is never freed again (a beam passing
   through it at a grazing angle no longer wears a wall into dots);
@@ -183,7 +184,9 @@ class Probe:
                           "driven_m": float(np.linalg.norm(np.diff(p[:, :2], axis=0),
                                                            axis=1).sum()),
                           "regress_m": float(grown[grown > 0].sum()),
-                          "turned_rad": float(np.abs(turns).sum())})
+                          "turned_rad": float(np.abs(turns).sum()),
+                          "turned_15_rad": float(np.abs(np.diff(
+                              np.unwrap(p[:, 2])[::15])).sum())})
 
     def result(self) -> dict:
         return {}
