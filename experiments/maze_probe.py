@@ -11,7 +11,8 @@ The policy plays as trained (its own shield). ``--budget`` also prints one JSON 
 episode: its outcome, its steps, A*'s path at the start (m, ``path_distance``), how far the
 robot drove (m), how far its true shortest path grew in the steps it moved away (m,
 ``regress``: a dead end entered), how far its heading turned (rad), and the same counted
-from every 15th step to the next (a weave taken back within 15 steps does not count).
+from every 15th step to the next (a weave taken back within 15 steps does not count);
+then their means by outcome (:func:`budget`). The e-puck's control step is 32 ms.
 The changes, in this process only:
 
 - ``--map sticky``: a cell the map holds occupied is never freed again (a beam passing
@@ -43,6 +44,7 @@ sys.path.insert(0, str(ROOT / "experiments"))
 
 GIVE_UP = {"given_up": 0, "forgotten": 0}
 VETO_M, SKIP_M, AHEAD_M, SHORTER_M, JUMP_M = 0.06, 0.04, 0.5, 0.02, 0.03
+STEP_S = 0.032  # the mapping worlds' control step
 
 
 def sticky_map() -> None:
@@ -192,6 +194,27 @@ class Probe:
         return {}
 
 
+def budget(rows: list[dict]) -> list[dict]:
+    """The episodes' means by outcome, and the steps their driving and their turning take
+    at the e-puck's top speed (both wheels at it; a turn of one radian slows one wheel by
+    half the axle's length against the other, so it costs that much travel)."""
+    from worlds.epuck import EpuckParams
+
+    p = EpuckParams()
+    top = p.max_wheel_speed * p.wheel_radius * STEP_S  # m a control step
+    out = []
+    for outcome in ("success", "timeout", "collision"):
+        mine = [r for r in rows if r["outcome"] == outcome]
+        if not mine:
+            continue
+        mean = {k: float(np.mean([r[k] for r in mine])) for k in mine[0] if k != "outcome"}
+        out.append({"outcome": outcome, "episodes": len(mine), "mean": mean,
+                    "driving_steps_at_top": mean["driven_m"] / top,
+                    "turning_steps_at_top": mean["turned_rad"] * p.axle_length / 2 / top,
+                    "dead_ends": sum(r["regress_m"] > 0.3 for r in mine)})
+    return out
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--run", type=Path, required=True)
@@ -232,6 +255,8 @@ def main() -> int:
                           "collision": r["collision_rate"],
                           "mean_steps": r["mean_episode_steps"]}), flush=True)
         for row in probe.rows if args.budget else ():
+            print(json.dumps({"case": case, **row}), flush=True)
+        for row in budget(probe.rows) if args.budget else ():
             print(json.dumps({"case": case, **row}), flush=True)
     return 0
 
