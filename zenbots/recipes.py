@@ -117,7 +117,7 @@ RECIPES: dict[str, dict] = {
     "tuned+map+stall+sweep_cruise": {"preset": "tuned", "env": {
         **SWEEP_ENV, "shield": "cruise+ir+tof+sweep"}},
     # the same with the smoothness term (tuned+smooth's 0.1): a turn taken back costs, and
-    # the last action is observed; in the maze a quarter of the steps go to turning
+    # the last action is observed; in the maze a fifth of the steps go to turning
     "tuned+map+stall+sweep_cruise+smooth": {"preset": "tuned", "env": {
         **SWEEP_ENV, "shield": "cruise+ir+tof+sweep", "smooth": 0.1}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
