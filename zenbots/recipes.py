@@ -17,6 +17,7 @@ NO_TD3 = {"twin_critics": False, "target_noise": 0.0, "policy_delay": 1}
 # the memory recipes' observation (world map_nav_mixed_sweep): the stall count, the ToF and
 # the sweep memory's free travel ahead, each shielded as its recipe says
 SWEEP_ENV = {**TUNED_ENV, "stall_obs": 300, "tof_obs": True, "sweep_obs": True}
+SMOOTH = 0.1  # the smoothness term's weight in every "+smooth" recipe
 # seed's task options and budget, from the find-and-avoid code where the report is silent
 # (agents/presets.py, docs/results/seed_recipe.md): its 0.12 m target threshold, its drive
 # (forward-only gas of 0-4 rad/s), its observation scaling, and its 499-episode loop of
@@ -70,7 +71,7 @@ RECIPES: dict[str, dict] = {
     # action observed): against the stop beside the target, turning left and right in turn
     "slam_detour+smooth": {"preset": "tuned", "env": {"slam_shaping": 1.0,
                                                       "slam_potential": "detour",
-                                                      "smooth": 0.1}},
+                                                      "smooth": SMOOTH}},
     # slam with a crash costing 100 instead of 10: about the progress a detour risks
     "slam+collision_cost": {"preset": "tuned", "env": {"slam_shaping": 1.0,
                                                        "collision_cost": 100.0}},
@@ -116,10 +117,10 @@ RECIPES: dict[str, dict] = {
     # sensors see the way clear, so the policy learns the drive it is played with
     "tuned+map+stall+sweep_cruise": {"preset": "tuned", "env": {
         **SWEEP_ENV, "shield": "cruise+ir+tof+sweep"}},
-    # the same with the smoothness term (tuned+smooth's 0.1): a turn taken back costs, and
+    # the same with the smoothness term (tuned+smooth's): a turn taken back costs, and
     # the last action is observed; in the maze a fifth of the steps go to turning
     "tuned+map+stall+sweep_cruise+smooth": {"preset": "tuned", "env": {
-        **SWEEP_ENV, "shield": "cruise+ir+tof+sweep", "smooth": 0.1}},
+        **SWEEP_ENV, "shield": "cruise+ir+tof+sweep", "smooth": SMOOTH}},
     # ablations of tuned: "tuned-X" has ingredient X removed, "tuned+X" has X added
     "tuned-history": {"preset": "tuned", "env": {**TUNED_ENV, "history": 1}},
     "tuned-n_step": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"n_step": 1}},
@@ -132,7 +133,7 @@ RECIPES: dict[str, dict] = {
     "tuned-linear_ir": {"preset": "tuned", "env": {**TUNED_ENV, "ir_obs": "raw"}},
     "tuned-progress": {"preset": "tuned", "env": {**TUNED_ENV, "reward": "seed"}},
     "tuned+obs_norm": {"preset": "tuned", "env": TUNED_ENV, "overrides": {"obs_norm": True}},
-    "tuned+smooth": {"preset": "tuned", "env": {**TUNED_ENV, "smooth": 0.1}},
+    "tuned+smooth": {"preset": "tuned", "env": {**TUNED_ENV, "smooth": SMOOTH}},
     # SB3 TD3's settings where they differ from tuned's, one at a time
     "tuned+sb3_noise": {"preset": "tuned", "env": TUNED_ENV,
                         "overrides": {"gaussian_sigma": 0.1}},
